@@ -1,0 +1,76 @@
+cmake_minimum_required(VERSION 3.25)
+project(omniwbc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(OMNIWBC_BUILD_TESTS "Build the test suite" ON)
+option(OMNIWBC_BUILD_BENCHMARKS "Build omniwbc_bench" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(fmt REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# The default robot is embedded in the library.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/robots/rbkairos_panda.yaml OMNIWBC_DEFAULT_ROBOT_YAML)
+configure_file(cmake/default_robot.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS robots/rbkairos_panda.yaml)
+
+add_library(omniwbc
+  src/core/status.cpp
+  src/spatial/se3.cpp
+  src/model/model.cpp
+  src/model/model_builder.cpp
+  src/kinematics/forward_kinematics.cpp
+  src/kinematics/jacobian.cpp
+  src/kinematics/mecanum.cpp
+  src/description/inertia_check.cpp
+  src/description/yaml_reader.cpp
+  src/description/yaml_robot_loader.cpp
+  src/description/urdf_robot_loader.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
+)
+add_library(omniwbc::omniwbc ALIAS omniwbc)
+target_include_directories(omniwbc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(omniwbc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt ${urdfdom_LIBRARIES})
+target_include_directories(omniwbc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_compile_options(omniwbc PRIVATE -Wall -Wextra -Wpedantic)
+
+add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
+  apps/omniwbc/cmd_demo.cpp)
+set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+target_link_libraries(omniwbc_cli PRIVATE omniwbc nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
+target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)
+
+if(OMNIWBC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(OMNIWBC_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+
+# Installation and find_package(omniwbc).
+include(CMakePackageConfigHelpers)
+install(TARGETS omniwbc EXPORT omniwbcTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS omniwbc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/omniwbc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY robots DESTINATION ${CMAKE_INSTALL_DATADIR}/omniwbc)
+install(EXPORT omniwbcTargets NAMESPACE omniwbc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omniwbc)
+configure_package_config_file(cmake/omniwbcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omniwbc)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfigVersion.cmake COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omniwbc)

@@ -1,0 +1,30 @@
+#pragma once
+// Shared helpers of the omniwbc command-line tool.
+#include <stdexcept>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "omniwbc/model/model.hpp"
+
+namespace omniwbc::cli {
+
+/// Bad user input: the tool prints "omniwbc: <message>" and exits with status 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Parses "v1 v2 ..." (spaces or commas) into exactly `expected` finite numbers.
+Eigen::VectorXd parseVector(const std::string& text, Eigen::Index expected, const std::string& option);
+
+/// Loads --robot (YAML or URDF), or the embedded default when empty.
+Model loadRobotOption(const std::string& path);
+
+/// Frame index by name (the tool frame when empty); UsageError listing the names otherwise.
+int frameOption(const Model& model, const std::string& name);
+
+nlohmann::json toJson(const Eigen::MatrixXd& m);  ///< array of rows
+nlohmann::json toJsonVector(const Eigen::VectorXd& v);
+
+}  // namespace omniwbc::cli

@@ -1,0 +1,75 @@
+// omniwbc demo: the main job. Until the controller exists it prints the
+// default robot's kinematic summary (or that of --robot).
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
+
+namespace omniwbc::cli {
+
+namespace {
+void runDemo(const std::string& robot) {
+  const Model model = loadRobotOption(robot);
+  Data data(model);
+  // A typical ready pose of the arm; zero for other arms.
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(model.nv);
+  for (int i = Model::kBaseDofs; i < model.nv; ++i) {
+    const auto& L = model.limits[i];
+    if (0.0 < L.q_min || 0.0 > L.q_max) q[i] = 0.5 * (L.q_min + L.q_max);
+  }
+  forwardKinematics(model, data, q);
+  std::cout << fmt::format("omniwbc {} -- robot '{}' ({} dof: 3 base + {} arm), from {}\n", "0.1.0", model.name,
+                           model.nv, model.armDofs(), model.source);
+  double mass = 0;
+  for (const auto& in : model.body_inertia) mass += in.mass;
+  std::cout << fmt::format("total mass {:.3f} kg, V at h = {:.3f} m, {} mecanum wheels\n\n", mass,
+                           model.base_height, model.wheels.size());
+  std::cout << fmt::format("{:<4} {:<22} {:<9} {:>9} {:>9} {:>9} {:>9}\n", "q", "joint", "type", "q_min", "q_max",
+                           "qd_max", "tau_max");
+  for (int i = 0; i < model.nv; ++i) {
+    const auto& L = model.limits[i];
+    std::cout << fmt::format("{:<4} {:<22} {:<9} {:>9.4g} {:>9.4g} {:>9.4g} {:>9.4g}\n", i, model.joint_names[i],
+                             model.joint_type[i] == JointType::Revolute ? "revolute" : "prismatic", L.q_min,
+                             L.q_max, L.qd_max, L.tau_max);
+  }
+  std::cout << "\nframes in S at q = [" << q.transpose().format(Eigen::IOFormat(4, 0, " ")) << "]\n";
+  for (const int f : {model.vehicle_frame, model.arm_base_frame, model.flange_frame, model.tool_frame}) {
+    if (f < 0) continue;
+    const SE3& X = data.oMf[f];
+    const Vec3 rpy = rotationToRpy(X.R);
+    std::cout << fmt::format("  {:<20} p = [{:8.4f} {:8.4f} {:8.4f}] m  rpy = [{:7.4f} {:7.4f} {:7.4f}] rad\n",
+                             model.frames[f].name, X.p.x(), X.p.y(), X.p.z(), rpy.x(), rpy.y(), rpy.z());
+  }
+  Matrix6X J(6, model.nv);
+  frameJacobian(model, data, model.tool_frame, J);
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  const auto sv = svd.singularValues();
+  std::cout << fmt::format("\ntool Jacobian (6 x {}): singular values {:.4f} .. {:.4f}, condition {:.2f}\n",
+                           model.nv, sv(0), sv(sv.size() - 1), sv(0) / sv(sv.size() - 1));
+  if (!model.wheels.empty()) {
+    std::cout << "\nmecanum wheel matrix H(0) (eq. 2.30), rad/s per (v_x, v_y, w_z) in V:\n";
+    Eigen::VectorXd w(model.wheels.size());
+    for (std::size_t i = 0; i < model.wheels.size(); ++i)
+      std::cout << fmt::format("  {:<18} [{:8.4f} {:8.4f} {:8.4f}]\n", model.wheels[i].name,
+                               model.wheel_matrix(i, 0), model.wheel_matrix(i, 1), model.wheel_matrix(i, 2));
+    wheelSpeedsFromBodyTwist(model, Eigen::Vector3d(0.5, 0, 0), w);
+    std::cout << "  0.5 m/s forward -> wheel speeds [" << w.transpose().format(Eigen::IOFormat(4, 0, " "))
+              << "] rad/s\n";
+  }
+  std::cout << "\nnext: omniwbc kin --q \"...\" --json (docs/cli.md)\n";
+}
+}  // namespace
+
+void addDemoCommand(CLI::App& app) {
+  auto robot = std::make_shared<std::string>();
+  CLI::App* c = app.add_subcommand("demo", "Run the default demo (currently: the robot's kinematic summary)");
+  c->add_option("--robot", *robot, "Robot file (.yaml or .urdf); default: the embedded RB-KAIROS+ Panda");
+  c->callback([robot] { runDemo(*robot); });
+}
+
+}  // namespace omniwbc::cli

@@ -1,0 +1,10 @@
+#pragma once
+// Subcommands of the omniwbc tool; each registers itself on the CLI11 app.
+#include <CLI/CLI.hpp>
+
+namespace omniwbc::cli {
+
+void addKinCommand(CLI::App& app);
+void addDemoCommand(CLI::App& app);
+
+}  // namespace omniwbc::cli

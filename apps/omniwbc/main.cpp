@@ -1,0 +1,31 @@
+// omniwbc: command-line tool of the omniwbc library (docs/cli.md).
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"omniwbc: whole-body modelling, control and safety of omnidirectional mobile manipulators"};
+  app.require_subcommand(1);
+  omniwbc::cli::addKinCommand(app);
+  omniwbc::cli::addDemoCommand(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "omniwbc: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const omniwbc::cli::UsageError& e) {
+    std::cerr << "omniwbc: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "omniwbc: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

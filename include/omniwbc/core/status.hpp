@@ -1,0 +1,19 @@
+#pragma once
+// Status codes returned by the real-time path (no exceptions there).
+#include <cstdint>
+
+namespace omniwbc {
+
+enum class Status : std::uint8_t {
+  Ok = 0,
+  InvalidSize,        ///< a vector or matrix argument has the wrong dimension
+  NonFinite,          ///< a NaN or Inf in an input
+  UnknownIndex,       ///< a body, frame or joint index out of range
+  Singular,           ///< a matrix that must be invertible is (numerically) singular
+  NotAvailable,       ///< the robot lacks the feature (e.g. no mecanum wheels)
+};
+
+/// Human-readable name of a status, e.g. "non-finite value".
+const char* toString(Status s) noexcept;
+
+}  // namespace omniwbc

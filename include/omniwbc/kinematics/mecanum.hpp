@@ -1,0 +1,23 @@
+#pragma once
+// Mecanum wheel kinematics (eqs. 2.25-2.30).
+#include "omniwbc/core/status.hpp"
+#include "omniwbc/model/model.hpp"
+
+namespace omniwbc {
+
+/// Wheel speeds from the vehicle body twist (v_x, v_y, omega_z) in V (eq. 2.30).
+Status wheelSpeedsFromBodyTwist(const Model& model, const Eigen::Vector3d& twist_V,
+                                Eigen::Ref<Eigen::VectorXd> wheel_speeds) noexcept;
+
+/// Wheel speeds from the base coordinate rates (x_v-dot, y_v-dot, phi_v-dot) in S (eq. 2.27).
+Status wheelSpeedsFromBaseRates(const Model& model, double phi, const Eigen::Vector3d& qd_v,
+                                Eigen::Ref<Eigen::VectorXd> wheel_speeds) noexcept;
+
+/// Least-squares body twist in V from measured wheel speeds (pseudo-inverse of H(0)).
+Status bodyTwistFromWheelSpeeds(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& wheel_speeds,
+                                Eigen::Vector3d& twist_V) noexcept;
+
+/// Base coordinate rates in S from a body twist in V: rotate by phi.
+Eigen::Vector3d baseRatesFromBodyTwist(double phi, const Eigen::Vector3d& twist_V) noexcept;
+
+}  // namespace omniwbc

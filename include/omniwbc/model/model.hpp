@@ -1,0 +1,87 @@
+#pragma once
+// The constant description of a mobile manipulator as a kinematic tree
+// (Pinocchio style: Model is constant, Data is the workspace).
+//
+// Generalized coordinates (eq. 2.37): q = [x_v, y_v, phi_v, q_a]. Bodies are
+// stored in topological order and body i is moved by joint i, so body index ==
+// velocity index. Bodies 0 and 1 are the massless carriers of the base's
+// prismatic x and y joints, body 2 is the chassis whose frame is V (eq. 2.32).
+#include <limits>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "omniwbc/model/inertia.hpp"
+
+namespace omniwbc {
+
+enum class JointType { Revolute, Prismatic };
+
+struct JointLimits {
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+  double q_min = -kInf, q_max = kInf;  ///< position (rad or m)
+  double qd_max = kInf;                ///< velocity
+  double qdd_max = kInf;               ///< acceleration
+  double tau_max = kInf;               ///< torque or force
+  double taud_max = kInf;              ///< torque rate
+};
+
+/// A named frame rigidly attached to a body: ^body_frame T.
+struct Frame {
+  std::string name;
+  int body = 0;
+  SE3 placement;
+};
+
+/// One mecanum wheel (section 2.2.2). Positive wheel speed = rotation about +y_V,
+/// which drives the contact point forward along +x_V.
+struct MecanumWheel {
+  std::string name;
+  Vec3 position = Vec3::Zero();  ///< wheel centre in V
+  double radius = 0.0;
+  double roller_angle = 0.0;     ///< gamma_i of eqs. 2.26-2.28
+  Inertia inertia;               ///< about the wheel centre frame (axes of V); mass 0 if unknown
+};
+
+struct Model {
+  static constexpr int kBaseDofs = 3;  ///< x_v, y_v, phi_v
+  static constexpr int kChassisBody = 2;
+
+  std::string name;
+  std::string source;  ///< where it was loaded from (for messages)
+  int nv = 0;          ///< number of joints == number of bodies
+
+  std::vector<std::string> joint_names;
+  std::vector<std::string> body_names;
+  std::vector<int> parent;                 ///< parent body, -1 for the world S
+  std::vector<SE3> joint_placement;        ///< ^parent_joint T at q = 0
+  std::vector<JointType> joint_type;
+  std::vector<Vec3> joint_axis;            ///< unit axis in the body (joint) frame
+  std::vector<Inertia> body_inertia;       ///< in the body frame
+  std::vector<JointLimits> limits;
+  std::vector<std::vector<int>> support;   ///< ancestors of each body including itself, root first
+
+  std::vector<Frame> frames;
+  Vec3 gravity = Vec3(0, 0, -9.81);
+  double base_height = 0.0;                ///< h of eq. 2.32
+  std::vector<MecanumWheel> wheels;
+  Eigen::MatrixXd wheel_matrix;            ///< H(0) of eq. 2.30 (n_w x 3), body twist -> wheel speeds
+  Eigen::MatrixXd wheel_matrix_pinv;       ///< least-squares inverse (3 x n_w)
+
+  int vehicle_frame = -1;   ///< V: the chassis body frame
+  int arm_base_frame = -1;  ///< A
+  int flange_frame = -1;
+  int tool_frame = -1;      ///< E by default
+
+  int armDofs() const { return nv - kBaseDofs; }
+  /// Index of a frame by name, or -1.
+  int frameId(std::string_view frame_name) const;
+  /// Index of a body by name, or -1.
+  int bodyId(std::string_view body_name) const;
+  /// Names of all frames, comma separated (for error messages).
+  std::string frameNames() const;
+};
+
+}  // namespace omniwbc

@@ -1,0 +1,8 @@
+#!/usr/bin/env bash
+# Installs dependencies, builds omniwbc and runs the default demo.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install_deps.sh
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+cmake --build build -j"$(nproc)" --target omniwbc_cli
+./build/omniwbc demo "$@"

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package omniwbc needs to build, test and benchmark.
+# Run as root (or with sudo). Idempotent.
+set -euo pipefail
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+PKGS=(
+  build-essential cmake pkg-config git
+  libeigen3-dev          # linear algebra (Eigen 3.4)
+  libyaml-cpp-dev        # robot and scenario files
+  nlohmann-json3-dev     # JSON output
+  libcli11-dev           # command-line parsing
+  libfmt-dev             # formatting
+  libgtest-dev libgmock-dev  # unit tests
+  libbenchmark-dev       # benchmarks
+  liburdfdom-dev         # URDF import
+  libmujoco-dev          # cross-check and physics simulation (MuJoCo 2.2.2)
+  liborocos-kdl-dev      # cross-check of the arm chain (KDL)
+)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ "${#missing[@]}" -gt 0 ]; then
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+echo "omniwbc: all build dependencies are installed"

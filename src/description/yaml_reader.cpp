@@ -1,0 +1,128 @@
+#include "yaml_reader.hpp"
+
+#include <cmath>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/description/inertia_check.hpp"
+
+namespace omniwbc::detail {
+
+namespace {
+std::optional<double> parseAtom(const std::string& s) {
+  if (s == "pi") return M_PI;
+  if (s.empty()) return std::nullopt;
+  std::size_t used = 0;
+  try {
+    const double v = std::stod(s, &used);
+    if (used != s.size()) return std::nullopt;
+    return v;
+  } catch (...) {
+    return std::nullopt;
+  }
+}
+
+std::optional<double> parseExpression(std::string s) {
+  std::string t;
+  for (char c : s)
+    if (c != ' ') t += c;
+  if (t == ".nan" || t == ".NaN" || t == "nan") return std::numeric_limits<double>::quiet_NaN();
+  if (t == ".inf" || t == "+.inf" || t == "inf") return std::numeric_limits<double>::infinity();
+  if (t == "-.inf" || t == "-inf") return -std::numeric_limits<double>::infinity();
+  double sign = 1.0;
+  if (!t.empty() && (t[0] == '-' || t[0] == '+')) {
+    if (t[0] == '-') sign = -1.0;
+    t = t.substr(1);
+  }
+  const auto op = t.find_first_of("*/");
+  if (op == std::string::npos) {
+    const auto v = parseAtom(t);
+    return v ? std::optional<double>(sign * *v) : std::nullopt;
+  }
+  const auto a = parseAtom(t.substr(0, op));
+  const auto b = parseAtom(t.substr(op + 1));
+  if (!a || !b) return std::nullopt;
+  if (t[op] == '/' && *b == 0.0) return std::nullopt;
+  return sign * (t[op] == '*' ? *a * *b : *a / *b);
+}
+}  // namespace
+
+void YamlReader::fail(const YAML::Node& node, const std::string& path, const std::string& problem) const {
+  std::string where = source_;
+  if (node.IsDefined() && node.Mark().line >= 0)
+    where += fmt::format(":{}:{}", node.Mark().line + 1, node.Mark().column + 1);
+  if (!path.empty()) where += ": field '" + path + "'";
+  throw Error(where, problem);
+}
+
+void YamlReader::requireMap(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsMap()) fail(node, path, "must be a mapping of keys to values");
+}
+
+void YamlReader::requireSequence(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence()) fail(node, path, "must be a list");
+}
+
+YAML::Node YamlReader::require(const YAML::Node& map, const std::string& key, const std::string& path) const {
+  requireMap(map, path);
+  const YAML::Node child = map[key];
+  if (!child.IsDefined() || child.IsNull()) fail(map, join(path, key), "is missing");
+  return child;
+}
+
+void YamlReader::allowOnly(const YAML::Node& map, const std::string& path,
+                           std::initializer_list<const char*> keys) const {
+  requireMap(map, path);
+  for (const auto& kv : map) {
+    const std::string k = kv.first.as<std::string>();
+    bool known = false;
+    std::string list;
+    for (const char* allowed : keys) {
+      known = known || k == allowed;
+      list += list.empty() ? allowed : std::string(", ") + allowed;
+    }
+    if (!known) fail(kv.first, join(path, k), "unknown key (expected one of: " + list + ")");
+  }
+}
+
+double YamlReader::number(const YAML::Node& node, const std::string& path, bool allow_inf) const {
+  if (!node.IsScalar()) fail(node, path, "must be a number");
+  const auto v = parseExpression(node.Scalar());
+  if (!v) fail(node, path, "'" + node.Scalar() + "' is not a number");
+  if (std::isnan(*v) || (!allow_inf && std::isinf(*v))) fail(node, path, "must be a finite number");
+  return *v;
+}
+
+std::string YamlReader::text(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsScalar() || node.Scalar().empty()) fail(node, path, "must be a non-empty string");
+  return node.Scalar();
+}
+
+Vec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsSequence() || node.size() != 3) fail(node, path, "must be a list of 3 numbers");
+  return {number(node[0], path + "[0]"), number(node[1], path + "[1]"), number(node[2], path + "[2]")};
+}
+
+Inertia YamlReader::inertial(const YAML::Node& node, const std::string& path) const {
+  allowOnly(node, path, {"mass", "com", "inertia"});
+  Inertia in;
+  in.mass = number(require(node, "mass", path), join(path, "mass"));
+  in.com = vec3(require(node, "com", path), join(path, "com"));
+  const YAML::Node I = require(node, "inertia", path);
+  const std::string ip = join(path, "inertia");
+  if (!I.IsSequence() || I.size() != 6) fail(I, ip, "must be a list of 6 numbers [ixx, ixy, ixz, iyy, iyz, izz]");
+  double v[6];
+  for (int i = 0; i < 6; ++i) v[i] = number(I[i], fmt::format("{}[{}]", ip, i));
+  in.I_com << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
+  try {
+    checkInertia(in, "");
+  } catch (const Error& e) {
+    fail(node, path, e.problem());
+  }
+  return in;
+}
+
+}  // namespace omniwbc::detail

@@ -1,0 +1,40 @@
+#pragma once
+// Strict YAML field access with error messages "file:line:col: field 'a.b[2].c': problem".
+#include <initializer_list>
+#include <string>
+
+#include <yaml-cpp/yaml.h>
+
+#include "omniwbc/model/inertia.hpp"
+
+namespace omniwbc::detail {
+
+class YamlReader {
+ public:
+  explicit YamlReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& problem) const;
+  /// A child that must exist.
+  YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
+  /// Fails on any key of the map that is not listed (catches typos).
+  void allowOnly(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> keys) const;
+  void requireMap(const YAML::Node& node, const std::string& path) const;
+  void requireSequence(const YAML::Node& node, const std::string& path) const;
+
+  /// A number: a literal, .inf, or a simple expression of pi such as -pi/2 or 0.5*pi.
+  double number(const YAML::Node& node, const std::string& path, bool allow_inf = false) const;
+  std::string text(const YAML::Node& node, const std::string& path) const;
+  Vec3 vec3(const YAML::Node& node, const std::string& path) const;
+  /// {mass, com [3], inertia [ixx, ixy, ixz, iyy, iyz, izz]}, validated.
+  Inertia inertial(const YAML::Node& node, const std::string& path) const;
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace omniwbc::detail

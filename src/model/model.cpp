@@ -1,0 +1,32 @@
+#include "omniwbc/model/model.hpp"
+
+#include "omniwbc/model/data.hpp"
+
+namespace omniwbc {
+
+int Model::frameId(std::string_view frame_name) const {
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    if (frames[i].name == frame_name) return static_cast<int>(i);
+  return -1;
+}
+
+int Model::bodyId(std::string_view body_name) const {
+  for (std::size_t i = 0; i < body_names.size(); ++i)
+    if (body_names[i] == body_name) return static_cast<int>(i);
+  return -1;
+}
+
+std::string Model::frameNames() const {
+  std::string out;
+  for (const auto& f : frames) {
+    if (!out.empty()) out += ", ";
+    out += f.name;
+  }
+  return out;
+}
+
+Data::Data(const Model& model)
+    : oMi(model.nv), oMf(model.frames.size()), axis(model.nv, Vec3::Zero()),
+      omega(model.nv, Vec3::Zero()), vel(model.nv, Vec3::Zero()), J(Matrix6X::Zero(6, model.nv)) {}
+
+}  // namespace omniwbc

@@ -1,0 +1,24 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(omniwbc_test_support STATIC support/alloc_counter.cpp support/test_robots.cpp)
+target_include_directories(omniwbc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(omniwbc_test_support PUBLIC omniwbc GTest::gtest)
+target_compile_definitions(omniwbc_test_support PUBLIC
+  OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OMNIWBC_CLI="$<TARGET_FILE:omniwbc_cli>")
+
+function(omniwbc_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE omniwbc_test_support GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+omniwbc_test(test_kinematics kinematics/test_jacobian.cpp kinematics/test_dh_reference.cpp
+  kinematics/test_realtime.cpp)
+omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
+omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
+omniwbc_test(test_cli apps/test_cli.cpp)
+add_dependencies(test_cli omniwbc_cli)
+
+add_test(NAME install.find_package_consumer
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_check)

@@ -1,0 +1,115 @@
+// The omniwbc tool as a user runs it: JSON output checked against the library,
+// and bad input giving exit status 2 with a one-line message.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <fstream>
+
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
+#include "support/test_robots.hpp"
+
+namespace omniwbc {
+namespace {
+
+struct CliRun {
+  int status;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args) {
+  static int calls = 0;
+  const std::string err_file =
+      ::testing::TempDir() + "omniwbc_cli_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
+  const std::string cmd = std::string(OMNIWBC_CLI) + " " + args + " 2>" + err_file;
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
+  const int rc = pclose(p);
+  std::ifstream e(err_file);
+  std::string err((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
+  std::remove(err_file.c_str());
+  return {WEXITSTATUS(rc), out, err};
+}
+
+const std::string kQ = "0.3 -0.2 0.7 0.1 -0.4 0.2 -1.9 0.3 1.6 0.5";
+const std::string kQd = "0.1 0.2 -0.3 0.4 -0.1 0.2 0.3 -0.2 0.1 0.5";
+
+TEST(Cli, KinJsonMatchesTheLibrary) {
+  const CliRun r = run("kin --q \"" + kQ + "\" --qd \"" + kQd + "\" --frame panda_flange --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["dof"], 10);
+  EXPECT_EQ(j["frame"], "panda_flange");
+  ASSERT_EQ(j["jacobian"].size(), 6u);
+  ASSERT_EQ(j["jacobian"][0].size(), 10u);
+  ASSERT_EQ(j["rotation"].size(), 3u);
+  ASSERT_EQ(j["quaternion"].size(), 4u);
+  ASSERT_EQ(j["jdot_qd"].size(), 6u);
+
+  const Model m = loadDefaultRobot();
+  Data d(m);
+  Eigen::VectorXd q(10), qd(10);
+  std::istringstream(kQ) >> q[0] >> q[1] >> q[2] >> q[3] >> q[4] >> q[5] >> q[6] >> q[7] >> q[8] >> q[9];
+  std::istringstream(kQd) >> qd[0] >> qd[1] >> qd[2] >> qd[3] >> qd[4] >> qd[5] >> qd[6] >> qd[7] >> qd[8] >> qd[9];
+  forwardKinematics(m, d, q, qd);
+  const int f = m.frameId("panda_flange");
+  Matrix6X J(6, 10);
+  frameJacobian(m, d, f, J);
+  Vec6 a;
+  frameJdotQd(m, d, f, qd, a);
+  for (int r6 = 0; r6 < 6; ++r6) {
+    for (int c = 0; c < 10; ++c) EXPECT_DOUBLE_EQ(j["jacobian"][r6][c].template get<double>(), J(r6, c));
+    EXPECT_DOUBLE_EQ(j["jdot_qd"][r6].template get<double>(), a[r6]);
+  }
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(j["position"][i].template get<double>(), d.oMf[f].p[i]);
+  // The quaternion [w, x, y, z] is the rotation matrix's, with w >= 0.
+  const Eigen::Quaterniond qu(j["quaternion"][0], j["quaternion"][1], j["quaternion"][2], j["quaternion"][3]);
+  EXPECT_GE(qu.w(), 0.0);
+  EXPECT_LT((qu.toRotationMatrix() - d.oMf[f].R).cwiseAbs().maxCoeff(), 1e-12);
+}
+
+TEST(Cli, KinWorksOnUrdfAndDefaultsToTheToolFrame) {
+  const CliRun r = run("kin --robot " + test::sourcePath("tests/data/test_mobile_arm.urdf") +
+                    " --q \"0 0 0 0 0 0 0 0\" --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["frame"], "tip");
+  EXPECT_EQ(j["dof"], 8);
+  EXPECT_FALSE(j.contains("jdot_qd"));
+}
+
+void expectUsageError(const std::string& args, const std::string& fragment) {
+  const CliRun r = run(args);
+  EXPECT_EQ(r.status, 2) << args;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line expected: " << r.err;
+}
+
+TEST(Cli, BadInputExitsWithStatus2AndOneLine) {
+  expectUsageError("kin --q \"0 0 0\" --json", "expected 10 values, got 3");
+  expectUsageError("kin --q \"0 0 0 0 0 0 nan 0 0 0\" --json", "must be finite");
+  expectUsageError("kin --q \"0 0 0 0 0 0 0 0 0 0\" --qd \"0 0 0 0 0 0 0 0 0 inf\" --json", "--qd");
+  expectUsageError("kin --q \"0 0 0 0 0 0 zero 0 0 0\"", "'zero' is not a number");
+  expectUsageError("kin --q \"0 0 0 0 0 0 0 0 0 0\" --frame no_such_frame", "unknown frame 'no_such_frame'");
+  expectUsageError("kin --robot /nonexistent.yaml --q \"0\"", "cannot open robot file");
+  expectUsageError("kin --json", "--q");
+}
+
+TEST(Cli, DemoPrintsTheKinematicSummary) {
+  const CliRun r = run("demo");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("rbkairos_panda"), std::string::npos);
+  EXPECT_NE(r.out.find("panda_tcp"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omniwbc
