@@ -33,6 +33,11 @@ add_library(omniwbc
   src/kinematics/forward_kinematics.cpp
   src/kinematics/jacobian.cpp
   src/kinematics/mecanum.cpp
+  src/dynamics/spatial_kinematics.cpp
+  src/dynamics/rigid_body_dynamics.cpp
+  src/dynamics/coriolis_matrix.cpp
+  src/dynamics/sub_bodies.cpp
+  src/dynamics/task_space.cpp
   src/description/inertia_check.cpp
   src/description/yaml_reader.cpp
   src/description/yaml_robot_loader.cpp

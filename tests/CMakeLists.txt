@@ -15,6 +15,8 @@ endfunction()
 
 omniwbc_test(test_kinematics kinematics/test_jacobian.cpp kinematics/test_dh_reference.cpp
   kinematics/test_realtime.cpp)
+omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_task_space.cpp
+  dynamics/test_realtime_dynamics.cpp)
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
 omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp)

@@ -5,7 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "omniwbc/model/inertia.hpp"
+#include "omniwbc/spatial/inertia.hpp"
 
 namespace omniwbc::detail {
 

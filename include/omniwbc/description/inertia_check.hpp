@@ -2,7 +2,7 @@
 // Physical validity checks of inertial parameters, shared by all readers.
 #include <string>
 
-#include "omniwbc/model/inertia.hpp"
+#include "omniwbc/spatial/inertia.hpp"
 
 namespace omniwbc {
 

@@ -3,7 +3,10 @@
 // from a Model, never resized by an algorithm (zero heap allocations per call).
 #include <vector>
 
+#include <Eigen/Cholesky>
+
 #include "omniwbc/model/model.hpp"
+#include "omniwbc/spatial/motion.hpp"
 
 namespace omniwbc {
 
@@ -16,6 +19,25 @@ struct Data {
   std::vector<Vec3> omega;   ///< angular velocity of each body, in S
   std::vector<Vec3> vel;     ///< linear velocity of each body-frame origin, in S
   Matrix6X J;                ///< scratch Jacobian (6 x nv)
+
+  // Dynamics (spatial quantities in S axes about the fixed point `ref`).
+  Vec3 ref = Vec3::Zero();            ///< reference point: where the chassis is at this instant
+  std::vector<Vec6> S;                ///< joint motion subspaces
+  std::vector<Vec6> v, a, f;          ///< body velocities, accelerations, forces
+  std::vector<Vec6> Sdot;             ///< time derivatives of S
+  std::vector<SpatialInertia> Iw;     ///< body inertias
+  std::vector<SpatialInertia> Ic;     ///< composite (subtree) inertias
+  std::vector<Mat6> Bc;               ///< composite Coriolis factors (coriolisMatrix)
+  std::vector<Mat6> Ic6;              ///< composite inertias as matrices (coriolisMatrix)
+  Eigen::MatrixXd M;                  ///< mass matrix (eq. 2.47)
+  Eigen::MatrixXd C;                  ///< Coriolis matrix, Christoffel-consistent
+  Eigen::VectorXd tau;                ///< inverse dynamics result
+  Eigen::VectorXd bias;               ///< C q-dot + g
+  Eigen::VectorXd gravity;            ///< g(q)
+  Eigen::VectorXd qdd;                ///< forward dynamics result
+  Eigen::VectorXd tmp;                ///< scratch (nv)
+  Eigen::LLT<Eigen::MatrixXd> M_llt;  ///< Cholesky factor of M
+  Vec6 jdot_qd = Vec6::Zero();        ///< computeAllTerms: J-dot q-dot of the frame
 };
 
 }  // namespace omniwbc

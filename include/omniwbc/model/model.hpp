@@ -13,7 +13,7 @@
 
 #include <Eigen/Core>
 
-#include "omniwbc/model/inertia.hpp"
+#include "omniwbc/spatial/inertia.hpp"
 
 namespace omniwbc {
 
@@ -52,6 +52,7 @@ struct Model {
   std::string name;
   std::string source;  ///< where it was loaded from (for messages)
   int nv = 0;          ///< number of joints == number of bodies
+  int n_base = kBaseDofs;  ///< 3 for a mobile manipulator, 0 for a fixed-base arm (armOnly())
 
   std::vector<std::string> joint_names;
   std::vector<std::string> body_names;
@@ -75,7 +76,7 @@ struct Model {
   int flange_frame = -1;
   int tool_frame = -1;      ///< E by default
 
-  int armDofs() const { return nv - kBaseDofs; }
+  int armDofs() const { return nv - n_base; }
   /// Index of a frame by name, or -1.
   int frameId(std::string_view frame_name) const;
   /// Index of a body by name, or -1.

@@ -1,0 +1,46 @@
+#pragma once
+// Whole-body rigid-body dynamics (section 2.3), recursive spatial-vector
+// algorithms on the kinematic tree:
+//   M(q) q-dd + C(q, q-d) q-d + g(q) = tau + tau_ext          (eqs. 2.47, 3.1)
+// All functions are allocation-free and exception-free; results go to Data.
+#include "omniwbc/core/status.hpp"
+#include "omniwbc/model/data.hpp"
+
+namespace omniwbc {
+
+using VecRef = Eigen::Ref<const Eigen::VectorXd>;
+
+/// Mass matrix by the composite-rigid-body algorithm -> data.M (symmetric, full).
+Status crba(const Model& model, Data& data, const VecRef& q) noexcept;
+
+/// Inverse dynamics by recursive Newton-Euler -> data.tau = M qdd + C qd + g.
+Status rnea(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& qdd) noexcept;
+
+/// Bias forces -> data.bias = C(q, qd) qd + g(q).
+Status nonLinearEffects(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept;
+
+/// Gravity torques -> data.gravity = g(q).
+Status gravityTorques(const Model& model, Data& data, const VecRef& q) noexcept;
+
+/// Coriolis matrix -> data.C, with C qd = bias - g, M-dot - 2C skew-symmetric and
+/// Christoffel symmetry C(q, x) y = C(q, y) x.
+Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept;
+
+/// Forward dynamics -> data.qdd = M^-1 (tau + tau_ext - C qd - g). Also leaves
+/// data.M, data.M_llt and data.bias. Singular if M is not positive definite.
+Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,
+                       const VecRef& tau_ext) noexcept;
+
+/// tau_ext = J^T F for a wrench F = [force; moment about the point] in S applied at
+/// a point fixed on a body (needs forwardKinematics). tau_ext has nv entries.
+Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point, const Vec6& wrench,
+                     Eigen::Ref<Eigen::VectorXd> tau_ext) noexcept;
+
+/// One pass for the controller: kinematics, the frame's Jacobian (data.J, in S)
+/// and J-dot q-dot (data.jdot_qd), M, bias = C qd + g and g.
+Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept;
+
+/// Kinetic energy, summed link by link from COM velocities (needs forwardKinematics with qd).
+double kineticEnergy(const Model& model, const Data& data) noexcept;
+
+}  // namespace omniwbc

@@ -1,0 +1,57 @@
+#pragma once
+// Task-space dynamics (eqs. 2.53, 2.80-2.83) for the whole body, the arm alone
+// or the base alone:
+//   Lambda = (J M^-1 J^T)^-1, J-bar = M^-1 J^T Lambda, N = I - J^T J-bar^T,
+//   mu = J-bar^T (C - M J-bar J-dot) J-bar.
+// M and J are those of the selection (Table 2.1): the base alone uses
+// M_v + M_a,up (arm locked), the arm alone M_a (base held).
+#include "omniwbc/dynamics/sub_bodies.hpp"
+
+namespace omniwbc {
+
+struct TaskSpaceOptions {
+  /// Robust mode near singularities: eigenvalues e of Lambda^-1 below
+  /// `threshold` (units of 1/kg) are damped, 1/e -> e / (e^2 + rho^2) with
+  /// rho^2 = damping^2 (1 - (e / threshold)^2). 0 = plain inverse.
+  double damping = 0.0;
+  double threshold = 1e-3;
+  bool with_mu = true;  ///< compute mu (needs data.C and J-dot)
+};
+
+/// Workspace and results for one selection (allocate once, reuse every cycle).
+struct TaskSpace {
+  TaskSpace(const Model& model, Bodies bodies);
+
+  Bodies bodies;
+  int offset, n;                    ///< selected coordinates: [offset, offset + n)
+  Matrix6X J;                       ///< 6 x n Jacobian of the selection, in S
+  Matrix6X Jdot;                    ///< 6 x n
+  Eigen::MatrixXd Msel;             ///< n x n
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd MinvJt;           ///< n x 6
+  Mat6 Lambda_inv = Mat6::Zero();
+  Mat6 Lambda = Mat6::Zero();       ///< eq. 2.53a
+  Mat6 mu = Mat6::Zero();           ///< eq. 2.53c
+  Eigen::MatrixXd Jbar;             ///< n x 6, eq. 2.53b
+  Eigen::MatrixXd N;                ///< n x n null-space projector of eq. 2.81
+  Eigen::MatrixXd CJbar;            ///< n x 6 scratch
+  Eigen::VectorXd x, y;             ///< n scratch
+  double condition = 0.0;           ///< e_max / e_min of Lambda^-1 (infinite when singular)
+  double min_eigenvalue = 0.0;      ///< smallest eigenvalue of Lambda^-1
+  bool regularised = false;         ///< damping was applied
+};
+
+/// Task-space quantities of the frame. Needs computeAllTerms (or forwardKinematics
+/// with qd and crba), and coriolisMatrix when options.with_mu. Returns Singular
+/// (and zero outputs) if Lambda^-1 is singular and damping is off.
+Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
+                        const TaskSpaceOptions& options = {}) noexcept;
+
+/// Reflected mass along the unit direction u at a point fixed on a body (eq. 2.83):
+/// m_u = 1 / (u^T J_tr M^-1 J_tr^T u), with M and J of the selection. Needs
+/// forwardKinematics and crba. Writes 0 and returns Singular if undefined
+/// (e.g. the selection cannot move the point along u).
+Status reflectedMass(const Model& model, Data& data, int body, const Vec3& point, const Vec3& u,
+                     TaskSpace& ws, double& mass) noexcept;
+
+}  // namespace omniwbc

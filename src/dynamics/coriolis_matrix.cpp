@@ -1,0 +1,48 @@
+// Christoffel-consistent Coriolis matrix (eq. 2.47's C). With body Jacobians J_i
+// (columns S_j of the supporting joints) and spatial inertias I_i in S,
+//   C = sum_i J_i^T (I_i J-dot_i + B_i J_i),
+//   B_i = 1/2 [ (v_i x*) I_i - I_i (v_i x) + (I_i v_i) x-bar* ],
+// so that C qd = sum_i J_i^T (I_i a_i + v_i x* I_i v_i) (the RNEA bias without
+// gravity), M-dot - 2C = -sum J_i^T ((I_i v_i) x-bar*) J_i + (skew terms) is
+// skew-symmetric, and C(q, x) y = C(q, y) x. Grouping by subtrees, with
+// composite Ic_d and Bc_d of the deeper joint d of each pair:
+//   C_kj = S_k . (Ic_j S-dot_j + Bc_j S_j)          (k an ancestor of j, or k = j)
+//   C_kj = (Ic_k S_k) . S-dot_j + (Bc_k^T S_k) . S_j (k a descendant of j)
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "spatial_kinematics.hpp"
+
+namespace omniwbc {
+
+Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept {
+  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qd); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::spatialVelocities(model, data, qd);
+  for (int i = 0; i < model.nv; ++i) {
+    const Mat6 I = data.Iw[i].matrix();
+    data.Ic6[i] = I;
+    data.Bc[i] = 0.5 * (crossForceMatrix(data.v[i]) * I - I * crossMotionMatrix(data.v[i]) +
+                        crossForceBarMatrix(data.Iw[i] * data.v[i]));
+  }
+  for (int i = model.nv - 1; i >= 0; --i) {
+    const int p = model.parent[i];
+    if (p < 0) continue;
+    data.Ic6[p] += data.Ic6[i];
+    data.Bc[p] += data.Bc[i];
+  }
+  data.C.setZero();
+  for (int j = 0; j < model.nv; ++j) {
+    const Vec6 Y = data.Ic6[j] * data.Sdot[j] + data.Bc[j] * data.S[j];
+    const Vec6 F = data.Ic6[j] * data.S[j];
+    const Vec6 G = data.Bc[j].transpose() * data.S[j];
+    data.C(j, j) = data.S[j].dot(Y);
+    for (int k = model.parent[j]; k >= 0; k = model.parent[k]) {
+      data.C(k, j) = data.S[k].dot(Y);                           // k ancestor of j
+      data.C(j, k) = F.dot(data.Sdot[k]) + G.dot(data.S[k]);     // j descendant of k
+    }
+  }
+  return Status::Ok;
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,99 @@
+// CRBA, RNEA, gravity, bias, forward dynamics and the all-terms pass (section 2.3).
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
+#include "spatial_kinematics.hpp"
+
+namespace omniwbc {
+
+Status crba(const Model& model, Data& data, const VecRef& q) noexcept {
+  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::crbaPasses(model, data);
+  return Status::Ok;
+}
+
+Status rnea(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& qdd) noexcept {
+  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qd); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qdd); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::spatialVelocities(model, data, qd);
+  detail::rneaPasses(model, data, &qd, &qdd, true, data.tau);
+  return Status::Ok;
+}
+
+Status nonLinearEffects(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept {
+  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qd); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::spatialVelocities(model, data, qd);
+  detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
+  return Status::Ok;
+}
+
+Status gravityTorques(const Model& model, Data& data, const VecRef& q) noexcept {
+  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::rneaPasses(model, data, nullptr, nullptr, true, data.gravity);
+  return Status::Ok;
+}
+
+Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,
+                       const VecRef& tau_ext) noexcept {
+  if (const Status s = forwardKinematics(model, data, q, qd); s != Status::Ok) return s;
+  if (const Status s = checkState(model, tau); s != Status::Ok) return s;
+  if (const Status s = checkState(model, tau_ext); s != Status::Ok) return s;
+  detail::spatialPositions(model, data);
+  detail::spatialVelocities(model, data, qd);
+  detail::crbaPasses(model, data);
+  detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
+  data.M_llt.compute(data.M);
+  if (data.M_llt.info() != Eigen::Success) {
+    data.qdd.setZero();
+    return Status::Singular;
+  }
+  data.qdd = tau + tau_ext - data.bias;
+  data.M_llt.solveInPlace(data.qdd);
+  if (!data.qdd.allFinite()) {
+    data.qdd.setZero();
+    return Status::Singular;
+  }
+  return Status::Ok;
+}
+
+Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point, const Vec6& wrench,
+                     Eigen::Ref<Eigen::VectorXd> tau_ext) noexcept {
+  if (tau_ext.size() != model.nv) return Status::InvalidSize;
+  if (!wrench.allFinite()) return Status::NonFinite;
+  if (const Status s = pointJacobian(model, data, body, point, data.J); s != Status::Ok) return s;
+  tau_ext.noalias() = data.J.transpose() * wrench;  // eq. 2.52
+  return Status::Ok;
+}
+
+Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept {
+  if (const Status s = forwardKinematics(model, data, q, qd); s != Status::Ok) return s;
+  if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  frameJdotQd(model, data, frame, qd, data.jdot_qd);
+  detail::spatialPositions(model, data);
+  detail::spatialVelocities(model, data, qd);
+  detail::crbaPasses(model, data);
+  detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
+  detail::rneaPasses(model, data, nullptr, nullptr, true, data.gravity);
+  return Status::Ok;
+}
+
+double kineticEnergy(const Model& model, const Data& data) noexcept {
+  double T = 0;
+  for (int i = 0; i < model.nv; ++i) {
+    const Inertia& in = model.body_inertia[i];
+    const Vec3 r = data.oMi[i].R * in.com;
+    const Vec3 v_com = data.vel[i] + data.omega[i].cross(r);
+    const Vec3 w_local = data.oMi[i].R.transpose() * data.omega[i];
+    T += 0.5 * in.mass * v_com.squaredNorm() + 0.5 * w_local.dot(in.I_com * w_local);
+  }
+  return T;
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,98 @@
+#include "omniwbc/dynamics/task_space.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <limits>
+
+#include "omniwbc/kinematics/jacobian.hpp"
+
+namespace omniwbc {
+
+TaskSpace::TaskSpace(const Model& model, Bodies b)
+    : bodies(b), offset(selectionOffset(model, b)), n(selectionSize(model, b)), J(Matrix6X::Zero(6, n)),
+      Jdot(Matrix6X::Zero(6, n)), Msel(Eigen::MatrixXd::Zero(n, n)), llt(n), MinvJt(Eigen::MatrixXd::Zero(n, 6)),
+      Jbar(Eigen::MatrixXd::Zero(n, 6)), N(Eigen::MatrixXd::Zero(n, n)), CJbar(Eigen::MatrixXd::Zero(n, 6)),
+      x(Eigen::VectorXd::Zero(n)), y(Eigen::VectorXd::Zero(n)) {}
+
+namespace {
+Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
+  if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
+  ts.Msel = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
+  ts.llt.compute(ts.Msel);
+  return ts.llt.info() == Eigen::Success ? Status::Ok : Status::Singular;
+}
+
+void zeroOutputs(TaskSpace& ts) {
+  ts.Lambda.setZero();
+  ts.mu.setZero();
+  ts.Jbar.setZero();
+  ts.N.setIdentity();
+  ts.condition = std::numeric_limits<double>::infinity();
+}
+}  // namespace
+
+Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
+                        const TaskSpaceOptions& opt) noexcept {
+  if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  if (const Status s = factorSelection(model, data, ts); s != Status::Ok) {
+    zeroOutputs(ts);
+    return s;
+  }
+  ts.J = data.J.middleCols(ts.offset, ts.n);
+  ts.MinvJt = ts.J.transpose();
+  ts.llt.solveInPlace(ts.MinvJt);
+  ts.Lambda_inv.noalias() = ts.J * ts.MinvJt;
+  const Eigen::SelfAdjointEigenSolver<Mat6> es(ts.Lambda_inv);
+  const Vec6 e = es.eigenvalues();
+  ts.min_eigenvalue = e(0);
+  ts.condition = e(0) > 0 ? e(5) / e(0) : std::numeric_limits<double>::infinity();
+  ts.regularised = false;
+  Vec6 inv_e;
+  for (int i = 0; i < 6; ++i) {
+    if (opt.damping > 0 && e(i) < opt.threshold) {
+      const double x = std::max(0.0, e(i)) / opt.threshold;
+      const double rho2 = opt.damping * opt.damping * (1.0 - x * x);
+      inv_e(i) = std::max(0.0, e(i)) / (e(i) * e(i) + rho2);
+      ts.regularised = true;
+    } else if (e(i) > 1e-12 * std::max(1.0, e(5))) {
+      inv_e(i) = 1.0 / e(i);
+    } else {
+      zeroOutputs(ts);
+      return Status::Singular;
+    }
+  }
+  ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
+  ts.Jbar.noalias() = ts.MinvJt * ts.Lambda;  // eq. 2.53b
+  ts.N.setIdentity();
+  ts.N.noalias() -= ts.J.transpose() * ts.Jbar.transpose();  // eq. 2.81
+  if (opt.with_mu) {
+    const Frame& f = model.frames[frame];
+    pointJacobianDerivative(model, data, f.body, f.placement.p, data.J);
+    ts.Jdot = data.J.middleCols(ts.offset, ts.n);
+    // mu = J-bar^T C J-bar - Lambda J-dot J-bar (eq. 2.53c with J-bar^T M J-bar = Lambda).
+    ts.CJbar.noalias() = data.C.block(ts.offset, ts.offset, ts.n, ts.n) * ts.Jbar;
+    ts.mu.noalias() = ts.Jbar.transpose() * ts.CJbar;
+    ts.mu.noalias() -= ts.Lambda * (ts.Jdot * ts.Jbar);
+  }
+  return Status::Ok;
+}
+
+Status reflectedMass(const Model& model, Data& data, int body, const Vec3& point, const Vec3& u,
+                     TaskSpace& ws, double& mass) noexcept {
+  mass = 0.0;
+  if (!u.allFinite() || !point.allFinite()) return Status::NonFinite;
+  const double norm = u.norm();
+  if (!(norm > 1e-12)) return Status::InvalidSize;
+  if (const Status s = pointJacobian(model, data, body, point, data.J); s != Status::Ok) return s;
+  if (const Status s = factorSelection(model, data, ws); s != Status::Ok) return s;
+  // u^T J_tr M^-1 J_tr^T u with x = J_tr^T u.
+  ws.x.noalias() = data.J.block(0, ws.offset, 3, ws.n).transpose() * (u / norm);
+  ws.y = ws.x;
+  ws.llt.solveInPlace(ws.y);
+  const double inv = ws.x.dot(ws.y);
+  if (!(inv > 1e-15)) return Status::Singular;
+  mass = 1.0 / inv;  // eq. 2.83
+  return Status::Ok;
+}
+
+}  // namespace omniwbc
