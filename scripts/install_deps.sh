@@ -16,6 +16,7 @@ PKGS=(
   libbenchmark-dev       # benchmarks
   liburdfdom-dev         # URDF import
   libmujoco-dev          # cross-check and physics simulation (MuJoCo 2.2.2)
+  libqhull-dev           # libmujoco-dev's CMake config names its headers
   liborocos-kdl-dev      # cross-check of the arm chain (KDL)
 )
 missing=()

@@ -1,4 +1,6 @@
 find_package(GTest REQUIRED)
+find_package(mujoco REQUIRED)
+find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
 
 add_library(omniwbc_test_support STATIC support/alloc_counter.cpp support/test_robots.cpp)
@@ -6,6 +8,10 @@ target_include_directories(omniwbc_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(omniwbc_test_support PUBLIC omniwbc GTest::gtest)
 target_compile_definitions(omniwbc_test_support PUBLIC
   OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OMNIWBC_CLI="$<TARGET_FILE:omniwbc_cli>")
+
+add_library(omniwbc_peers STATIC peers/peers.cpp)
+target_include_directories(omniwbc_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+target_link_libraries(omniwbc_peers PUBLIC omniwbc mujoco::mujoco ${orocos_kdl_LIBRARIES})
 
 function(omniwbc_test name)
   add_executable(${name} ${ARGN})
@@ -20,6 +26,8 @@ omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_t
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
 omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp)
+omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
+target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
 add_dependencies(test_cli omniwbc_cli)
 
 add_test(NAME install.find_package_consumer

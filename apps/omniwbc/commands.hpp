@@ -6,5 +6,7 @@ namespace omniwbc::cli {
 
 void addKinCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
+void addDynCommand(CLI::App& app);
+void addExportCommand(CLI::App& app);
 
 }  // namespace omniwbc::cli

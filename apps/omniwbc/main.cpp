@@ -10,6 +10,8 @@ int main(int argc, char** argv) {
   CLI::App app{"omniwbc: whole-body modelling, control and safety of omnidirectional mobile manipulators"};
   app.require_subcommand(1);
   omniwbc::cli::addKinCommand(app);
+  omniwbc::cli::addDynCommand(app);
+  omniwbc::cli::addExportCommand(app);
   omniwbc::cli::addDemoCommand(app);
   try {
     app.parse(argc, argv);

@@ -204,8 +204,10 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
       parent_body = pb.first;
       parent_frame = pb.second;
     }
-    const int body = b.addJoint(r.joint, r.link + "_joint_frame", parent_body, parent_frame * pre, r.type,
-                                Vec3::UnitZ(), r.limits);
+    // The body frame is the joint frame: the link frame itself in modified DH.
+    const bool same = post.R.isIdentity(0.0) && post.p.isZero(0.0);
+    const int body = b.addJoint(r.joint, same ? r.link : r.link + "_joint", parent_body, parent_frame * pre,
+                                r.type, Vec3::UnitZ(), r.limits);
     b.addInertia(body, r.inertia.expressedIn(post));  // the link's inertial is given in its DH frame
     b.addFrame(r.link, body, post);
     link_body_post[r.link] = {body, post};

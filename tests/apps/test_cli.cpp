@@ -18,12 +18,12 @@
 namespace omniwbc {
 namespace {
 
-struct CliRun {
+struct CliResult {
   int status;
   std::string out, err;
 };
 
-CliRun run(const std::string& args) {
+CliResult run(const std::string& args) {
   static int calls = 0;
   const std::string err_file =
       ::testing::TempDir() + "omniwbc_cli_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
@@ -43,7 +43,7 @@ const std::string kQ = "0.3 -0.2 0.7 0.1 -0.4 0.2 -1.9 0.3 1.6 0.5";
 const std::string kQd = "0.1 0.2 -0.3 0.4 -0.1 0.2 0.3 -0.2 0.1 0.5";
 
 TEST(Cli, KinJsonMatchesTheLibrary) {
-  const CliRun r = run("kin --q \"" + kQ + "\" --qd \"" + kQd + "\" --frame panda_flange --json");
+  const CliResult r = run("kin --q \"" + kQ + "\" --qd \"" + kQd + "\" --frame panda_flange --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["dof"], 10);
@@ -77,7 +77,7 @@ TEST(Cli, KinJsonMatchesTheLibrary) {
 }
 
 TEST(Cli, KinWorksOnUrdfAndDefaultsToTheToolFrame) {
-  const CliRun r = run("kin --robot " + test::sourcePath("tests/data/test_mobile_arm.urdf") +
+  const CliResult r = run("kin --robot " + test::sourcePath("tests/data/test_mobile_arm.urdf") +
                     " --q \"0 0 0 0 0 0 0 0\" --json");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
@@ -87,7 +87,7 @@ TEST(Cli, KinWorksOnUrdfAndDefaultsToTheToolFrame) {
 }
 
 void expectUsageError(const std::string& args, const std::string& fragment) {
-  const CliRun r = run(args);
+  const CliResult r = run(args);
   EXPECT_EQ(r.status, 2) << args;
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_NE(r.err.find(fragment), std::string::npos) << r.err;
@@ -105,10 +105,79 @@ TEST(Cli, BadInputExitsWithStatus2AndOneLine) {
 }
 
 TEST(Cli, DemoPrintsTheKinematicSummary) {
-  const CliRun r = run("demo");
+  const CliResult r = run("demo");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("rbkairos_panda"), std::string::npos);
   EXPECT_NE(r.out.find("panda_tcp"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+TEST(CliDyn, JsonHoldsTheDynamicsOfTheLibrary) {
+  const CliResult r = run("dyn --q \"" + kQ + "\" --qd \"" + kQd + "\" --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"mass_matrix", "coriolis_matrix", "gravity", "bias", "lambda", "jbar", "nullspace", "mu",
+                          "blocks", "condition", "regularised"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["mass_matrix"].size(), 10u);
+  EXPECT_EQ(j["lambda"].size(), 6u);
+  EXPECT_EQ(j["jbar"].size(), 10u);
+  EXPECT_EQ(j["jbar"][0].size(), 6u);
+  EXPECT_EQ(j["nullspace"].size(), 10u);
+  // bias = C qd + g, from the printed matrices alone.
+  Eigen::VectorXd qd(10);
+  std::istringstream(kQd) >> qd[0] >> qd[1] >> qd[2] >> qd[3] >> qd[4] >> qd[5] >> qd[6] >> qd[7] >> qd[8] >> qd[9];
+  for (int i = 0; i < 10; ++i) {
+    double cq = j["gravity"][i].get<double>();
+    for (int k = 0; k < 10; ++k) cq += j["coriolis_matrix"][i][k].get<double>() * qd[k];
+    EXPECT_NEAR(cq, j["bias"][i].get<double>(), 1e-9);
+  }
+}
+
+TEST(CliDyn, WorksOnUrdfAndSelections) {
+  const CliResult r = run("dyn --robot " + test::sourcePath("tests/data/test_mobile_arm.urdf") +
+                    " --q \"0.1 0 0.2 0.3 0.1 0.05 0.2 0.1\" --qd \"0 0 0 0 0 0 0 0\" --bodies base --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["jbar"].size(), 3u);  // the base alone: 3 coordinates
+  EXPECT_EQ(j["bodies"], "base");
+}
+
+TEST(CliDyn, BadInputExitsWithStatus2) {
+  expectUsageError("dyn --q \"" + kQ + "\" --qd \"0 0 0 0 0 0 0 0 0 nan\"", "--qd");
+  expectUsageError("dyn --q \"" + kQ + "\" --qd \"" + kQd + "\" --bodies legs", "--bodies");
+  expectUsageError("dyn --q \"" + kQ + "\"", "--qd");
+}
+
+TEST(CliExport, UrdfRoundTripKeepsTheKinematicsAndMasses) {
+  const std::string out = ::testing::TempDir() + "omniwbc_export_" + std::to_string(getpid()) + ".urdf";
+  const CliResult r = run("export urdf --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const Model a = loadDefaultRobot(), b = loadRobot(out);
+  std::remove(out.c_str());
+  ASSERT_EQ(a.nv, b.nv);
+  Data da(a), db(b);
+  std::mt19937 rng(3);
+  for (int s = 0; s < 20; ++s) {
+    const Eigen::VectorXd q = test::randomConfiguration(a, rng);
+    forwardKinematics(a, da, q);
+    forwardKinematics(b, db, q);
+    EXPECT_LT((da.oMf[a.tool_frame].p - db.oMf[b.frameId("panda_tcp")].p).norm(), 1e-12);
+    for (int i = 0; i < a.nv; ++i) EXPECT_NEAR(a.body_inertia[i].mass, b.body_inertia[i].mass, 1e-12);
+  }
+}
+
+TEST(CliExport, MjcfIsWrittenAndUnknownFormatsRefused) {
+  const CliResult r = run("export mjcf --robot " + test::sourcePath("robots/rbkairos_ur5e.yaml"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("<joint name=\"base_x\" type=\"slide\""), std::string::npos);
+  EXPECT_NE(r.out.find("<joint name=\"base_yaw\" type=\"hinge\""), std::string::npos);
+  expectUsageError("export sdf", "mjcf or urdf");
 }
 
 }  // namespace
