@@ -30,6 +30,7 @@ add_library(omniwbc
   src/spatial/se3.cpp
   src/model/model.cpp
   src/model/model_builder.cpp
+  src/model/arm_only.cpp
   src/kinematics/forward_kinematics.cpp
   src/kinematics/jacobian.cpp
   src/kinematics/mecanum.cpp
@@ -52,7 +53,8 @@ target_include_directories(omniwbc PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(omniwbc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt ${urdfdom_LIBRARIES})
 target_include_directories(omniwbc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
-target_compile_options(omniwbc PRIVATE -Wall -Wextra -Wpedantic)
+# No errno from math functions: lets the compiler fuse sin/cos and inline sqrt.
+target_compile_options(omniwbc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_demo.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp)

@@ -1,1 +1,9 @@
-
+find_package(benchmark REQUIRED)
+if(NOT TARGET omniwbc_peers)
+  message(STATUS "omniwbc_bench needs the test peers (OMNIWBC_BUILD_TESTS=ON): skipped")
+  return()
+endif()
+add_executable(omniwbc_bench omniwbc_bench.cpp bench_models.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+target_include_directories(omniwbc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(omniwbc_bench PRIVATE omniwbc omniwbc_peers benchmark::benchmark)
+set_target_properties(omniwbc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -15,7 +15,7 @@
 namespace omniwbc {
 
 Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept {
-  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
   detail::spatialVelocities(model, data, qd);

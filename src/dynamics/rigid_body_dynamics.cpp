@@ -8,14 +8,14 @@
 namespace omniwbc {
 
 Status crba(const Model& model, Data& data, const VecRef& q) noexcept {
-  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
   detail::crbaPasses(model, data);
   return Status::Ok;
 }
 
 Status rnea(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& qdd) noexcept {
-  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   if (const Status s = checkState(model, qdd); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
@@ -25,7 +25,7 @@ Status rnea(const Model& model, Data& data, const VecRef& q, const VecRef& qd, c
 }
 
 Status nonLinearEffects(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept {
-  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
   detail::spatialVelocities(model, data, qd);
@@ -34,7 +34,7 @@ Status nonLinearEffects(const Model& model, Data& data, const VecRef& q, const V
 }
 
 Status gravityTorques(const Model& model, Data& data, const VecRef& q) noexcept {
-  if (const Status s = forwardKinematics(model, data, q); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
   detail::rneaPasses(model, data, nullptr, nullptr, true, data.gravity);
   return Status::Ok;
@@ -42,7 +42,8 @@ Status gravityTorques(const Model& model, Data& data, const VecRef& q) noexcept 
 
 Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,
                        const VecRef& tau_ext) noexcept {
-  if (const Status s = forwardKinematics(model, data, q, qd); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   if (const Status s = checkState(model, tau); s != Status::Ok) return s;
   if (const Status s = checkState(model, tau_ext); s != Status::Ok) return s;
   detail::spatialPositions(model, data);
@@ -73,14 +74,29 @@ Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point
 }
 
 Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept {
-  if (const Status s = forwardKinematics(model, data, q, qd); s != Status::Ok) return s;
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
+  if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
-  frameJdotQd(model, data, frame, qd, data.jdot_qd);
+  const Frame& fr = model.frames[frame];
+  data.oMf[frame] = data.oMi[fr.body] * fr.placement;
   detail::spatialPositions(model, data);
   detail::spatialVelocities(model, data, qd);
   detail::crbaPasses(model, data);
   detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
-  detail::rneaPasses(model, data, nullptr, nullptr, true, data.gravity);
+  // g from the composite inertias: with qd = qdd = 0 every body accelerates at
+  // a_g = [-g; 0], so g_i = S_i . (Ic_i a_g).
+  Vec6 a_g = Vec6::Zero();
+  a_g.head<3>() = -model.gravity;
+  for (int i = 0; i < model.nv; ++i) data.gravity[i] = data.S[i].dot(data.Ic[i] * a_g);
+  // J-dot qd of the frame origin from the spatial acceleration at qdd = 0:
+  // a_p = alpha_lin + alpha_ang x r + w x v_p, r = p - ref.
+  const Vec6 alpha = data.a[fr.body] - a_g;
+  const Vec6& v = data.v[fr.body];
+  const Vec3 r = data.oMf[frame].p - data.ref;
+  const Vec3 w = v.tail<3>();
+  const Vec3 vp = v.head<3>() + w.cross(r);
+  data.jdot_qd.head<3>() = alpha.head<3>() + alpha.tail<3>().cross(r) + w.cross(vp);
+  data.jdot_qd.tail<3>() = alpha.tail<3>();
   return Status::Ok;
 }
 

@@ -22,6 +22,23 @@ Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
   return ts.llt.info() == Eigen::Success ? Status::Ok : Status::Singular;
 }
 
+/// J-dot of the selected columns for a point (in S) on a body, from the spatial
+/// velocities of computeAllTerms: column j = [Sd_lin + Sd_ang x r + S_ang x v_p; Sd_ang].
+void selectedJacobianDerivative(const Model& model, const Data& data, int body, const Vec3& p, TaskSpace& ts) {
+  const Vec3 r = p - data.ref;
+  const Vec6& v = data.v[body];
+  const Vec3 vp = v.head<3>() + v.tail<3>().cross(r);
+  ts.Jdot.setZero();
+  for (const int j : model.support[body]) {
+    if (j < ts.offset || j >= ts.offset + ts.n) continue;
+    const Vec6& S = data.S[j];
+    const Vec6& Sd = data.Sdot[j];
+    auto col = ts.Jdot.col(j - ts.offset);
+    col.head<3>() = Sd.head<3>() + Sd.tail<3>().cross(r) + S.tail<3>().cross(vp);
+    col.tail<3>() = Sd.tail<3>();
+  }
+}
+
 void zeroOutputs(TaskSpace& ts) {
   ts.Lambda.setZero();
   ts.mu.setZero();
@@ -67,8 +84,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   ts.N.noalias() -= ts.J.transpose() * ts.Jbar.transpose();  // eq. 2.81
   if (opt.with_mu) {
     const Frame& f = model.frames[frame];
-    pointJacobianDerivative(model, data, f.body, f.placement.p, data.J);
-    ts.Jdot = data.J.middleCols(ts.offset, ts.n);
+    selectedJacobianDerivative(model, data, f.body, data.oMi[f.body].act(f.placement.p), ts);
     // mu = J-bar^T C J-bar - Lambda J-dot J-bar (eq. 2.53c with J-bar^T M J-bar = Lambda).
     ts.CJbar.noalias() = data.C.block(ts.offset, ts.offset, ts.n, ts.n) * ts.Jbar;
     ts.mu.noalias() = ts.Jbar.transpose() * ts.CJbar;

@@ -1,5 +1,7 @@
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 
+#include <cmath>
+
 namespace omniwbc {
 
 Status checkState(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept {
@@ -9,20 +11,47 @@ Status checkState(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
 }
 
 namespace {
-SE3 jointMotion(JointType type, const Vec3& axis, double q) {
-  if (type == JointType::Revolute) return {Eigen::AngleAxisd(q, axis).toRotationMatrix(), Vec3::Zero()};
-  return {Mat3::Identity(), axis * q};
+/// ^parent_body T = placement * motion(q); axes along z (all DH joints) take a shortcut.
+void localPlacement(const SE3& X, JointType type, const Vec3& axis, double q, SE3& out) {
+  const bool z = axis.x() == 0.0 && axis.y() == 0.0;
+  if (type == JointType::Prismatic) {
+    out.R = X.R;
+    out.p = X.p + X.R * (axis * q);
+    return;
+  }
+  const double c = std::cos(q), s = std::sin(q);
+  if (z) {  // R Rz(q): two columns mixed, the third kept
+    out.R.col(0) = c * X.R.col(0) + s * X.R.col(1);
+    out.R.col(1) = c * X.R.col(1) - s * X.R.col(0);
+    out.R.col(2) = X.R.col(2);
+  } else {  // Rodrigues
+    const Mat3 Rq = c * Mat3::Identity() + s * skew(axis) + (1.0 - c) * axis * axis.transpose();
+    out.R.noalias() = X.R * Rq;
+  }
+  out.p = X.p;
 }
 }  // namespace
 
-Status forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+Status bodyPlacements(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   if (const Status s = checkState(model, q); s != Status::Ok) return s;
+  SE3 local;
   for (int i = 0; i < model.nv; ++i) {
-    const SE3 local = model.joint_placement[i] * jointMotion(model.joint_type[i], model.joint_axis[i], q[i]);
+    localPlacement(model.joint_placement[i], model.joint_type[i], model.joint_axis[i], q[i], local);
     const int p = model.parent[i];
-    data.oMi[i] = p < 0 ? local : data.oMi[p] * local;
-    data.axis[i] = data.oMi[i].R * model.joint_axis[i];
+    if (p < 0) {
+      data.oMi[i] = local;
+    } else {
+      data.oMi[i].R.noalias() = data.oMi[p].R * local.R;
+      data.oMi[i].p.noalias() = data.oMi[p].R * local.p;
+      data.oMi[i].p += data.oMi[p].p;
+    }
+    data.axis[i].noalias() = data.oMi[i].R * model.joint_axis[i];
   }
+  return Status::Ok;
+}
+
+Status forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   for (std::size_t f = 0; f < model.frames.size(); ++f)
     data.oMf[f] = data.oMi[model.frames[f].body] * model.frames[f].placement;
   return Status::Ok;

@@ -38,7 +38,8 @@ Status frameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref
   if (!validFrame(model, frame)) return Status::UnknownIndex;
   const Frame& f = model.frames[frame];
   const Status s = pointJacobian(model, data, f.body, f.placement.p, J);
-  if (s == Status::Ok && expressed == Expressed::InLocal) rotateRows(data.oMf[frame].R.transpose(), J);
+  if (s == Status::Ok && expressed == Expressed::InLocal)
+    rotateRows((data.oMi[f.body].R * f.placement.R).transpose(), J);
   return s;
 }
 
@@ -91,7 +92,7 @@ Status frameJdotQd(const Model& model, const Data& data, int frame, const Eigen:
   const Frame& f = model.frames[frame];
   const Status s = pointJdotQd(model, data, f.body, f.placement.p, qd, out);
   if (s == Status::Ok && expressed == Expressed::InLocal) {
-    const Mat3 Rt = data.oMf[frame].R.transpose();
+    const Mat3 Rt = (data.oMi[f.body].R * f.placement.R).transpose();
     out.head<3>() = Rt * out.head<3>().eval();
     out.tail<3>() = Rt * out.tail<3>().eval();
   }
@@ -114,7 +115,8 @@ Status armJacobian(const Model& model, Data& data, int frame, Eigen::Ref<Matrix6
   const Status s = frameJacobian(model, data, frame, J);
   if (s != Status::Ok) return s;
   Ja = J.rightCols(model.armDofs());
-  rotateRows(data.oMf[model.arm_base_frame].R.transpose(), Ja);
+  const Frame& A = model.frames[model.arm_base_frame];
+  rotateRows((data.oMi[A.body].R * A.placement.R).transpose(), Ja);
   return Status::Ok;
 }
 

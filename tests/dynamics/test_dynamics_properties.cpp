@@ -9,6 +9,7 @@
 
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc {
@@ -178,6 +179,32 @@ TEST(Dynamics, FreeMotionConservesEnergy) {
       scale = std::max(scale, kineticEnergy(m, d));
     }
     EXPECT_NEAR(energy(q, qd), E0, 1e-6 * std::max(1.0, scale)) << label;
+  }
+}
+
+TEST(Dynamics, AllTermsAgreeWithTheSeparateAlgorithms) {
+  for (const auto& [label, m] : test::allTestRobots()) {
+    Data d(m), e(m);
+    std::mt19937 rng(9);
+    Matrix6X J(6, m.nv);
+    for (int s = 0; s < kSamples; ++s) {
+      const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
+      const int f = static_cast<int>(rng() % m.frames.size());
+      ASSERT_EQ(computeAllTerms(m, d, q, qd, f), Status::Ok);
+      forwardKinematics(m, e, q, qd);
+      frameJacobian(m, e, f, J);
+      Vec6 jdqd;
+      frameJdotQd(m, e, f, qd, jdqd);
+      EXPECT_LT((d.J - J).cwiseAbs().maxCoeff(), 1e-12) << label;
+      EXPECT_LT((d.jdot_qd - jdqd).norm(), 1e-10 * std::max(1.0, jdqd.norm())) << label;
+      EXPECT_LT((d.oMf[f].p - e.oMf[f].p).norm(), 1e-14) << label;
+      crba(m, e, q);
+      nonLinearEffects(m, e, q, qd);
+      gravityTorques(m, e, q);
+      EXPECT_LT(relErr(d.M, e.M), 1e-14) << label;
+      EXPECT_LT(relErr(d.bias, e.bias), 1e-14) << label;
+      EXPECT_LT(relErr(d.gravity, e.gravity), 1e-12) << label;
+    }
   }
 }
 

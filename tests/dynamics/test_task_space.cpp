@@ -34,6 +34,7 @@ TEST(TaskSpace, MatchesTheDefinitionsForEverySelection) {
         const int o = ts.offset, n = ts.n;
         const Eigen::MatrixXd Minv = d.M.block(o, o, n, n).inverse();
         Matrix6X J(6, m.nv), Jd(6, m.nv);
+        forwardKinematics(m, d, q, qd);  // the classical velocities for the reference J-dot
         frameJacobian(m, d, m.tool_frame, J);
         const Frame& f = m.frames[m.tool_frame];
         pointJacobianDerivative(m, d, f.body, f.placement.p, Jd);

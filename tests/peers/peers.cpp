@@ -13,7 +13,8 @@ namespace omniwbc::peers {
 KDL::Chain kdlArmChain(const Model& model) {
   KDL::Chain chain;
   for (int i = model.n_base; i < model.nv; ++i) {
-    if (model.parent[i] != (i == model.n_base ? Model::kChassisBody : i - 1))
+    const int root = model.n_base > 0 ? Model::kChassisBody : -1;
+    if (model.parent[i] != (i == model.n_base ? root : i - 1))
       throw std::runtime_error("kdlArmChain: the arm is not a chain");
     const SE3& X = model.joint_placement[i];
     const Vec3 axis = X.R * model.joint_axis[i];

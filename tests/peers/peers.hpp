@@ -13,7 +13,7 @@
 namespace omniwbc::peers {
 
 /// The arm of a model as a KDL chain rooted at the chassis frame (base held at
-/// q_v = 0). Requires the arm bodies to form a chain.
+/// q_v = 0), or the whole of a fixed-base model. Requires a chain.
 KDL::Chain kdlArmChain(const Model& model);
 
 /// A MuJoCo model of the exported MJCF, with its data and the omniwbc-to-MuJoCo

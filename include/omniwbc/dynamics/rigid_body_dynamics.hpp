@@ -3,6 +3,7 @@
 // algorithms on the kinematic tree:
 //   M(q) q-dd + C(q, q-d) q-d + g(q) = tau + tau_ext          (eqs. 2.47, 3.1)
 // All functions are allocation-free and exception-free; results go to Data.
+// They update the body placements data.oMi (not the frames data.oMf).
 #include "omniwbc/core/status.hpp"
 #include "omniwbc/model/data.hpp"
 
@@ -36,8 +37,9 @@ Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const Ve
 Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point, const Vec6& wrench,
                      Eigen::Ref<Eigen::VectorXd> tau_ext) noexcept;
 
-/// One pass for the controller: kinematics, the frame's Jacobian (data.J, in S)
-/// and J-dot q-dot (data.jdot_qd), M, bias = C qd + g and g.
+/// One pass for the controller: body placements, the frame's placement
+/// (data.oMf[frame] only), its Jacobian (data.J, in S) and J-dot q-dot
+/// (data.jdot_qd, in S), M, bias = C qd + g and g.
 Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept;
 
 /// Kinetic energy, summed link by link from COM velocities (needs forwardKinematics with qd).

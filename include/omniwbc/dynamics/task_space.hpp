@@ -41,8 +41,8 @@ struct TaskSpace {
   bool regularised = false;         ///< damping was applied
 };
 
-/// Task-space quantities of the frame. Needs computeAllTerms (or forwardKinematics
-/// with qd and crba), and coriolisMatrix when options.with_mu. Returns Singular
+/// Task-space quantities of the frame. Needs computeAllTerms (M and the spatial
+/// velocities), and coriolisMatrix when options.with_mu. Returns Singular
 /// (and zero outputs) if Lambda^-1 is singular and damping is off.
 Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
                         const TaskSpaceOptions& options = {}) noexcept;

@@ -8,6 +8,10 @@ namespace omniwbc {
 /// Checks size and finiteness of a state vector (nv entries).
 Status checkState(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x) noexcept;
 
+/// Body placements data.oMi and joint axes data.axis in S (no frames, no velocities):
+/// all the dynamics algorithms need.
+Status bodyPlacements(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
+
 /// Body placements data.oMi, frame placements data.oMf and joint axes data.axis in S.
 Status forwardKinematics(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 

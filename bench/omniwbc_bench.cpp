@@ -1,0 +1,285 @@
+// omniwbc_bench: omniwbc against KDL and MuJoCo on the same work, in one binary.
+// Names: LIBRARY/QUANTITY/ROBOT. Run: ./build/omniwbc_bench (see README).
+// Each omniwbc benchmark reports allocs_per_iter (heap allocations per call).
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include <kdl/chaindynparam.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+
+#include "bench_models.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/dynamics/task_space.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
+#include "peers/peers.hpp"
+#include "support/alloc_counter.hpp"
+
+namespace omniwbc::bench {
+namespace {
+
+struct State {
+  Eigen::VectorXd q, qd;
+};
+
+State sampleState(const Model& m) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  State s{Eigen::VectorXd(m.nv), Eigen::VectorXd(m.nv)};
+  for (int i = 0; i < m.nv; ++i) {
+    s.q[i] = u(rng);
+    s.qd[i] = u(rng);
+  }
+  if (m.nv > 6 && m.n_base == 3) s.q[6] = -1.5;  // Panda joint 4 within its limits
+  if (m.n_base == 0 && m.nv > 3) s.q[3] = -1.5;
+  return s;
+}
+
+const Model& robot(const std::string& name) {
+  static const Model r10 = rbkairos10(), p7 = panda7(), c7 = pandaLikeChain(7), c14 = pandaLikeChain(14),
+                     c28 = pandaLikeChain(28);
+  if (name == "rbkairos10") return r10;
+  if (name == "panda7") return p7;
+  if (name == "chain7") return c7;
+  if (name == "chain14") return c14;
+  return c28;
+}
+
+void reportAllocs(benchmark::State& st, std::size_t allocs) {
+  st.counters["allocs_per_iter"] = static_cast<double>(allocs) / static_cast<double>(st.iterations());
+}
+
+// ---------------------------------------------------------------- omniwbc
+template <typename F>
+void runOmniwbc(benchmark::State& st, const std::string& name, F&& work) {
+  const Model& m = robot(name);
+  Data d(m);
+  const State s = sampleState(m);
+  work(m, d, s);  // warm up
+  const test::AllocationScope scope;
+  for (auto _ : st) {
+    work(m, d, s);
+    benchmark::ClobberMemory();
+  }
+  reportAllocs(st, scope.count());
+}
+
+void omniwbcJacobian(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) {
+    forwardKinematics(m, d, s.q);
+    frameJacobian(m, d, m.tool_frame, d.J);
+  });
+}
+void omniwbcJdotQd(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) {
+    forwardKinematics(m, d, s.q, s.qd);
+    frameJdotQd(m, d, m.tool_frame, s.qd, d.jdot_qd);
+  });
+}
+void omniwbcMass(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { crba(m, d, s.q); });
+}
+void omniwbcBias(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { nonLinearEffects(m, d, s.q, s.qd); });
+}
+void omniwbcGravity(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { gravityTorques(m, d, s.q); });
+}
+void omniwbcAll(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name,
+             [](const Model& m, Data& d, const State& s) { computeAllTerms(m, d, s.q, s.qd, m.tool_frame); });
+}
+void omniwbcCoriolis(benchmark::State& st, std::string name) {
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { coriolisMatrix(m, d, s.q, s.qd); });
+}
+void omniwbcTaskSpace(benchmark::State& st, std::string name) {
+  const Model& m = robot(name);
+  TaskSpace ts(m, Bodies::Whole);
+  TaskSpaceOptions opt;
+  opt.with_mu = false;
+  runOmniwbc(st, name, [&](const Model& mm, Data& d, const State& s) {
+    computeAllTerms(mm, d, s.q, s.qd, mm.tool_frame);
+    computeTaskSpace(mm, d, mm.tool_frame, ts, opt);
+  });
+}
+
+// ---------------------------------------------------------------- KDL
+struct KdlSetup {
+  KDL::Chain chain;
+  KDL::JntArray q, qd;
+  KDL::JntArrayVel qv;
+  explicit KdlSetup(const Model& m) : chain(peers::kdlArmChain(m)), q(m.nv), qd(m.nv), qv(m.nv) {
+    const State s = sampleState(m);
+    q.data = s.q;
+    qd.data = s.qd;
+    qv.q = q;
+    qv.qdot = qd;
+  }
+};
+
+KdlSetup& kdl(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<KdlSetup>> cache;
+  auto& e = cache[name];
+  if (!e) e = std::make_unique<KdlSetup>(robot(name));
+  return *e;
+}
+
+void kdlJacobian(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  KDL::ChainJntToJacSolver solver(k.chain);
+  KDL::Jacobian J(k.chain.getNrOfJoints());
+  for (auto _ : st) benchmark::DoNotOptimize(solver.JntToJac(k.q, J));
+}
+void kdlJdotQd(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  KDL::ChainJntToJacDotSolver solver(k.chain);
+  KDL::Twist t;
+  for (auto _ : st) benchmark::DoNotOptimize(solver.JntToJacDot(k.qv, t));
+}
+void kdlMass(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  KDL::ChainDynParam dyn(k.chain, KDL::Vector(0, 0, -9.81));
+  KDL::JntSpaceInertiaMatrix M(k.chain.getNrOfJoints());
+  for (auto _ : st) benchmark::DoNotOptimize(dyn.JntToMass(k.q, M));
+}
+void kdlGravity(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  KDL::ChainDynParam dyn(k.chain, KDL::Vector(0, 0, -9.81));
+  KDL::JntArray g(k.chain.getNrOfJoints());
+  for (auto _ : st) benchmark::DoNotOptimize(dyn.JntToGravity(k.q, g));
+}
+void kdlBias(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  KDL::ChainDynParam dyn(k.chain, KDL::Vector(0, 0, -9.81));
+  KDL::JntArray c(k.chain.getNrOfJoints()), g(k.chain.getNrOfJoints());
+  for (auto _ : st) {
+    dyn.JntToCoriolis(k.q, k.qd, c);
+    benchmark::DoNotOptimize(dyn.JntToGravity(k.q, g));
+  }
+}
+void kdlAll(benchmark::State& st, std::string name) {
+  KdlSetup& k = kdl(name);
+  const unsigned n = k.chain.getNrOfJoints();
+  KDL::ChainDynParam dyn(k.chain, KDL::Vector(0, 0, -9.81));
+  KDL::ChainFkSolverPos_recursive fk(k.chain);
+  KDL::ChainJntToJacSolver jac(k.chain);
+  KDL::ChainJntToJacDotSolver jacdot(k.chain);
+  KDL::JntSpaceInertiaMatrix M(n);
+  KDL::JntArray c(n), g(n);
+  KDL::Jacobian J(n);
+  KDL::Frame X;
+  KDL::Twist t;
+  for (auto _ : st) {
+    fk.JntToCart(k.q, X);
+    jac.JntToJac(k.q, J);
+    jacdot.JntToJacDot(k.qv, t);
+    dyn.JntToMass(k.q, M);
+    dyn.JntToCoriolis(k.q, k.qd, c);
+    benchmark::DoNotOptimize(dyn.JntToGravity(k.q, g));
+  }
+}
+
+// ---------------------------------------------------------------- MuJoCo
+peers::MujocoPeer& mujoco(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<peers::MujocoPeer>> cache;
+  auto& e = cache[name];
+  if (!e) {
+    e = std::make_unique<peers::MujocoPeer>(robot(name));
+    const State s = sampleState(robot(name));
+    e->setState(s.q, s.qd);
+  }
+  return *e;
+}
+int toolSite(const peers::MujocoPeer& p, const Model& m) {
+  return mj_name2id(p.m, mjOBJ_SITE, m.frames[m.tool_frame].name.c_str());
+}
+
+void mujocoJacobian(benchmark::State& st, std::string name) {
+  auto& p = mujoco(name);
+  const int site = toolSite(p, robot(name));
+  std::vector<mjtNum> jp(3 * p.m->nv), jr(3 * p.m->nv);
+  for (auto _ : st) {
+    mj_kinematics(p.m, p.d);
+    mj_comPos(p.m, p.d);
+    mj_jacSite(p.m, p.d, jp.data(), jr.data(), site);
+    benchmark::ClobberMemory();
+  }
+}
+void mujocoMass(benchmark::State& st, std::string name) {
+  auto& p = mujoco(name);
+  for (auto _ : st) {
+    mj_kinematics(p.m, p.d);
+    mj_comPos(p.m, p.d);
+    mj_crb(p.m, p.d);
+    benchmark::ClobberMemory();
+  }
+}
+void mujocoBias(benchmark::State& st, std::string name) {
+  auto& p = mujoco(name);
+  for (auto _ : st) {
+    mj_kinematics(p.m, p.d);
+    mj_comPos(p.m, p.d);
+    mj_comVel(p.m, p.d);
+    mj_rne(p.m, p.d, 0, p.d->qfrc_bias);
+    benchmark::ClobberMemory();
+  }
+}
+void mujocoAll(benchmark::State& st, std::string name) {
+  auto& p = mujoco(name);
+  const int site = toolSite(p, robot(name));
+  std::vector<mjtNum> jp(3 * p.m->nv), jr(3 * p.m->nv);
+  for (auto _ : st) {
+    mj_kinematics(p.m, p.d);
+    mj_comPos(p.m, p.d);
+    mj_jacSite(p.m, p.d, jp.data(), jr.data(), site);
+    mj_crb(p.m, p.d);
+    mj_comVel(p.m, p.d);
+    mj_rne(p.m, p.d, 0, p.d->qfrc_bias);
+    benchmark::ClobberMemory();
+  }
+}
+
+void registerAll() {
+  using Fn = void (*)(benchmark::State&, std::string);
+  const std::pair<const char*, Fn> ours[] = {{"jacobian", omniwbcJacobian}, {"jdot_qd", omniwbcJdotQd},
+                                             {"mass_matrix", omniwbcMass},  {"bias", omniwbcBias},
+                                             {"gravity", omniwbcGravity},   {"model_all", omniwbcAll},
+                                             {"coriolis_matrix", omniwbcCoriolis},
+                                             {"task_space", omniwbcTaskSpace}};
+  const std::pair<const char*, Fn> kdls[] = {{"jacobian", kdlJacobian}, {"jdot_qd", kdlJdotQd},
+                                             {"mass_matrix", kdlMass},  {"bias", kdlBias},
+                                             {"gravity", kdlGravity},   {"model_all", kdlAll}};
+  const std::pair<const char*, Fn> mjs[] = {
+      {"jacobian", mujocoJacobian}, {"mass_matrix", mujocoMass}, {"bias", mujocoBias}, {"model_all", mujocoAll}};
+  for (const char* r : {"panda7", "rbkairos10", "chain7", "chain14", "chain28"}) {
+    const std::string rn = r;
+    const bool chain = rn.rfind("chain", 0) == 0;
+    for (const auto& [q, f] : ours) {
+      if (chain && std::string(q) != "mass_matrix" && std::string(q) != "bias" && std::string(q) != "model_all")
+        continue;
+      benchmark::RegisterBenchmark(("omniwbc/" + std::string(q) + "/" + rn).c_str(), f, rn);
+    }
+    if (rn != "rbkairos10")
+      for (const auto& [q, f] : kdls) {
+        if (chain && std::string(q) != "mass_matrix" && std::string(q) != "bias" && std::string(q) != "model_all")
+          continue;
+        benchmark::RegisterBenchmark(("kdl/" + std::string(q) + "/" + rn).c_str(), f, rn);
+      }
+    if (!chain)
+      for (const auto& [q, f] : mjs) benchmark::RegisterBenchmark(("mujoco/" + std::string(q) + "/" + rn).c_str(), f, rn);
+  }
+}
+
+}  // namespace
+}  // namespace omniwbc::bench
+
+int main(int argc, char** argv) {
+  omniwbc::bench::registerAll();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
