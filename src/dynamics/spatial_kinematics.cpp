@@ -14,6 +14,7 @@ void spatialPositions(const Model& model, Data& data) noexcept {
       data.S[i].tail<3>().setZero();
     }
     data.Iw[i] = SpatialInertia::fromBody(model.body_inertia[i], data.oMi[i], data.ref);
+    data.Ic[i] = data.Iw[i];  // the composites start from the bodies (crbaPasses)
   }
 }
 
@@ -45,10 +46,9 @@ void rneaPasses(const Model& model, Data& data, const Eigen::Ref<const Eigen::Ve
 }
 
 void crbaPasses(const Model& model, Data& data) noexcept {
-  for (int i = 0; i < model.nv; ++i) data.Ic[i] = data.Iw[i];
-  for (int i = model.nv - 1; i > 0; --i)
-    if (model.parent[i] >= 0) data.Ic[model.parent[i]] += data.Ic[i];
+  // One backward sweep: Ic_i is complete once its children have been added.
   for (int i = model.nv - 1; i >= 0; --i) {
+    if (model.parent[i] >= 0) data.Ic[model.parent[i]] += data.Ic[i];
     const Vec6 F = data.Ic[i] * data.S[i];
     data.M(i, i) = data.S[i].dot(F);
     for (int j = model.parent[i]; j >= 0; j = model.parent[j]) {

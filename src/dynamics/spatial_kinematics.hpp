@@ -6,7 +6,7 @@
 
 namespace omniwbc::detail {
 
-/// data.ref, data.S, data.Iw from data.oMi and data.axis.
+/// data.ref, data.S, data.Iw (and data.Ic = data.Iw) from data.oMi and data.axis.
 void spatialPositions(const Model& model, Data& data) noexcept;
 
 /// data.v (body velocities) and data.Sdot = v x S.
@@ -17,7 +17,7 @@ void spatialVelocities(const Model& model, Data& data, const Eigen::Ref<const Ei
 void rneaPasses(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>* qd,
                 const Eigen::Ref<const Eigen::VectorXd>* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) noexcept;
 
-/// CRBA on spatialPositions -> data.M.
+/// CRBA on spatialPositions -> data.M and the composites data.Ic (once per spatialPositions).
 void crbaPasses(const Model& model, Data& data) noexcept;
 
 }  // namespace omniwbc::detail

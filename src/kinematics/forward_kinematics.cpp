@@ -10,42 +10,39 @@ Status checkState(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x
   return Status::Ok;
 }
 
-namespace {
-/// ^parent_body T = placement * motion(q); axes along z (all DH joints) take a shortcut.
-void localPlacement(const SE3& X, JointType type, const Vec3& axis, double q, SE3& out) {
-  const bool z = axis.x() == 0.0 && axis.y() == 0.0;
-  if (type == JointType::Prismatic) {
-    out.R = X.R;
-    out.p = X.p + X.R * (axis * q);
-    return;
-  }
-  const double c = std::cos(q), s = std::sin(q);
-  if (z) {  // R Rz(q): two columns mixed, the third kept
-    out.R.col(0) = c * X.R.col(0) + s * X.R.col(1);
-    out.R.col(1) = c * X.R.col(1) - s * X.R.col(0);
-    out.R.col(2) = X.R.col(2);
-  } else {  // Rodrigues
-    const Mat3 Rq = c * Mat3::Identity() + s * skew(axis) + (1.0 - c) * axis * axis.transpose();
-    out.R.noalias() = X.R * Rq;
-  }
-  out.p = X.p;
-}
-}  // namespace
-
 Status bodyPlacements(const Model& model, Data& data, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
   if (const Status s = checkState(model, q); s != Status::Ok) return s;
-  SE3 local;
   for (int i = 0; i < model.nv; ++i) {
-    localPlacement(model.joint_placement[i], model.joint_type[i], model.joint_axis[i], q[i], local);
+    // ^S_i T = ^S_parent T * placement * motion(q_i)
+    const SE3& X = model.joint_placement[i];
+    const Vec3& axis = model.joint_axis[i];
     const int p = model.parent[i];
+    SE3& out = data.oMi[i];
     if (p < 0) {
-      data.oMi[i] = local;
+      out = X;
     } else {
-      data.oMi[i].R.noalias() = data.oMi[p].R * local.R;
-      data.oMi[i].p.noalias() = data.oMi[p].R * local.p;
-      data.oMi[i].p += data.oMi[p].p;
+      out.R.noalias() = data.oMi[p].R * X.R;
+      out.p.noalias() = data.oMi[p].R * X.p;
+      out.p += data.oMi[p].p;
     }
-    data.axis[i].noalias() = data.oMi[i].R * model.joint_axis[i];
+    const bool z_axis = axis.x() == 0.0 && axis.y() == 0.0 && axis.z() == 1.0;
+    if (model.joint_type[i] == JointType::Prismatic) {
+      out.p.noalias() += out.R * (axis * q[i]);
+    } else {
+      const double c = std::cos(q[i]), s = std::sin(q[i]);
+      if (z_axis) {  // all DH joints: R Rz(q) mixes two columns
+        const Vec3 c0 = out.R.col(0);
+        out.R.col(0) = c * c0 + s * out.R.col(1);
+        out.R.col(1) = c * out.R.col(1) - s * c0;
+      } else {  // Rodrigues
+        const Mat3 Rq = c * Mat3::Identity() + s * skew(axis) + (1.0 - c) * axis * axis.transpose();
+        out.R = (out.R * Rq).eval();
+      }
+    }
+    if (z_axis)
+      data.axis[i] = out.R.col(2);
+    else
+      data.axis[i].noalias() = out.R * axis;
   }
   return Status::Ok;
 }

@@ -69,11 +69,24 @@ struct SpatialInertia {
   }
   /// From a body inertia (in its body frame), the body's pose and the reference point, all in S.
   static SpatialInertia fromBody(const Inertia& in, const SE3& oMi, const Vec3& ref) {
-    const Vec3 c = oMi.act(in.com) - ref;
     SpatialInertia s;
+    if (in.mass == 0.0) return s;  // massless carrier bodies
+    const Vec3 c = oMi.R * in.com + (oMi.p - ref);
     s.m = in.mass;
     s.h = in.mass * c;
-    s.I = oMi.R * in.I_com * oMi.R.transpose() + in.mass * (c.squaredNorm() * Mat3::Identity() - c * c.transpose());
+    // R I R^T (symmetric: 6 distinct entries), then the parallel-axis shift m (|c|^2 1 - c c^T).
+    const Mat3& R = oMi.R;
+    const Mat3& J = in.I_com;
+    Mat3 RI;
+    RI.noalias() = R * J;
+    const double xx = RI.row(0).dot(R.row(0)), yy = RI.row(1).dot(R.row(1)), zz = RI.row(2).dot(R.row(2));
+    const double xy = RI.row(0).dot(R.row(1)), xz = RI.row(0).dot(R.row(2)), yz = RI.row(1).dot(R.row(2));
+    const double m = in.mass;
+    const Vec3 mc = m * c;
+    const double mxx = mc.x() * c.x(), myy = mc.y() * c.y(), mzz = mc.z() * c.z();
+    const double mxy = mc.x() * c.y(), mxz = mc.x() * c.z(), myz = mc.y() * c.z();
+    s.I << xx + myy + mzz, xy - mxy, xz - mxz, xy - mxy, yy + mxx + mzz, yz - myz, xz - mxz, yz - myz,
+        zz + mxx + myy;
     return s;
   }
 };
