@@ -31,6 +31,7 @@ add_library(omniwbc
   src/model/model.cpp
   src/model/model_builder.cpp
   src/model/arm_only.cpp
+  src/model/wheel_joints.cpp
   src/kinematics/forward_kinematics.cpp
   src/kinematics/jacobian.cpp
   src/kinematics/mecanum.cpp

@@ -28,6 +28,8 @@ omniwbc_test(test_description description/test_yaml_errors.cpp description/test_
 omniwbc_test(test_cli apps/test_cli.cpp)
 omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
 target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
+omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)
+target_link_libraries(test_wheel_joints PRIVATE omniwbc_peers)
 add_dependencies(test_cli omniwbc_cli)
 
 add_test(NAME install.find_package_consumer

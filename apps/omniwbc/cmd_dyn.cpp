@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/dynamics/task_space.hpp"
+#include "omniwbc/model/wheel_joints.hpp"
 
 namespace omniwbc::cli {
 
@@ -14,7 +15,7 @@ namespace {
 struct DynOptions {
   std::string robot, q, qd, frame, bodies = "whole";
   double damping = 0.0;
-  bool json = false;
+  bool json = false, wheel_joints = false;
 };
 
 Bodies parseBodies(const std::string& s) {
@@ -25,7 +26,11 @@ Bodies parseBodies(const std::string& s) {
 }
 
 void runDyn(const DynOptions& o) {
-  const Model model = loadRobotOption(o.robot);
+  Model model = loadRobotOption(o.robot);
+  if (o.wheel_joints) {
+    if (model.wheels.empty()) throw UsageError("--wheel-joints: the robot has no mecanum wheels");
+    model = withWheelJoints(model);
+  }
   const Eigen::VectorXd q = parseVector(o.q, model.nv, "--q");
   const Eigen::VectorXd qd = parseVector(o.qd, model.nv, "--qd");
   const int frame = frameOption(model, o.frame);
@@ -83,6 +88,8 @@ void addDynCommand(CLI::App& app) {
   c->add_option("--frame", o->frame, "Task frame (default: the tool frame)");
   c->add_option("--bodies", o->bodies, "Task-space selection: whole, arm or base (Table 2.1)");
   c->add_option("--damping", o->damping, "Robust-mode damping near singularities (0 = off)");
+  c->add_flag("--wheel-joints", o->wheel_joints,
+              "Model the wheel angles: q = [x y phi theta_1..theta_4 q_a] (eqs. 2.49-2.51)");
   c->add_flag("--json", o->json, "Print one JSON object");
   c->callback([o] { runDyn(*o); });
 }

@@ -148,6 +148,15 @@ TEST(CliDyn, WorksOnUrdfAndSelections) {
   EXPECT_EQ(j["bodies"], "base");
 }
 
+TEST(CliDyn, WheelJointVariantHasFourteenCoordinates) {
+  const CliResult r = run("dyn --wheel-joints --q \"0 0 0 0 0 0 0 0 -0.5 0 -2 0 1.6 0.8\" --qd \"0 0 0 0 0 0 0 0 0 0 0 0 0 0\" --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["dof"], 14);
+  expectUsageError("dyn --wheel-joints --robot " + test::sourcePath("tests/data/test_mobile_arm.urdf") +
+                       " --q \"0 0 0 0 0 0 0 0\" --qd \"0 0 0 0 0 0 0 0\"",
+                   "no mecanum wheels");
+}
+
 TEST(CliDyn, BadInputExitsWithStatus2) {
   expectUsageError("dyn --q \"" + kQ + "\" --qd \"0 0 0 0 0 0 0 0 0 nan\"", "--qd");
   expectUsageError("dyn --q \"" + kQ + "\" --qd \"" + kQd + "\" --bodies legs", "--bodies");

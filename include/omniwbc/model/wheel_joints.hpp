@@ -1,0 +1,19 @@
+#pragma once
+// The dynamics variant with the wheel angles in q_v (eqs. 2.31, 2.49-2.51):
+//   q = [x_v, y_v, phi_v, theta_w1..theta_wn, q_a],  n_v = 3 + n_w.
+// Each wheel becomes a body on the chassis, revolute about +y of V at its
+// centre, carrying its own inertia (removed from the chassis lump).
+#include "omniwbc/core/status.hpp"
+#include "omniwbc/model/model.hpp"
+
+namespace omniwbc {
+
+/// The model with one revolute joint per mecanum wheel after the base joints.
+/// model.n_base becomes 3 + n_w; throws omniwbc::Error if the robot has no wheels.
+Model withWheelJoints(const Model& model);
+
+/// Rolling without slip: the full velocity [qd_v, theta-dot, qd_a] = T(phi) [qd_v, qd_a]
+/// with theta-dot = H(0) R(phi)^T qd_v (eq. 2.27). T is nv_wheels x (nv_wheels - n_w).
+Status wheelConstraintMatrix(const Model& wheel_model, double phi, Eigen::Ref<Eigen::MatrixXd> T) noexcept;
+
+}  // namespace omniwbc
