@@ -58,37 +58,58 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   ts.J = data.J.middleCols(ts.offset, ts.n);
   ts.MinvJt = ts.J.transpose();
   ts.llt.solveInPlace(ts.MinvJt);
-  ts.Lambda_inv.noalias() = ts.J * ts.MinvJt;
-  const Eigen::SelfAdjointEigenSolver<Mat6> es(ts.Lambda_inv);
-  const Vec6 e = es.eigenvalues();
-  ts.min_eigenvalue = e(0);
-  ts.condition = e(0) > 0 ? e(5) / e(0) : std::numeric_limits<double>::infinity();
+  // Small products: coefficient-based (lazyProduct) beats the blocked GEMM path here.
+  ts.Lambda_inv.noalias() = ts.J.lazyProduct(ts.MinvJt);
   ts.regularised = false;
-  Vec6 inv_e;
-  for (int i = 0; i < 6; ++i) {
-    if (opt.damping > 0 && e(i) < opt.threshold) {
-      const double x = std::max(0.0, e(i)) / opt.threshold;
-      const double rho2 = opt.damping * opt.damping * (1.0 - x * x);
-      inv_e(i) = std::max(0.0, e(i)) / (e(i) * e(i) + rho2);
-      ts.regularised = true;
-    } else if (e(i) > 1e-12 * std::max(1.0, e(5))) {
-      inv_e(i) = 1.0 / e(i);
-    } else {
-      zeroOutputs(ts);
-      return Status::Singular;
-    }
+  // Fast path: a Cholesky factor of Lambda^-1. In robust mode it is taken only
+  // when Lambda^-1 - threshold I is positive definite (every eigenvalue above
+  // the threshold, so no damping applies); otherwise the eigen-decomposition.
+  const Eigen::LLT<Mat6> chol(ts.Lambda_inv);
+  bool fast = chol.info() == Eigen::Success;
+  if (fast && opt.damping > 0)
+    fast = Eigen::LLT<Mat6>(ts.Lambda_inv - opt.threshold * Mat6::Identity()).info() == Eigen::Success;
+  if (fast) {
+    const Vec6 pivots = chol.matrixLLT().diagonal().cwiseAbs2();
+    // Pivot ratio: an estimate of the condition number; min pivot bounds the smallest eigenvalue from above.
+    ts.min_eigenvalue = pivots.minCoeff();
+    ts.condition = pivots.maxCoeff() / ts.min_eigenvalue;
+    if (ts.min_eigenvalue <= 1e-12 * pivots.maxCoeff()) fast = false;
   }
-  ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
-  ts.Jbar.noalias() = ts.MinvJt * ts.Lambda;  // eq. 2.53b
+  if (fast) {
+    ts.Lambda.setIdentity();
+    chol.solveInPlace(ts.Lambda);
+  } else {
+    const Eigen::SelfAdjointEigenSolver<Mat6> es(ts.Lambda_inv);
+    const Vec6 e = es.eigenvalues();
+    ts.min_eigenvalue = e(0);
+    ts.condition = e(0) > 0 ? e(5) / e(0) : std::numeric_limits<double>::infinity();
+    Vec6 inv_e;
+    for (int i = 0; i < 6; ++i) {
+      if (opt.damping > 0 && e(i) < opt.threshold) {
+        const double x = std::max(0.0, e(i)) / opt.threshold;
+        const double rho2 = opt.damping * opt.damping * (1.0 - x * x);
+        inv_e(i) = std::max(0.0, e(i)) / (e(i) * e(i) + rho2);
+        ts.regularised = true;
+      } else if (e(i) > 1e-12 * std::max(1.0, e(5))) {
+        inv_e(i) = 1.0 / e(i);
+      } else {
+        zeroOutputs(ts);
+        return Status::Singular;
+      }
+    }
+    ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
+  }
+  ts.Jbar.noalias() = ts.MinvJt.lazyProduct(ts.Lambda);  // eq. 2.53b
   ts.N.setIdentity();
-  ts.N.noalias() -= ts.J.transpose() * ts.Jbar.transpose();  // eq. 2.81
+  ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81
   if (opt.with_mu) {
     const Frame& f = model.frames[frame];
     selectedJacobianDerivative(model, data, f.body, data.oMi[f.body].act(f.placement.p), ts);
     // mu = J-bar^T C J-bar - Lambda J-dot J-bar (eq. 2.53c with J-bar^T M J-bar = Lambda).
-    ts.CJbar.noalias() = data.C.block(ts.offset, ts.offset, ts.n, ts.n) * ts.Jbar;
-    ts.mu.noalias() = ts.Jbar.transpose() * ts.CJbar;
-    ts.mu.noalias() -= ts.Lambda * (ts.Jdot * ts.Jbar);
+    ts.CJbar.noalias() = data.C.block(ts.offset, ts.offset, ts.n, ts.n).lazyProduct(ts.Jbar);
+    ts.mu.noalias() = ts.Jbar.transpose().lazyProduct(ts.CJbar);
+    const Mat6 JdJbar = ts.Jdot.lazyProduct(ts.Jbar);
+    ts.mu.noalias() -= ts.Lambda * JdJbar;
   }
   return Status::Ok;
 }

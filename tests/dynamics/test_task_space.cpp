@@ -5,6 +5,8 @@
 
 #include <Eigen/LU>
 
+#include <Eigen/Eigenvalues>
+
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/dynamics/task_space.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
@@ -13,6 +15,12 @@
 
 namespace omniwbc {
 namespace {
+
+/// Exact condition number of Lambda^-1 (the library may report an estimate).
+double exactCondition(const TaskSpace& ts) {
+  const Eigen::SelfAdjointEigenSolver<Mat6> es(ts.Lambda_inv);
+  return es.eigenvalues()(0) > 0 ? es.eigenvalues()(5) / es.eigenvalues()(0) : 1e300;
+}
 
 TEST(TaskSpace, MatchesTheDefinitionsForEverySelection) {
   for (const auto& [label, m] : test::allTestRobots()) {
@@ -28,7 +36,7 @@ TEST(TaskSpace, MatchesTheDefinitionsForEverySelection) {
         const Status st = computeTaskSpace(m, d, m.tool_frame, ts);
         // Near-singular samples (a 5- or 6-dof arm alone often is) lose digits in
         // any implementation: they are checked by the robust-mode test instead.
-        if (st == Status::Singular || ts.condition > 1e7) continue;
+        if (st == Status::Singular || exactCondition(ts) > 1e7) continue;
         ASSERT_EQ(st, Status::Ok);
         ++checked;
         const int o = ts.offset, n = ts.n;
@@ -69,7 +77,7 @@ TEST(TaskSpace, NullSpaceTorquesGiveNoEndEffectorForceOrAcceleration) {
       const Eigen::VectorXd tau0 = test::randomVelocity(m, rng, 50.0);
       computeAllTerms(m, d, q, qd, m.tool_frame);
       ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, ts, {0.0, 1e-3, false}), Status::Ok);
-      if (ts.condition > 1e6) continue;  // digits lost ~ condition x 1e-16
+      if (exactCondition(ts) > 1e6) continue;  // digits lost ~ condition x 1e-16
       ++checked;
       const Eigen::VectorXd tau_n = ts.N * tau0;
       EXPECT_LT((ts.Jbar.transpose() * tau_n).norm(), 1e-9 * tau0.norm()) << label << " cond " << ts.condition;

@@ -36,8 +36,13 @@ struct TaskSpace {
   Eigen::MatrixXd N;                ///< n x n null-space projector of eq. 2.81
   Eigen::MatrixXd CJbar;            ///< n x 6 scratch
   Eigen::VectorXd x, y;             ///< n scratch
-  double condition = 0.0;           ///< e_max / e_min of Lambda^-1 (infinite when singular)
-  double min_eigenvalue = 0.0;      ///< smallest eigenvalue of Lambda^-1
+  /// Conditioning of Lambda^-1. Exact eigenvalue ratio when the eigen-decomposition
+  /// ran (robust mode near a singularity, or a failed Cholesky); otherwise the
+  /// ratio of the Cholesky pivots, an estimate. Infinite when singular.
+  double condition = 0.0;
+  /// Smallest eigenvalue of Lambda^-1 (exact as above), or the smallest Cholesky
+  /// pivot, which bounds it from above.
+  double min_eigenvalue = 0.0;
   bool regularised = false;         ///< damping was applied
 };
 

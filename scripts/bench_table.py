@@ -1,0 +1,52 @@
+#!/usr/bin/env python3
+"""Runs omniwbc_bench (or reads its JSON output) and prints the README tables:
+median time per call of omniwbc, KDL and MuJoCo for each quantity and robot,
+with the ratios peer / omniwbc.
+
+  python3 scripts/bench_table.py [build/omniwbc_bench | results.json]
+"""
+import json, subprocess, sys
+from collections import defaultdict
+
+src = sys.argv[1] if len(sys.argv) > 1 else "build/omniwbc_bench"
+if src.endswith(".json"):
+    data = json.load(open(src))
+else:
+    out = subprocess.run([src, "--benchmark_repetitions=10", "--benchmark_report_aggregates_only=true",
+                          "--benchmark_min_time=0.2", "--benchmark_format=json"],
+                         check=True, capture_output=True, text=True).stdout
+    data = json.loads(out)
+
+median = {}
+allocs = {}
+for b in data["benchmarks"]:
+    if b.get("aggregate_name") != "median":
+        continue
+    name = b["run_name"]
+    median[name] = b["real_time"] if b["time_unit"] == "ns" else b["real_time"] * 1e3
+    if "allocs_per_iter" in b:
+        allocs[name] = b["allocs_per_iter"]
+
+rows = defaultdict(dict)
+for name, t in median.items():
+    lib, quantity, robot = name.split("/")
+    rows[(robot, quantity)][lib] = t
+
+def fmt(t):
+    return f"{t:,.0f}" if t is not None else "-"
+
+print(f"machine: {data['context'].get('num_cpus')} x {data['context'].get('mhz_per_cpu')} MHz, "
+      f"{data['context'].get('date')}\n")
+print("| robot | quantity | omniwbc (ns) | KDL (ns) | MuJoCo (ns) | KDL / omniwbc | MuJoCo / omniwbc | allocs/call |")
+print("|---|---|---:|---:|---:|---:|---:|---:|")
+order = ["panda7", "rbkairos10", "chain7", "chain14", "chain28"]
+quantities = ["jacobian", "jdot_qd", "mass_matrix", "bias", "gravity", "model_all", "coriolis_matrix", "task_space"]
+for robot in order:
+    for q in quantities:
+        r = rows.get((robot, q))
+        if not r or "omniwbc" not in r:
+            continue
+        o, k, m = r.get("omniwbc"), r.get("kdl"), r.get("mujoco")
+        ratio = lambda p: f"{p / o:.2f}x" if p else "-"
+        a = allocs.get(f"omniwbc/{q}/{robot}")
+        print(f"| {robot} | {q} | {fmt(o)} | {fmt(k)} | {fmt(m)} | {ratio(k)} | {ratio(m)} | {a:g} |")
