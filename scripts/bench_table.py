@@ -13,6 +13,7 @@ if src.endswith(".json"):
     data = json.load(open(src))
 else:
     out = subprocess.run([src, "--benchmark_repetitions=10", "--benchmark_report_aggregates_only=true",
+                          "--benchmark_enable_random_interleaving=true",
                           "--benchmark_min_time=0.2", "--benchmark_format=json"],
                          check=True, capture_output=True, text=True).stdout
     data = json.loads(out)

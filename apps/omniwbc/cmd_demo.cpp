@@ -6,6 +6,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/dynamics/task_space.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
@@ -61,7 +63,28 @@ void runDemo(const std::string& robot) {
     std::cout << "  0.5 m/s forward -> wheel speeds [" << w.transpose().format(Eigen::IOFormat(4, 0, " "))
               << "] rad/s\n";
   }
-  std::cout << "\nnext: omniwbc kin --q \"...\" --json (docs/cli.md)\n";
+  // Dynamics at the same pose: the blocks of eq. 2.47 and reflected masses (eq. 2.83).
+  const Eigen::VectorXd qd = Eigen::VectorXd::Zero(model.nv);
+  computeAllTerms(model, data, q, qd, model.tool_frame);
+  SubBodyBlocks blocks(model);
+  subBodyBlocks(model, data, blocks);
+  std::cout << fmt::format("\ndynamics: M_v + M_a,up = diag-ish [{:.2f} {:.2f} {:.3f}] (kg, kg, kg m^2), "
+                           "|M_va| = {:.3f}, max |g| = {:.2f} Nm\n",
+                           data.M(0, 0), data.M(1, 1), data.M(2, 2), blocks.M_va.norm(),
+                           data.gravity.cwiseAbs().maxCoeff());
+  std::cout << "reflected mass at the tool (kg), by moving bodies (Table 2.1):\n";
+  const Frame& tool = model.frames[model.tool_frame];
+  for (const auto& [label, b] : {std::pair{"base", Bodies::Base}, {"arm", Bodies::Arm}, {"whole", Bodies::Whole}}) {
+    TaskSpace ws(model, b);
+    std::cout << fmt::format("  {:<6}", label);
+    for (const auto& [axis, u] : {std::pair{"x", Vec3::UnitX()}, {"y", Vec3::UnitY()}, {"z", Vec3::UnitZ()}}) {
+      double m_u = 0;
+      const Status st = reflectedMass(model, data, tool.body, tool.placement.p, u, ws, m_u);
+      std::cout << fmt::format("  along {}: {:>8}", axis, st == Status::Ok ? fmt::format("{:.3f}", m_u) : "-");
+    }
+    std::cout << "\n";
+  }
+  std::cout << "\nnext: omniwbc kin / dyn --q \"...\" --json (docs/cli.md)\n";
 }
 }  // namespace
 

@@ -14,6 +14,8 @@ void rotateRows(const Mat3& Rt, Eigen::Ref<Matrix6X> J) {
 }
 }  // namespace
 
+void expressInFrame(const Mat3& R_SF, Eigen::Ref<Matrix6X> J) noexcept { rotateRows(R_SF.transpose(), J); }
+
 Status pointJacobian(const Model& model, const Data& data, int body, const Vec3& point,
                      Eigen::Ref<Matrix6X> J) noexcept {
   if (!validBody(model, body)) return Status::UnknownIndex;

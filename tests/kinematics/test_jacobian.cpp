@@ -117,6 +117,12 @@ TEST(Jacobian, LocalExpressionIsTheRotatedSpaceJacobian) {
     const Mat3 R = d.oMf[m.tool_frame].R;
     EXPECT_LT((R * Jl.topRows<3>() - Js.topRows<3>()).cwiseAbs().maxCoeff(), 1e-12) << label;
     EXPECT_LT((R * Jl.bottomRows<3>() - Js.bottomRows<3>()).cwiseAbs().maxCoeff(), 1e-12) << label;
+    // Any other frame: the arm base A, via expressInFrame; velocities rotate as vectors.
+    Matrix6X Ja = Js;
+    const Mat3 R_SA = d.oMf[m.arm_base_frame].R;
+    expressInFrame(R_SA, Ja);
+    const Eigen::VectorXd qd = test::randomVelocity(m, rng);
+    EXPECT_LT((R_SA * (Ja * qd).head<3>() - (Js * qd).head<3>()).norm(), 1e-12) << label;
   }
 }
 

@@ -18,6 +18,10 @@ Status pointJacobian(const Model& model, const Data& data, int body, const Vec3&
 Status frameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref<Matrix6X> J,
                      Expressed expressed = Expressed::InS) noexcept;
 
+/// Re-expresses a 6-row Jacobian (or J-dot) given in S in the axes of any frame F:
+/// both row blocks are multiplied by R_SF^T (e.g. R_SF = data.oMf[frame].R, or a desired frame D).
+void expressInFrame(const Mat3& R_SF, Eigen::Ref<Matrix6X> J) noexcept;
+
 /// J-dot(q, q-dot) of a point fixed on a body, in S (needs velocities). Jd is 6 x nv.
 Status pointJacobianDerivative(const Model& model, const Data& data, int body, const Vec3& point,
                                Eigen::Ref<Matrix6X> Jd) noexcept;

@@ -74,19 +74,24 @@ struct SpatialInertia {
     const Vec3 c = oMi.R * in.com + (oMi.p - ref);
     s.m = in.mass;
     s.h = in.mass * c;
-    // R I R^T (symmetric: 6 distinct entries), then the parallel-axis shift m (|c|^2 1 - c c^T).
+    // R I R^T (symmetric: 6 distinct entries, written out), then the parallel-axis
+    // shift m (|c|^2 1 - c c^T).
     const Mat3& R = oMi.R;
     const Mat3& J = in.I_com;
-    Mat3 RI;
-    RI.noalias() = R * J;
-    const double xx = RI.row(0).dot(R.row(0)), yy = RI.row(1).dot(R.row(1)), zz = RI.row(2).dot(R.row(2));
-    const double xy = RI.row(0).dot(R.row(1)), xz = RI.row(0).dot(R.row(2)), yz = RI.row(1).dot(R.row(2));
-    const double m = in.mass;
-    const Vec3 mc = m * c;
-    const double mxx = mc.x() * c.x(), myy = mc.y() * c.y(), mzz = mc.z() * c.z();
-    const double mxy = mc.x() * c.y(), mxz = mc.x() * c.z(), myz = mc.y() * c.z();
-    s.I << xx + myy + mzz, xy - mxy, xz - mxz, xy - mxy, yy + mxx + mzz, yz - myz, xz - mxz, yz - myz,
-        zz + mxx + myy;
+    double T[3][3];
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) T[r][k] = R(r, 0) * J(0, k) + R(r, 1) * J(1, k) + R(r, 2) * J(2, k);
+    auto entry = [&](int a, int b) { return T[a][0] * R(b, 0) + T[a][1] * R(b, 1) + T[a][2] * R(b, 2); };
+    const double m = in.mass, cx = c.x(), cy = c.y(), cz = c.z();
+    const double mxx = m * cx * cx, myy = m * cy * cy, mzz = m * cz * cz;
+    const double mxy = m * cx * cy, mxz = m * cx * cz, myz = m * cy * cz;
+    const double xy = entry(0, 1) - mxy, xz = entry(0, 2) - mxz, yz = entry(1, 2) - myz;
+    s.I(0, 0) = entry(0, 0) + myy + mzz;
+    s.I(1, 1) = entry(1, 1) + mxx + mzz;
+    s.I(2, 2) = entry(2, 2) + mxx + myy;
+    s.I(0, 1) = s.I(1, 0) = xy;
+    s.I(0, 2) = s.I(2, 0) = xz;
+    s.I(1, 2) = s.I(2, 1) = yz;
     return s;
   }
 };
