@@ -57,11 +57,24 @@ target_include_directories(omniwbc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
 # No errno from math functions: lets the compiler fuse sin/cos and inline sqrt.
 target_compile_options(omniwbc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
 
+# Link-time optimisation lets the dynamics inline the kinematics across files.
+# Fat LTO objects keep the installed static library usable without LTO.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT OMNIWBC_IPO OUTPUT OMNIWBC_IPO_MESSAGE LANGUAGES CXX)
+function(omniwbc_enable_ipo target)
+  if(OMNIWBC_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+    set_property(TARGET ${target} PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+    target_compile_options(${target} PRIVATE -ffat-lto-objects)
+  endif()
+endfunction()
+omniwbc_enable_ipo(omniwbc)
+
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_demo.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp)
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(omniwbc_cli PRIVATE omniwbc nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)
+omniwbc_enable_ipo(omniwbc_cli)
 
 if(OMNIWBC_BUILD_TESTS)
   enable_testing()

@@ -7,3 +7,4 @@ add_executable(omniwbc_bench omniwbc_bench.cpp bench_models.cpp ${PROJECT_SOURCE
 target_include_directories(omniwbc_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(omniwbc_bench PRIVATE omniwbc omniwbc_peers benchmark::benchmark)
 set_target_properties(omniwbc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omniwbc_enable_ipo(omniwbc_bench)

@@ -45,25 +45,39 @@ Status frameJacobian(const Model& model, const Data& data, int frame, Eigen::Ref
   return s;
 }
 
+namespace {
+/// Column j of J-dot for the point p (in S) moving at pd: the derivative of
+/// [z_j x (p - p_j); z_j] (revolute) or [z_j; 0] (prismatic), z-dot_j = w_j x z_j.
+Vec6 jacobianColumnDerivative(const Model& model, const Data& data, int j, const Vec3& p, const Vec3& pd) {
+  const Vec3& z = data.axis[j];
+  const Vec3 zd = data.omega[j].cross(z);  // the axis is fixed in body j
+  Vec6 col;
+  if (model.joint_type[j] == JointType::Revolute) {
+    col.head<3>() = zd.cross(p - data.oMi[j].p) + z.cross(pd - data.vel[j]);
+    col.tail<3>() = zd;
+  } else {
+    col.head<3>() = zd;
+    col.tail<3>().setZero();
+  }
+  return col;
+}
+
+/// The point in S and its velocity: origin velocity of its body plus omega x r.
+void pointAndVelocity(const Data& data, int body, const Vec3& point, Vec3& p, Vec3& pd) {
+  p = data.oMi[body].act(point);
+  pd = data.vel[body] + data.omega[body].cross(p - data.oMi[body].p);
+}
+}  // namespace
+
 Status pointJacobianDerivative(const Model& model, const Data& data, int body, const Vec3& point,
                                Eigen::Ref<Matrix6X> Jd) noexcept {
   if (!validBody(model, body)) return Status::UnknownIndex;
   if (Jd.cols() != model.nv) return Status::InvalidSize;
   if (!point.allFinite()) return Status::NonFinite;
   Jd.setZero();
-  const Vec3 p = data.oMi[body].act(point);
-  // Velocity of the point: origin velocity of its body plus omega x r.
-  const Vec3 pd = data.vel[body] + data.omega[body].cross(p - data.oMi[body].p);
-  for (const int j : model.support[body]) {
-    const Vec3& z = data.axis[j];
-    const Vec3 zd = data.omega[j].cross(z);  // the axis is fixed in body j
-    if (model.joint_type[j] == JointType::Revolute) {
-      Jd.block<3, 1>(0, j) = zd.cross(p - data.oMi[j].p) + z.cross(pd - data.vel[j]);
-      Jd.block<3, 1>(3, j) = zd;
-    } else {
-      Jd.block<3, 1>(0, j) = zd;
-    }
-  }
+  Vec3 p, pd;
+  pointAndVelocity(data, body, point, p, pd);
+  for (const int j : model.support[body]) Jd.col(j) = jacobianColumnDerivative(model, data, j, p, pd);
   return Status::Ok;
 }
 
@@ -73,18 +87,9 @@ Status pointJdotQd(const Model& model, const Data& data, int body, const Vec3& p
   if (qd.size() != model.nv) return Status::InvalidSize;
   if (!point.allFinite() || !qd.allFinite()) return Status::NonFinite;
   out.setZero();
-  const Vec3 p = data.oMi[body].act(point);
-  const Vec3 pd = data.vel[body] + data.omega[body].cross(p - data.oMi[body].p);
-  for (const int j : model.support[body]) {
-    const Vec3& z = data.axis[j];
-    const Vec3 zd = data.omega[j].cross(z);
-    if (model.joint_type[j] == JointType::Revolute) {
-      out.head<3>() += (zd.cross(p - data.oMi[j].p) + z.cross(pd - data.vel[j])) * qd[j];
-      out.tail<3>() += zd * qd[j];
-    } else {
-      out.head<3>() += zd * qd[j];
-    }
-  }
+  Vec3 p, pd;
+  pointAndVelocity(data, body, point, p, pd);
+  for (const int j : model.support[body]) out += jacobianColumnDerivative(model, data, j, p, pd) * qd[j];
   return Status::Ok;
 }
 
