@@ -46,6 +46,8 @@ add_library(omniwbc
   src/description/urdf_robot_loader.cpp
   src/description/export_mjcf.cpp
   src/description/export_urdf.cpp
+  src/identification/com_from_wheel_loads.cpp
+  src/identification/wheel_load_file.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)
@@ -70,7 +72,8 @@ endfunction()
 omniwbc_enable_ipo(omniwbc)
 
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
-  apps/omniwbc/cmd_demo.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp)
+  apps/omniwbc/cmd_demo.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
+  apps/omniwbc/cmd_identify.cpp)
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(omniwbc_cli PRIVATE omniwbc nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)

@@ -8,5 +8,6 @@ void addKinCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addDynCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
+void addIdentifyCommand(CLI::App& app);
 
 }  // namespace omniwbc::cli

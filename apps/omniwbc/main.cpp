@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   omniwbc::cli::addKinCommand(app);
   omniwbc::cli::addDynCommand(app);
   omniwbc::cli::addExportCommand(app);
+  omniwbc::cli::addIdentifyCommand(app);
   omniwbc::cli::addDemoCommand(app);
   try {
     app.parse(argc, argv);

@@ -191,3 +191,27 @@ TEST(CliExport, MjcfIsWrittenAndUnknownFormatsRefused) {
 
 }  // namespace
 }  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+TEST(CliIdentify, ComJsonHasTheDocumentedKeys) {
+  const CliResult r =
+      run("identify com --json --data " + test::sourcePath("examples/identification/thesis_wheel_loads.yaml"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 201.65, 1e-9);
+  EXPECT_NEAR(j["raw_mass_kg"].get<double>(), 206.25, 1e-9);
+  EXPECT_EQ(j["com_m"].size(), 3u);
+  EXPECT_EQ(j["raw_com_m"].size(), 3u);
+  for (const char* m : {"worst_case", "gum", "monte_carlo"}) EXPECT_TRUE(j["uncertainty"].contains(m)) << m;
+  EXPECT_EQ(j["uncertainty"]["monte_carlo"]["samples"], 20000);
+}
+
+TEST(CliIdentify, BadFileExitsWithStatus2) {
+  expectUsageError("identify com --data /nonexistent.yaml", "cannot open wheel-load file");
+  expectUsageError("identify com", "--data");
+}
+
+}  // namespace
+}  // namespace omniwbc

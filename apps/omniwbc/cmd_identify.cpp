@@ -1,0 +1,80 @@
+// omniwbc identify com: chassis mass and COM from wheel loads, with uncertainty.
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/identification/com_from_wheel_loads.hpp"
+
+namespace omniwbc::cli {
+
+namespace {
+struct IdentifyOptions {
+  std::string data;
+  bool json = false;
+};
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+
+void runIdentifyCom(const IdentifyOptions& o) {
+  ComResult r;
+  WheelLoadExperiment e;
+  try {
+    e = loadWheelLoadExperiment(o.data);
+    r = identifyCom(e);
+  } catch (const Error& err) {
+    throw UsageError(err.what());
+  }
+  const auto& est = r.estimate;
+  nlohmann::json j;
+  j["mass_kg"] = est.mass;
+  j["com_m"] = vec(est.com);
+  j["raw_mass_kg"] = est.raw_mass;
+  j["raw_com_m"] = vec(est.raw_com);
+  j["com_corrected"] = est.com_corrected;
+  if (!est.com_corrected) {
+    nlohmann::json missing = nlohmann::json::array();
+    for (const auto& f : e.subtract)
+      if (!f.com) missing.push_back(f.name);
+    j["fixtures_without_com"] = missing;
+  }
+  for (const auto& u : r.uncertainty) {
+    nlohmann::json m;
+    const char* what = u.method == "worst_case" ? "half_width" : "std";
+    m[std::string("mass_kg_") + what] = u.value[0];
+    m[std::string("com_m_") + what] = {u.value[1], u.value[2], u.value[3]};
+    if (u.method == "monte_carlo") {
+      m["samples"] = e.mc_samples;
+      m["seed"] = e.mc_seed;
+      m["mass_kg_interval95"] = {u.low[0], u.high[0]};
+      m["com_m_interval95"] = {{u.low[1], u.high[1]}, {u.low[2], u.high[2]}, {u.low[3], u.high[3]}};
+    }
+    j["uncertainty"][u.method] = m;
+  }
+  if (o.json) {
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << fmt::format("mass {:.4f} kg (raw {:.4f} kg)\n", est.mass, est.raw_mass);
+  std::cout << fmt::format("COM  [{:.7f}, {:.7f}, {:.7f}] m{}\n", est.com.x(), est.com.y(), est.com.z(),
+                           est.com_corrected ? "" : "  (raw: a fixture's COM is unknown)");
+  for (const auto& u : r.uncertainty)
+    std::cout << fmt::format("  {:<12} mass +-{:.4f} kg, COM +-[{:.6f}, {:.6f}, {:.6f}] m ({})\n", u.method,
+                             u.value[0], u.value[1], u.value[2], u.value[3],
+                             u.method == "worst_case" ? "bound" : "1 sigma");
+}
+}  // namespace
+
+void addIdentifyCommand(CLI::App& app) {
+  CLI::App* id = app.add_subcommand("identify", "Identification (docs/identification.md)");
+  id->require_subcommand(1);
+  auto o = std::make_shared<IdentifyOptions>();
+  CLI::App* c = id->add_subcommand("com", "Chassis mass and centre of mass from wheel loads");
+  c->add_option("--data", o->data, "Wheel-load experiment file (YAML)")->required();
+  c->add_flag("--json", o->json, "Print one JSON object");
+  c->callback([o] { runIdentifyCom(*o); });
+}
+
+}  // namespace omniwbc::cli
