@@ -48,6 +48,7 @@ add_library(omniwbc
   src/description/export_urdf.cpp
   src/identification/com_from_wheel_loads.cpp
   src/identification/wheel_load_file.cpp
+  src/identification/inertial_identification.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)

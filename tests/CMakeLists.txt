@@ -25,7 +25,8 @@ omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_t
   dynamics/test_realtime_dynamics.cpp)
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
 omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
-omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp)
+omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
+  identification/test_inertial_identification.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp)
 omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
 target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/identification/com_from_wheel_loads.hpp"
+#include "omniwbc/identification/inertial_identification.hpp"
 
 namespace omniwbc::cli {
 
@@ -65,6 +66,44 @@ void runIdentifyCom(const IdentifyOptions& o) {
                              u.value[0], u.value[1], u.value[2], u.value[3],
                              u.method == "worst_case" ? "bound" : "1 sigma");
 }
+struct InertiaOptions {
+  std::string robot, log, target = "payload", frame;
+  bool json = false;
+};
+
+void runIdentifyInertia(const InertiaOptions& o) {
+  const Model model = loadRobotOption(o.robot);
+  InertiaTarget target;
+  if (o.target == "payload") target = InertiaTarget::Payload;
+  else if (o.target == "base") target = InertiaTarget::Base;
+  else throw UsageError("--target: expected payload or base, got '" + o.target + "'");
+  const int frame = frameOption(model, o.frame);
+  InertiaEstimate est;
+  try {
+    est = identifyInertia(model, target, frame, loadMotionLog(model, o.log));
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
+  nlohmann::json j;
+  j["target"] = o.target;
+  j["frame"] = target == InertiaTarget::Payload ? model.frames[frame].name : model.frames[model.vehicle_frame].name;
+  j["samples"] = est.samples;
+  j["residual_rms"] = est.residual_rms;
+  j["physically_consistent"] = est.physically_consistent;
+  if (!est.physically_consistent) j["consistency_problem"] = est.consistency;
+  for (std::size_t i = 0; i < est.names.size(); ++i)
+    j["parameters"][est.names[i]] = {{"value", est.value[i]}, {"standard_error", est.standard_error[i]}};
+  j["mass_kg"] = est.inertia.mass;
+  j["com_m"] = vec(est.inertia.com);
+  if (o.json) {
+    std::cout << j.dump() << "\n";
+    return;
+  }
+  std::cout << fmt::format("{} inertial parameters from {} samples (residual rms {:.4g}), {}\n", o.target, est.samples,
+                           est.residual_rms, est.physically_consistent ? "physically consistent" : est.consistency);
+  for (std::size_t i = 0; i < est.names.size(); ++i)
+    std::cout << fmt::format("  {:<6} {:>12.6g} +- {:.3g}\n", est.names[i], est.value[i], est.standard_error[i]);
+}
 }  // namespace
 
 void addIdentifyCommand(CLI::App& app) {
@@ -75,6 +114,14 @@ void addIdentifyCommand(CLI::App& app) {
   c->add_option("--data", o->data, "Wheel-load experiment file (YAML)")->required();
   c->add_flag("--json", o->json, "Print one JSON object");
   c->callback([o] { runIdentifyCom(*o); });
+  auto oi = std::make_shared<InertiaOptions>();
+  CLI::App* ci = id->add_subcommand("inertia", "Inertial parameters of a payload or of the base from a motion log");
+  ci->add_option("--robot", oi->robot, "Robot file (.yaml or .urdf); default: the embedded RB-KAIROS+ Panda");
+  ci->add_option("--log", oi->log, "CSV log: t, q0.., qd0.., qdd0.., tau0.. (or w0.. wheel torques)")->required();
+  ci->add_option("--target", oi->target, "payload (10 parameters at --frame) or base (m, m cx, m cy, Izz in V)");
+  ci->add_option("--frame", oi->frame, "Frame the payload is attached at (default: the tool frame)");
+  ci->add_flag("--json", oi->json, "Print one JSON object");
+  ci->callback([oi] { runIdentifyInertia(*oi); });
 }
 
 }  // namespace omniwbc::cli

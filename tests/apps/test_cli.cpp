@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 
 #include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/identification/inertial_identification.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
 #include "support/test_robots.hpp"
@@ -211,6 +213,52 @@ TEST(CliIdentify, ComJsonHasTheDocumentedKeys) {
 TEST(CliIdentify, BadFileExitsWithStatus2) {
   expectUsageError("identify com --data /nonexistent.yaml", "cannot open wheel-load file");
   expectUsageError("identify com", "--data");
+}
+
+}  // namespace
+}  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+TEST(CliIdentify, InertiaRecoversAPayloadFromACsvLog) {
+  Model m = loadDefaultRobot();
+  Model truth = m;
+  const Frame& tool = truth.frames[truth.tool_frame];
+  Inertia p;
+  p.mass = 2.0;
+  p.com = Vec3(0, 0, 0.04);
+  p.I_com = Eigen::Vector3d(0.003, 0.004, 0.002).asDiagonal();
+  truth.body_inertia[tool.body] = truth.body_inertia[tool.body] + p.expressedIn(tool.placement);
+  const Trajectory tr = excitationTrajectory(truth, 10.0, 0.02, 4);
+  Data d(truth);
+  const std::string path = ::testing::TempDir() + "omniwbc_cli_log_" + std::to_string(getpid()) + ".csv";
+  {
+    std::ofstream f(path);
+    f << "t";
+    for (const char* c : {"q", "qd", "qdd", "tau"})
+      for (int j = 0; j < m.nv; ++j) f << "," << c << j;
+    f << "\n";
+    f.precision(17);
+    for (std::size_t k = 0; k < tr.t.size(); ++k) {
+      rnea(truth, d, tr.q[k], tr.qd[k], tr.qdd[k]);
+      f << tr.t[k];
+      const Eigen::VectorXd tau = d.tau;
+      for (const Eigen::VectorXd* v : {&tr.q[k], &tr.qd[k], &tr.qdd[k], &tau})
+        for (int j = 0; j < m.nv; ++j) f << "," << (*v)[j];
+      f << "\n";
+    }
+  }
+  const CliResult r = run("identify inertia --target payload --json --log " + path);
+  std::remove(path.c_str());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["mass_kg"].get<double>(), 2.0, 1e-6);
+  EXPECT_NEAR(j["com_m"][2].get<double>(), 0.04, 1e-6);
+  EXPECT_TRUE(j["physically_consistent"].get<bool>());
+  EXPECT_EQ(j["parameters"].size(), 10u);
+  expectUsageError("identify inertia --log /nonexistent.csv", "cannot open motion log");
+  expectUsageError("identify inertia --log x.csv --target legs", "--target");
 }
 
 }  // namespace
