@@ -104,6 +104,69 @@ TEST(InertialIdentification, RecoversTheBaseWithinItsStandardErrors) {
   EXPECT_TRUE(est.physically_consistent);
 }
 
+/// A time-stepping simulation: the forward dynamics of the true robot at 1 kHz
+/// (semi-implicit Euler) under a computed-torque tracking controller of the
+/// excitation, logged like a real robot: encoders with 1e-6 rad noise and
+/// quantisation, torque sensors with noise, velocities and accelerations by
+/// central differences of the encoder signal over +-20 ms, at 100 Hz.
+std::vector<MotionSample> simulatedLog(const Model& truth, double tau_sigma, unsigned seed) {
+  const double dt = 1e-3, duration = 20.0;
+  const Trajectory ref = excitationTrajectory(truth, duration, dt, seed);
+  Data d(truth);
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> enc(0.0, 1e-6), torque(0.0, tau_sigma);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(truth.nv);
+  Eigen::VectorXd q = ref.q[0], qd = ref.qd[0];
+  std::vector<Eigen::VectorXd> q_meas, tau_meas;
+  for (std::size_t k = 0; k < ref.t.size(); ++k) {
+    crba(truth, d, q);
+    const Eigen::MatrixXd M = d.M;
+    nonLinearEffects(truth, d, q, qd);
+    const Eigen::VectorXd v = ref.qdd[k] + 40.0 * (ref.qd[k] - qd) + 400.0 * (ref.q[k] - q);
+    const Eigen::VectorXd tau = M * v + d.bias;
+    Eigen::VectorXd qm = q, tm = tau;
+    for (int j = 0; j < truth.nv; ++j) {
+      qm[j] = std::round((q[j] + enc(rng)) / 1e-7) * 1e-7;  // 1e-7 rad / m quantisation
+      tm[j] += torque(rng);
+    }
+    q_meas.push_back(qm);
+    tau_meas.push_back(tm);
+    forwardDynamics(truth, d, q, qd, tau, zero);
+    qd += dt * d.qdd;
+    q += dt * qd;
+  }
+  std::vector<MotionSample> log;
+  const int h = 20;  // 20 ms stencil: differentiation noise well below the signal
+  for (std::size_t k = h; k + h < q_meas.size(); k += 10) {
+    const Eigen::VectorXd qdot = (q_meas[k + h] - q_meas[k - h]) / (2 * h * dt);
+    const Eigen::VectorXd qddot = (q_meas[k + h] - 2 * q_meas[k] + q_meas[k - h]) / (h * dt * h * dt);
+    log.push_back({q_meas[k], qdot, qddot, tau_meas[k]});
+  }
+  return log;
+}
+
+TEST(InertialIdentification, RecoversAPayloadFromASimulatedNoisyLog) {
+  const Model m = loadDefaultRobot();
+  const Model truth = withPayload(m, m.tool_frame, payload());
+  const InertiaEstimate est = identifyInertia(m, InertiaTarget::Payload, m.tool_frame, simulatedLog(truth, 0.05, 12));
+  const InertialParameters pi = toParameters(payload());
+  for (int k = 0; k < 10; ++k) EXPECT_LT(std::abs(est.value[k] - pi[k]), 4.0 * est.standard_error[k]) << est.names[k];
+  EXPECT_NEAR(est.inertia.mass, 1.5, 0.05);
+  EXPECT_TRUE(est.physically_consistent) << est.consistency;
+}
+
+TEST(InertialIdentification, RecoversTheBaseFromASimulatedNoisyLog) {
+  const Model m = loadDefaultRobot();
+  Model truth = m;
+  Inertia& ch = truth.body_inertia[Model::kChassisBody];
+  ch.mass = 190.0;
+  ch.com = Vec3(-0.03, 0.012, -0.1);
+  const InertiaEstimate est = identifyInertia(m, InertiaTarget::Base, -1, simulatedLog(truth, 0.5, 13));
+  const Eigen::Vector4d expected(ch.mass, ch.mass * ch.com.x(), ch.mass * ch.com.y(),
+                                 ch.I_com(2, 2) + ch.mass * (ch.com.x() * ch.com.x() + ch.com.y() * ch.com.y()));
+  for (int k = 0; k < 4; ++k) EXPECT_LT(std::abs(est.value[k] - expected[k]), 4.0 * est.standard_error[k]) << est.names[k];
+}
+
 TEST(InertialIdentification, RefusesAMotionThatExcitesNothing) {
   const Model m = loadDefaultRobot();
   std::vector<MotionSample> still(50, {Eigen::VectorXd::Zero(m.nv), Eigen::VectorXd::Zero(m.nv),
