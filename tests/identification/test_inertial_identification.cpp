@@ -90,16 +90,24 @@ TEST(InertialIdentification, RecoversAPayloadWithinItsStandardErrors) {
   EXPECT_NEAR(est.residual_rms, 0.05, 0.01);  // the residual is the injected noise
 }
 
-TEST(InertialIdentification, RecoversTheBaseWithinItsStandardErrors) {
-  const Model m = loadDefaultRobot();
+/// A "true" robot whose chassis differs from the model's, and its planar
+/// parameters [m, m c_x, m c_y, Izz about V].
+Model alteredBase(const Model& m, Eigen::Vector4d& expected) {
   Model truth = m;
   Inertia& ch = truth.body_inertia[Model::kChassisBody];
   ch.mass = 190.0;
   ch.com = Vec3(-0.03, 0.012, -0.1);
   ch.I_com(2, 2) = 9.5;
+  expected << ch.mass, ch.mass * ch.com.x(), ch.mass * ch.com.y(),
+      ch.I_com(2, 2) + ch.mass * (ch.com.x() * ch.com.x() + ch.com.y() * ch.com.y());
+  return truth;
+}
+
+TEST(InertialIdentification, RecoversTheBaseWithinItsStandardErrors) {
+  const Model m = loadDefaultRobot();
+  Eigen::Vector4d expected;
+  const Model truth = alteredBase(m, expected);
   const InertiaEstimate est = identifyInertia(m, InertiaTarget::Base, -1, noisyLog(truth, 0.5, 8));
-  const Eigen::Vector4d expected(ch.mass, ch.mass * ch.com.x(), ch.mass * ch.com.y(),
-                                 ch.I_com(2, 2) + ch.mass * (ch.com.x() * ch.com.x() + ch.com.y() * ch.com.y()));
   for (int k = 0; k < 4; ++k) EXPECT_LT(std::abs(est.value[k] - expected[k]), 4.0 * est.standard_error[k]) << est.names[k];
   EXPECT_TRUE(est.physically_consistent);
 }
@@ -157,13 +165,9 @@ TEST(InertialIdentification, RecoversAPayloadFromASimulatedNoisyLog) {
 
 TEST(InertialIdentification, RecoversTheBaseFromASimulatedNoisyLog) {
   const Model m = loadDefaultRobot();
-  Model truth = m;
-  Inertia& ch = truth.body_inertia[Model::kChassisBody];
-  ch.mass = 190.0;
-  ch.com = Vec3(-0.03, 0.012, -0.1);
+  Eigen::Vector4d expected;
+  const Model truth = alteredBase(m, expected);
   const InertiaEstimate est = identifyInertia(m, InertiaTarget::Base, -1, simulatedLog(truth, 0.5, 13));
-  const Eigen::Vector4d expected(ch.mass, ch.mass * ch.com.x(), ch.mass * ch.com.y(),
-                                 ch.I_com(2, 2) + ch.mass * (ch.com.x() * ch.com.x() + ch.com.y() * ch.com.y()));
   for (int k = 0; k < 4; ++k) EXPECT_LT(std::abs(est.value[k] - expected[k]), 4.0 * est.standard_error[k]) << est.names[k];
 }
 
