@@ -49,6 +49,8 @@ add_library(omniwbc
   src/identification/com_from_wheel_loads.cpp
   src/identification/wheel_load_file.cpp
   src/identification/inertial_identification.cpp
+  src/control/pose_error.cpp
+  src/control/damping_design.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)

@@ -1,0 +1,72 @@
+// Damping designs (eqs. 2.64-2.67): the modes of Lambda x'' + D x' + K x = 0.
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <random>
+
+#include "omniwbc/control/damping_design.hpp"
+
+namespace omniwbc {
+namespace {
+
+Mat6 randomSpd(std::mt19937& rng, double scale) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Mat6 A;
+  for (int i = 0; i < 36; ++i) A(i) = u(rng);
+  return scale * (A * A.transpose() + 0.5 * Mat6::Identity());
+}
+
+/// Damping ratios -Re(s)/|s| of the 12 closed-loop eigenvalues, sorted.
+std::vector<double> dampingRatios(const Mat6& L, const Mat6& D, const Mat6& K) {
+  Eigen::Matrix<double, 12, 12> A = Eigen::Matrix<double, 12, 12>::Zero();
+  A.topRightCorner<6, 6>().setIdentity();
+  A.bottomLeftCorner<6, 6>() = -L.inverse() * K;
+  A.bottomRightCorner<6, 6>() = -L.inverse() * D;
+  const Eigen::EigenSolver<Eigen::Matrix<double, 12, 12>> es(A);
+  std::vector<double> r;
+  for (int i = 0; i < 12; ++i) r.push_back(-es.eigenvalues()[i].real() / std::abs(es.eigenvalues()[i]));
+  std::sort(r.begin(), r.end());
+  return r;
+}
+
+TEST(DampingDesign, DoubleDiagonalizationGivesEveryModeItsRatio) {
+  std::mt19937 rng(1);
+  for (int s = 0; s < 50; ++s) {
+    const Mat6 L = randomSpd(rng, 5.0), K = randomSpd(rng, 1000.0);
+    for (double xi : {0.2, 0.7}) {
+      const Mat6 D = doubleDiagonalizationDamping(L, K, Vec6::Constant(xi));
+      for (double r : dampingRatios(L, D, K)) EXPECT_NEAR(r, xi, 1e-6);
+    }
+  }
+}
+
+TEST(DampingDesign, FactorizationIsExactWhenInertiaAndStiffnessCommute) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<double> u(0.5, 5);
+  for (int s = 0; s < 50; ++s) {
+    Vec6 l, k;
+    for (int i = 0; i < 6; ++i) l[i] = u(rng), k[i] = 200 * u(rng);
+    const Mat6 L = l.asDiagonal(), K = k.asDiagonal();
+    Vec6 xi;
+    xi << 0.1, 0.3, 0.5, 0.7, 0.9, 1.0;
+    const Mat6 D = factorizationDamping(L, K, xi);
+    for (int i = 0; i < 6; ++i) EXPECT_NEAR(D(i, i), 2 * xi[i] * std::sqrt(l[i] * k[i]), 1e-9);
+    EXPECT_LT((D - Mat6(D.diagonal().asDiagonal())).norm(), 1e-12);
+    // xi = 0: undamped (purely imaginary eigenvalues).
+    for (double r : dampingRatios(L, factorizationDamping(L, K, Vec6::Zero()), K)) EXPECT_NEAR(r, 0.0, 1e-9);
+  }
+}
+
+TEST(DampingDesign, FactorizationIsSymmetricPositiveDefiniteForFullMatrices) {
+  std::mt19937 rng(3);
+  for (int s = 0; s < 50; ++s) {
+    const Mat6 L = randomSpd(rng, 5.0), K = randomSpd(rng, 1000.0);
+    const Mat6 D = factorizationDamping(L, K, Vec6::Constant(1.0));
+    EXPECT_LT((D - D.transpose()).norm(), 1e-9 * D.norm());
+    EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(D).eigenvalues().minCoeff(), 0.0);
+    for (double r : dampingRatios(L, D, K)) EXPECT_GT(r, 0.0);  // every mode damped
+  }
+}
+
+}  // namespace
+}  // namespace omniwbc
