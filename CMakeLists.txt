@@ -51,6 +51,7 @@ add_library(omniwbc
   src/identification/inertial_identification.cpp
   src/control/pose_error.cpp
   src/control/damping_design.cpp
+  src/control/impedance_law.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)

@@ -27,7 +27,8 @@ omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
 omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
 omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
   identification/test_inertial_identification.cpp)
-omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp)
+omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
+  control/test_impedance_closed_loop.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp)
 omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
 target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)

@@ -1,0 +1,121 @@
+// The impedance law and the null-space posture task in closed loop with the
+// forward dynamics (the Panda alone, fixed base; 1 kHz, semi-implicit Euler).
+#include <gtest/gtest.h>
+
+#include "omniwbc/control/damping_design.hpp"
+#include "omniwbc/control/impedance_law.hpp"
+#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/model/arm_only.hpp"
+
+namespace omniwbc {
+namespace {
+
+struct LoopRun {
+  Eigen::VectorXd q, qd;
+  PoseError last;
+  double rms_position_error = 0;
+};
+
+/// Simulates `seconds` of the arm under tau_imp + tau_n, the desired pose given by
+/// `target(t)`, with a constant external force at the tool.
+template <typename Target>
+LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target target, const Vec3& force, bool feed_forward) {
+  Data d(m);
+  TaskSpace ts(m, Bodies::Whole);
+  Eigen::VectorXd qd = Eigen::VectorXd::Zero(m.nv), tau_imp(m.nv), tau_n(m.nv), work(m.nv), tau_ext(m.nv);
+  const Eigen::VectorXd q_posture = q, kp = Eigen::VectorXd::Constant(m.nv, 25.0),
+                        kd = Eigen::VectorXd::Constant(m.nv, 10.0);
+  Mat6 K = Mat6::Zero();
+  K.diagonal() << 800, 800, 800, 60, 60, 60;
+  const double dt = 1e-3;
+  LoopRun run;
+  double sum = 0;
+  int count = 0;
+  for (int k = 0; k * dt < seconds; ++k) {
+    const DesiredPose des = target(k * dt);
+    computeAllTerms(m, d, q, qd, m.tool_frame);
+    coriolisMatrix(m, d, q, qd);
+    computeTaskSpace(m, d, m.tool_frame, ts);
+    const Vec6 twist = d.J * qd;
+    poseError(d.oMf[m.tool_frame], twist, des, run.last);
+    Mat6 T = Mat6::Zero();
+    T.topLeftCorner<3, 3>() = run.last.R_SD;
+    T.bottomRightCorner<3, 3>() = run.last.R_SD;
+    const Mat6 D = factorizationDamping(T.transpose() * ts.Lambda * T, K, Vec6::Ones());
+    EXPECT_EQ(impedanceTorque(m, d, ts, run.last, K, D, feed_forward, tau_imp), Status::Ok);
+    EXPECT_EQ(nullspaceTorque(m, d, ts, q, qd, q_posture, kp, kd, work, tau_n), Status::Ok);
+    Vec6 wrench = Vec6::Zero();
+    wrench.head<3>() = force;
+    const Frame& tool = m.frames[m.tool_frame];
+    wrenchTorques(m, d, tool.body, tool.placement.p, wrench, tau_ext);
+    forwardDynamics(m, d, q, qd, tau_imp + tau_n, tau_ext);
+    qd += dt * d.qdd;
+    q += dt * qd;
+    if (k * dt > 1.0) {
+      sum += run.last.x.head<3>().squaredNorm();
+      ++count;
+    }
+  }
+  run.q = q;
+  run.qd = qd;
+  run.rms_position_error = count ? std::sqrt(sum / count) : 0.0;
+  return run;
+}
+
+Model panda() { return armOnly(loadDefaultRobot()); }
+Eigen::VectorXd ready() {
+  Eigen::VectorXd q(7);
+  q << 0, -0.5, 0, -2.0, 0, 1.6, 0.8;
+  return q;
+}
+DesiredPose poseAt(const Model& m, const Eigen::VectorXd& q) {
+  Data d(m);
+  forwardKinematics(m, d, q);
+  DesiredPose p;
+  p.p = d.oMf[m.tool_frame].p;
+  p.q = Eigen::Quaterniond(d.oMf[m.tool_frame].R);
+  return p;
+}
+
+TEST(ImpedanceClosedLoop, FreeMotionConvergesToTheTarget) {
+  const Model m = panda();
+  DesiredPose goal = poseAt(m, ready());
+  goal.p += Vec3(0.05, -0.03, 0.04);
+  goal.q = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Vec3(1, 1, 0).normalized())) * goal.q;
+  const LoopRun r = simulate(m, ready(), 4.0, [&](double) { return goal; }, Vec3::Zero(), true);
+  EXPECT_LT(r.last.x.head<3>().norm(), 1e-3);
+  EXPECT_LT(r.last.x.tail<3>().norm(), 1e-2);
+  EXPECT_LT(r.qd.norm(), 1e-2);
+}
+
+TEST(ImpedanceClosedLoop, ConstantForceGivesTheDeflectionFOverK) {
+  const Model m = panda();
+  const DesiredPose goal = poseAt(m, ready());
+  const LoopRun r = simulate(m, ready(), 4.0, [&](double) { return goal; }, Vec3(10, 0, 0), true);
+  const Vec3 expected = goal.q.toRotationMatrix().transpose() * Vec3(10, 0, 0) / 800.0;  // in D
+  EXPECT_LT((r.last.x.head<3>() - expected).norm(), 0.01 * expected.norm());
+}
+
+// The feed-forward (added, against the thesis' printed sign) makes tracking of a
+// moving target tighter than the same law without it.
+TEST(ImpedanceClosedLoop, FeedForwardImprovesTracking) {
+  const Model m = panda();
+  const DesiredPose start = poseAt(m, ready());
+  auto circle = [&](double t) {
+    DesiredPose d = start;
+    const double w = 2 * M_PI * 0.5, r = 0.05;
+    d.p += Vec3(r * std::sin(w * t), r * (1 - std::cos(w * t)), 0);
+    d.v = Vec3(r * w * std::cos(w * t), r * w * std::sin(w * t), 0);
+    d.a = Vec3(-r * w * w * std::sin(w * t), r * w * w * std::cos(w * t), 0);
+    return d;
+  };
+  const LoopRun with = simulate(m, ready(), 4.0, circle, Vec3::Zero(), true);
+  const LoopRun without = simulate(m, ready(), 4.0, circle, Vec3::Zero(), false);
+  EXPECT_LT(with.rms_position_error, 0.5 * without.rms_position_error)
+      << with.rms_position_error << " vs " << without.rms_position_error;
+}
+
+}  // namespace
+}  // namespace omniwbc
