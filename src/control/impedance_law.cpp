@@ -1,5 +1,7 @@
 #include "omniwbc/control/impedance_law.hpp"
 
+#include <Eigen/Cholesky>
+
 namespace omniwbc {
 
 namespace {
@@ -45,6 +47,19 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
   tau.noalias() = data.M.block(o, o, n, n) * work;  // M grad V (eq. 3.11)
   work = tau;
   tau.noalias() = -ts.N * work;
+  return Status::Ok;
+}
+
+Status admittanceAcceleration(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const Eigen::Vector3d& tau_v, Eigen::Vector3d& qdd_cmd) noexcept {
+  qdd_cmd.setZero();
+  if (model.n_base != Model::kBaseDofs || qd.size() != model.nv) return Status::InvalidSize;
+  if (!tau_v.allFinite() || !qd.allFinite()) return Status::NonFinite;
+  const Eigen::Matrix3d Mb = data.M.topLeftCorner<3, 3>();  // M_v + M_a,up
+  const Eigen::Vector3d rhs = tau_v - data.C.topLeftCorner<3, 3>() * qd.head<3>();
+  const Eigen::LLT<Eigen::Matrix3d> llt(Mb);
+  if (llt.info() != Eigen::Success) return Status::Singular;
+  qdd_cmd = llt.solve(rhs);  // eq. 3.13
   return Status::Ok;
 }
 

@@ -2,6 +2,8 @@
 // forward dynamics (the Panda alone, fixed base; 1 kHz, semi-implicit Euler).
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "omniwbc/control/damping_design.hpp"
 #include "omniwbc/control/impedance_law.hpp"
 #include "omniwbc/description/robot_loader.hpp"
@@ -115,6 +117,34 @@ TEST(ImpedanceClosedLoop, FeedForwardImprovesTracking) {
   const LoopRun without = simulate(m, ready(), 4.0, circle, Vec3::Zero(), false);
   EXPECT_LT(with.rms_position_error, 0.5 * without.rms_position_error)
       << with.rms_position_error << " vs " << without.rms_position_error;
+}
+
+// Eq. 3.13 is the base's own dynamics with the arm held: the RNEA of the whole
+// body at (qd_v, 0) and (qdd_cmd, 0) gives back tau_v on the base rows.
+TEST(Admittance, CommandedAccelerationIsTheBaseDynamicsWithTheArmHeld) {
+  const Model m = loadDefaultRobot();
+  Data d(m);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (int s = 0; s < 50; ++s) {
+    Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv), qd = Eigen::VectorXd::Zero(m.nv);
+    for (int i = 0; i < m.nv; ++i) q[i] = 0.5 * u(rng);
+    q[6] = -1.5;
+    for (int i = 0; i < 3; ++i) qd[i] = u(rng);
+    const Eigen::Vector3d tau_v(100 * u(rng), 100 * u(rng), 20 * u(rng));
+    crba(m, d, q);
+    coriolisMatrix(m, d, q, qd);
+    Eigen::Vector3d qdd;
+    ASSERT_EQ(admittanceAcceleration(m, d, qd, tau_v, qdd), Status::Ok);
+    Eigen::VectorXd acc = Eigen::VectorXd::Zero(m.nv);
+    acc.head<3>() = qdd;
+    rnea(m, d, q, qd, acc);
+    EXPECT_LT((d.tau.head<3>() - tau_v).norm(), 1e-9 * std::max(1.0, tau_v.norm()));
+  }
+  Eigen::Vector3d qdd;
+  EXPECT_EQ(admittanceAcceleration(m, d, Eigen::VectorXd::Zero(m.nv), Eigen::Vector3d(NAN, 0, 0), qdd),
+            Status::NonFinite);
+  EXPECT_TRUE(qdd.isZero(0.0));
 }
 
 }  // namespace

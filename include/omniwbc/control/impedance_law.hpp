@@ -26,4 +26,11 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
                        const Eigen::Ref<const Eigen::VectorXd>& kd, Eigen::Ref<Eigen::VectorXd> work,
                        Eigen::Ref<Eigen::VectorXd> tau) noexcept;
 
+/// Admittance interface, first stage (eq. 3.13): the base acceleration that the
+/// base torques tau_v (3 entries) would produce in free motion,
+/// qdd_v,cmd = (M_v + M_a,up)^-1 (tau_v - C_v qd_v), with the base block of
+/// data.C (coriolisMatrix). Needs crba/computeAllTerms and coriolisMatrix.
+Status admittanceAcceleration(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const Eigen::Vector3d& tau_v, Eigen::Vector3d& qdd_cmd) noexcept;
+
 }  // namespace omniwbc
