@@ -40,7 +40,7 @@ struct UrdfBuild {
 
   std::set<std::string> visited;
 
-  void visit(const urdf::Link& link, int body, const SE3& X, int depth, const std::string& parent_link) {
+  void visit(const urdf::Link& link, int body, const SE3& X, int depth) {
     const std::string where = source + ": link '" + link.name + "'";
     if (!visited.insert(link.name).second) throw Error(where, "kinematic loop: the link is reached twice");
     if (link.inertial && body >= 0) {
@@ -65,7 +65,7 @@ struct UrdfBuild {
       const std::string jwhere = source + ": joint '" + joint->name + "'";
       switch (joint->type) {
         case urdf::Joint::FIXED:
-          visit(*child, body, Xj, depth, parent_link);
+          visit(*child, body, Xj, depth);
           break;
         case urdf::Joint::REVOLUTE:
         case urdf::Joint::CONTINUOUS:
@@ -84,7 +84,7 @@ struct UrdfBuild {
               joint->type == urdf::Joint::PRISMATIC ? JointType::Prismatic : JointType::Revolute;
           if (depth == 3) arm_base = arm_base.empty() ? link.name : arm_base;
           const int nb = builder.addJoint(joint->name, child->name, body, Xj, type, axis, L);
-          visit(*child, nb, SE3::Identity(), depth + 1, link.name);
+          visit(*child, nb, SE3::Identity(), depth + 1);
           break;
         }
         default:
@@ -113,7 +113,7 @@ Model loadRobotUrdf(const std::string& xml, const std::string& source) {
 
   ModelBuilder builder(urdf->getName(), source);
   UrdfBuild b{*urdf, builder, source, {}, {}, {}};
-  b.visit(*root, -1, SE3::Identity(), 0, "");
+  b.visit(*root, -1, SE3::Identity(), 0);
   // Tool frame: the deepest link (most movable ancestors), last in depth-first order on a tie (the end of the fixed chain).
   std::string tool;
   int best = -1;

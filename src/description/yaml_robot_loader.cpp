@@ -25,7 +25,7 @@ SE3 readPose(const YamlReader& rd, const YAML::Node& n, const std::string& path)
           rd.vec3(rd.require(n, "xyz", path), YamlReader::join(path, "xyz"))};
 }
 
-JointLimits readLimits(const YamlReader& rd, const YAML::Node& n, const std::string& path, JointType type) {
+JointLimits readLimits(const YamlReader& rd, const YAML::Node& n, const std::string& path) {
   rd.allowOnly(n, path, {"q_min", "q_max", "qd_max", "qdd_max", "tau_max", "taud_max"});
   JointLimits L;
   auto num = [&](const char* k) { return rd.number(rd.require(n, k, path), YamlReader::join(path, k), true); };
@@ -40,7 +40,6 @@ JointLimits readLimits(const YamlReader& rd, const YAML::Node& n, const std::str
   for (auto [k, v] : {std::pair{"qd_max", L.qd_max}, {"qdd_max", L.qdd_max}, {"tau_max", L.tau_max},
                       {"taud_max", L.taud_max}})
     if (!(v > 0)) rd.fail(n[k], YamlReader::join(path, k), "must be > 0");
-  (void)type;
   return L;
 }
 
@@ -188,7 +187,7 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
     r.d = rd.number(rd.require(dh, "d", dp), dp + ".d");
     r.alpha = rd.number(rd.require(dh, "alpha", dp), dp + ".alpha");
     r.theta = rd.number(rd.require(dh, "theta", dp), dp + ".theta");
-    r.limits = readLimits(rd, rd.require(r.node, "limits", r.path), r.path + ".limits", r.type);
+    r.limits = readLimits(rd, rd.require(r.node, "limits", r.path), r.path + ".limits");
     r.inertia = rd.inertial(rd.require(r.node, "inertial", r.path), r.path + ".inertial");
     rows.push_back(r);
   }

@@ -13,6 +13,7 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
 
 namespace omniwbc {
 
@@ -246,10 +247,9 @@ std::vector<MotionSample> loadMotionLog(const Model& model, const std::string& p
       // Virtual work: tau_v = H(phi)^T tau_w with H(phi) = H(0) R(phi)^T (eq. 2.27).
       Eigen::VectorXd tw(nw);
       for (int w = 0; w < nw; ++w) tw[w] = v[cw[w]];
-      const double c = std::cos(s.q[2]), sn = std::sin(s.q[2]);
-      Eigen::Matrix3d Rt;
-      Rt << c, sn, 0, -sn, c, 0, 0, 0, 1;
-      s.tau.head<3>() = (model.wheel_matrix * Rt).transpose() * tw;
+      Eigen::MatrixXd H(nw, 3);
+      wheelMatrixAt(model, s.q[2], H);
+      s.tau.head<3>() = H.transpose() * tw;
     }
     if (!s.q.allFinite() || !s.qd.allFinite() || !s.qdd.allFinite() || !s.tau.allFinite())
       throw Error(fmt::format("{}:{}", path, lineno), "non-finite value");

@@ -31,6 +31,29 @@ Status bodyTwistFromWheelSpeeds(const Model& model, const Eigen::Ref<const Eigen
   return Status::Ok;
 }
 
+Status wheelMatrixAt(const Model& model, double phi, Eigen::Ref<Eigen::MatrixXd> H) noexcept {
+  if (model.wheels.empty()) return Status::NotAvailable;
+  if (H.rows() != static_cast<Eigen::Index>(model.wheels.size()) || H.cols() != 3) return Status::InvalidSize;
+  if (!std::isfinite(phi)) return Status::NonFinite;
+  const double c = std::cos(phi), s = std::sin(phi);
+  Eigen::Matrix3d Rt;  // R(phi)^T: base rates in S -> body twist in V
+  Rt << c, s, 0, -s, c, 0, 0, 0, 1;
+  H.noalias() = model.wheel_matrix * Rt;
+  return Status::Ok;
+}
+
+Status wheelConstraintMatrix(const Model& m, double phi, Eigen::Ref<Eigen::MatrixXd> T) noexcept {
+  const int nw = static_cast<int>(m.wheels.size());
+  if (m.n_base != Model::kBaseDofs + nw || nw == 0) return Status::NotAvailable;
+  if (T.rows() != m.nv || T.cols() != m.nv - nw) return Status::InvalidSize;
+  T.setZero();
+  if (const Status s = wheelMatrixAt(m, phi, T.block(3, 0, nw, 3)); s != Status::Ok) return s;
+  T.topLeftCorner<3, 3>().setIdentity();
+  const int na = m.nv - m.n_base;
+  T.bottomRightCorner(na, na).setIdentity();
+  return Status::Ok;
+}
+
 Eigen::Vector3d baseRatesFromBodyTwist(double phi, const Eigen::Vector3d& twist_V) noexcept {
   const double c = std::cos(phi), s = std::sin(phi);
   return {c * twist_V.x() - s * twist_V.y(), s * twist_V.x() + c * twist_V.y(), twist_V.z()};

@@ -1,7 +1,5 @@
 #include "omniwbc/model/wheel_joints.hpp"
 
-#include <cmath>
-
 #include "omniwbc/core/error.hpp"
 
 namespace omniwbc {
@@ -53,22 +51,6 @@ Model withWheelJoints(const Model& in) {
   }
   m.name = in.name + "_wheels";
   return m;
-}
-
-Status wheelConstraintMatrix(const Model& m, double phi, Eigen::Ref<Eigen::MatrixXd> T) noexcept {
-  const int nw = static_cast<int>(m.wheels.size());
-  if (m.n_base != Model::kBaseDofs + nw || nw == 0) return Status::NotAvailable;
-  if (T.rows() != m.nv || T.cols() != m.nv - nw) return Status::InvalidSize;
-  if (!std::isfinite(phi)) return Status::NonFinite;
-  T.setZero();
-  T.topLeftCorner<3, 3>().setIdentity();
-  const double c = std::cos(phi), s = std::sin(phi);
-  Eigen::Matrix3d Rt;  // body twist from base rates (eq. 2.27)
-  Rt << c, s, 0, -s, c, 0, 0, 0, 1;
-  T.block(3, 0, nw, 3) = m.wheel_matrix * Rt;
-  const int na = m.nv - m.n_base;
-  T.bottomRightCorner(na, na).setIdentity();
-  return Status::Ok;
 }
 
 }  // namespace omniwbc

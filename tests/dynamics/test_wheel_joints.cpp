@@ -5,6 +5,7 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/description/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
 #include "omniwbc/model/wheel_joints.hpp"
 #include "peers/peers.hpp"
 #include "support/test_robots.hpp"

@@ -17,6 +17,14 @@ Status wheelSpeedsFromBaseRates(const Model& model, double phi, const Eigen::Vec
 Status bodyTwistFromWheelSpeeds(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& wheel_speeds,
                                 Eigen::Vector3d& twist_V) noexcept;
 
+/// H(phi) = H(0) R(phi)^T (eq. 2.29): wheel speeds per base coordinate rate. H is n_w x 3.
+Status wheelMatrixAt(const Model& model, double phi, Eigen::Ref<Eigen::MatrixXd> H) noexcept;
+
+/// Rolling without slip for the wheel-angle model of withWheelJoints (eqs. 2.49-2.51):
+/// the full velocity [qd_v, theta-dot, qd_a] = T(phi) [qd_v, qd_a] with
+/// theta-dot = H(phi) qd_v. T is nv x (nv - n_w).
+Status wheelConstraintMatrix(const Model& wheel_model, double phi, Eigen::Ref<Eigen::MatrixXd> T) noexcept;
+
 /// Base coordinate rates in S from a body twist in V: rotate by phi.
 Eigen::Vector3d baseRatesFromBodyTwist(double phi, const Eigen::Vector3d& twist_V) noexcept;
 

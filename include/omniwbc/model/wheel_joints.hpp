@@ -3,7 +3,6 @@
 //   q = [x_v, y_v, phi_v, theta_w1..theta_wn, q_a],  n_v = 3 + n_w.
 // Each wheel becomes a body on the chassis, revolute about +y of V at its
 // centre, carrying its own inertia (removed from the chassis lump).
-#include "omniwbc/core/status.hpp"
 #include "omniwbc/model/model.hpp"
 
 namespace omniwbc {
@@ -12,8 +11,6 @@ namespace omniwbc {
 /// model.n_base becomes 3 + n_w; throws omniwbc::Error if the robot has no wheels.
 Model withWheelJoints(const Model& model);
 
-/// Rolling without slip: the full velocity [qd_v, theta-dot, qd_a] = T(phi) [qd_v, qd_a]
-/// with theta-dot = H(0) R(phi)^T qd_v (eq. 2.27). T is nv_wheels x (nv_wheels - n_w).
-Status wheelConstraintMatrix(const Model& wheel_model, double phi, Eigen::Ref<Eigen::MatrixXd> T) noexcept;
+/// The rolling constraint of this model: wheelConstraintMatrix (kinematics/mecanum.hpp).
 
 }  // namespace omniwbc
