@@ -52,6 +52,11 @@ add_library(omniwbc
   src/control/pose_error.cpp
   src/control/damping_design.cpp
   src/control/impedance_law.cpp
+  src/control/admittance.cpp
+  src/control/trajectory.cpp
+  src/control/controller_config.cpp
+  src/control/controller.cpp
+  src/sim/plant.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)

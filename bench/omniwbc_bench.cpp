@@ -3,6 +3,8 @@
 // Each omniwbc benchmark reports allocs_per_iter (heap allocations per call).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <random>
 
 #include <kdl/chaindynparam.hpp>
@@ -11,6 +13,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "bench_models.hpp"
+#include "omniwbc/control/controller.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/dynamics/task_space.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
@@ -104,6 +107,53 @@ void omniwbcTaskSpace(benchmark::State& st, std::string name) {
     computeAllTerms(mm, d, s.q, s.qd, mm.tool_frame);
     computeTaskSpace(mm, d, mm.tool_frame, ts, opt);
   });
+}
+
+// One whole-body control cycle (model, task space, law, null space, admittance,
+// limits) on varying states; per-call times give the median and the 99th
+// percentile (counters p50_us, p99_us), besides Google Benchmark's mean.
+void omniwbcControllerStep(benchmark::State& st, std::string name) {
+  const Model& m = robot(name);
+  ControllerConfig c;
+  c.mode = Bodies::Whole;
+  c.posture.kp = Eigen::VectorXd::Constant(m.nv, 50);
+  c.posture.kd = Eigen::VectorXd::Constant(m.nv, 10);
+  Controller ctl(m, c);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-0.3, 0.3);
+  const State s0 = sampleState(m);
+  std::vector<State> states(256, s0);
+  for (State& s : states)
+    for (int i = 0; i < m.nv; ++i) {
+      s.q[i] += u(rng);
+      s.qd[i] = u(rng);
+    }
+  Data d(m);
+  forwardKinematics(m, d, s0.q);
+  DesiredPose goal;
+  goal.p = d.oMf[m.tool_frame].p + Vec3(0.05, 0.02, -0.03);
+  goal.q = Eigen::Quaterniond(d.oMf[m.tool_frame].R);
+  goal.v = Vec3(0.1, 0, 0);  // a moving target: the feed-forward runs
+  ctl.update(s0.q, s0.qd, goal);
+  std::vector<double> times;
+  times.reserve(1 << 20);
+  std::size_t k = 0;
+  const test::AllocationScope scope;
+  for (auto _ : st) {
+    const State& s = states[k++ & 255];
+    const auto t0 = std::chrono::steady_clock::now();
+    ctl.update(s.q, s.qd, goal);
+    const auto t1 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(ctl.output().tau.data());
+    if (times.size() < times.capacity()) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+  }
+  reportAllocs(st, scope.count());
+  if (!times.empty()) {
+    std::sort(times.begin(), times.end());
+    st.counters["p50_us"] = times[times.size() / 2];
+    st.counters["p99_us"] = times[std::min(times.size() - 1, times.size() * 99 / 100)];
+  }
+  if (ctl.output().status != Status::Ok) st.SkipWithError(toString(ctl.output().status));
 }
 
 // ---------------------------------------------------------------- KDL
@@ -262,6 +312,8 @@ void registerAll() {
         continue;
       benchmark::RegisterBenchmark(("omniwbc/" + std::string(q) + "/" + rn).c_str(), f, rn);
     }
+    if (rn == "rbkairos10")
+      benchmark::RegisterBenchmark("omniwbc/controller_step/rbkairos10", omniwbcControllerStep, rn);
     if (rn != "rbkairos10")
       for (const auto& [q, f] : kdls) {
         if (chain && std::string(q) != "mass_matrix" && std::string(q) != "bias" && std::string(q) != "model_all")

@@ -22,13 +22,13 @@ endfunction()
 omniwbc_test(test_kinematics kinematics/test_jacobian.cpp kinematics/test_dh_reference.cpp
   kinematics/test_realtime.cpp)
 omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_task_space.cpp
-  dynamics/test_realtime_dynamics.cpp)
+  dynamics/test_realtime_dynamics.cpp dynamics/test_coriolis_product.cpp)
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
 omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
 omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
   identification/test_inertial_identification.cpp)
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
-  control/test_impedance_closed_loop.cpp)
+  control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp)
 omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
 target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)

@@ -5,16 +5,19 @@
 
 namespace omniwbc {
 
-namespace {
-Mat6 symmetricSqrt(const Mat6& A) {
+Mat6 symmetricSqrt(const Mat6& A) noexcept {
   const Eigen::SelfAdjointEigenSolver<Mat6> es(A);
   return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
 }
-}  // namespace
 
 Mat6 factorizationDamping(const Mat6& Lambda, const Mat6& K, const Vec6& xi) noexcept {
-  const Mat6 L = symmetricSqrt(Lambda), Ks = symmetricSqrt(K);
-  return L * xi.asDiagonal() * Ks + Ks * xi.asDiagonal() * L;  // eq. 2.67
+  return factorizationDampingSqrtK(Lambda, symmetricSqrt(K), xi);
+}
+
+Mat6 factorizationDampingSqrtK(const Mat6& Lambda, const Mat6& Ks, const Vec6& xi) noexcept {
+  const Mat6 L = symmetricSqrt(Lambda);
+  const Mat6 A = L * xi.asDiagonal() * Ks;
+  return A + A.transpose();  // eq. 2.67 (K^1/2 D_xi L^1/2 = A^T)
 }
 
 Mat6 doubleDiagonalizationDamping(const Mat6& Lambda, const Mat6& K, const Vec6& xi) noexcept {

@@ -1,31 +1,67 @@
 #include "omniwbc/control/impedance_law.hpp"
 
-#include <Eigen/Cholesky>
-
 namespace omniwbc {
 
+Mat6 taskMatrixInD(const Mat3& R, const Mat6& A) noexcept {
+  Mat6 out;
+  const Mat3 Rt = R.transpose();
+  out.topLeftCorner<3, 3>().noalias() = Rt * A.topLeftCorner<3, 3>() * R;
+  out.topRightCorner<3, 3>().noalias() = Rt * A.topRightCorner<3, 3>() * R;
+  out.bottomLeftCorner<3, 3>().noalias() = Rt * A.bottomLeftCorner<3, 3>() * R;
+  out.bottomRightCorner<3, 3>().noalias() = Rt * A.bottomRightCorner<3, 3>() * R;
+  return out;
+}
+
 namespace {
-/// diag(R^T, R^T) A diag(R, R): a 6x6 task-space matrix from S axes into D axes.
-Mat6 intoD(const Mat3& R, const Mat6& A) {
-  Mat6 T = Mat6::Zero();
-  T.topLeftCorner<3, 3>() = R;
-  T.bottomRightCorner<3, 3>() = R;
-  return T.transpose() * A * T;
+/// A task vector from S axes into D axes.
+Vec6 toD(const Mat3& R, const Vec6& v) {
+  Vec6 out;
+  out << R.transpose() * v.head<3>(), R.transpose() * v.tail<3>();
+  return out;
+}
+
+/// tau = J_x^T F + g over the selection: J_x^T F = J_S^T diag(R, R) F.
+void applyTaskForce(const Data& data, const TaskSpace& ts, const Mat3& R, const Vec6& F,
+                    Eigen::Ref<Eigen::VectorXd> tau) {
+  Vec6 F_S;
+  F_S << R * F.head<3>(), R * F.tail<3>();
+  tau.noalias() = ts.J.transpose() * F_S;
+  tau += data.gravity.segment(ts.offset, ts.n);
 }
 }  // namespace
 
 Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
-                       const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+                       const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau,
+                       const Vec6* mu_v_t) noexcept {
   (void)model;
   if (tau.size() != ts.n) return Status::InvalidSize;
   if (!K.allFinite() || !D.allFinite() || !e.x.allFinite()) return Status::NonFinite;
   Vec6 F = -K * e.x - D * e.xd;
-  if (feed_forward) F += intoD(e.R_SD, ts.Lambda) * e.vd_t + intoD(e.R_SD, ts.mu) * e.v_t;
-  // J_x^T F = J_S^T diag(R, R) F
-  Vec6 F_S;
-  F_S << e.R_SD * F.head<3>(), e.R_SD * F.tail<3>();
-  tau.noalias() = ts.J.transpose() * F_S;
-  tau += data.gravity.segment(ts.offset, ts.n);
+  if (feed_forward) {
+    F += taskMatrixInD(e.R_SD, ts.Lambda) * e.vd_t;
+    F += mu_v_t ? toD(e.R_SD, *mu_v_t) : Vec6(taskMatrixInD(e.R_SD, ts.mu) * e.v_t);
+  }
+  applyTaskForce(data, ts, e.R_SD, F, tau);
+  return Status::Ok;
+}
+
+Status impedanceTorqueShaped(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
+                             const Mat6& K, const Mat6& D, const Mat6& Lambda_d_inv, const Vec6& F_ext_S,
+                             Eigen::Ref<Eigen::VectorXd> tau, const Vec6* mu_v) noexcept {
+  (void)model;
+  if (tau.size() != ts.n) return Status::InvalidSize;
+  if (!K.allFinite() || !D.allFinite() || !Lambda_d_inv.allFinite() || !F_ext_S.allFinite() || !e.x.allFinite())
+    return Status::NonFinite;
+  const Mat3 Rt = e.R_SD.transpose();
+  Vec6 F_ext;
+  F_ext << Rt * F_ext_S.head<3>(), Rt * F_ext_S.tail<3>();
+  const Mat6 L = taskMatrixInD(e.R_SD, ts.Lambda);
+  const Mat6 LLdi = L * Lambda_d_inv;
+  Vec6 F = L * e.vd_t;  // eq. 2.61
+  F += mu_v ? toD(e.R_SD, *mu_v) : Vec6(taskMatrixInD(e.R_SD, ts.mu) * (e.xd + e.v_t));
+  F.noalias() -= LLdi * (K * e.x + D * e.xd);
+  F.noalias() += LLdi * F_ext - F_ext;
+  applyTaskForce(data, ts, e.R_SD, F, tau);
   return Status::Ok;
 }
 
@@ -47,19 +83,6 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
   tau.noalias() = data.M.block(o, o, n, n) * work;  // M grad V (eq. 3.11)
   work = tau;
   tau.noalias() = -ts.N * work;
-  return Status::Ok;
-}
-
-Status admittanceAcceleration(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                              const Eigen::Vector3d& tau_v, Eigen::Vector3d& qdd_cmd) noexcept {
-  qdd_cmd.setZero();
-  if (model.n_base != Model::kBaseDofs || qd.size() != model.nv) return Status::InvalidSize;
-  if (!tau_v.allFinite() || !qd.allFinite()) return Status::NonFinite;
-  const Eigen::Matrix3d Mb = data.M.topLeftCorner<3, 3>();  // M_v + M_a,up
-  const Eigen::Vector3d rhs = tau_v - data.C.topLeftCorner<3, 3>() * qd.head<3>();
-  const Eigen::LLT<Eigen::Matrix3d> llt(Mb);
-  if (llt.info() != Eigen::Success) return Status::Singular;
-  qdd_cmd = llt.solve(rhs);  // eq. 3.13
   return Status::Ok;
 }
 

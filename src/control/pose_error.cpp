@@ -10,7 +10,7 @@ Status poseError(const SE3& X_SE, const Vec6& twist_E, const DesiredPose& d, Pos
       !d.q.coeffs().allFinite() || !d.v.allFinite() || !d.w.allFinite() || !d.a.allFinite() ||
       !d.alpha.allFinite())
     return Status::NonFinite;
-  if (std::abs(d.q.norm() - 1.0) > 1e-6) return Status::InvalidSize;
+  if (std::abs(d.q.norm() - 1.0) > 1e-6) return Status::NotUnitQuaternion;
   const Mat3 R = d.q.toRotationMatrix();  // ^S_D R
   const Mat3 Rt = R.transpose();
   out.R_SD = R;

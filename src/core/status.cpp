@@ -10,6 +10,7 @@ const char* toString(Status s) noexcept {
     case Status::UnknownIndex: return "unknown index";
     case Status::Singular: return "singular";
     case Status::NotAvailable: return "not available";
+    case Status::NotUnitQuaternion: return "quaternion not of unit norm";
   }
   return "unknown status";
 }

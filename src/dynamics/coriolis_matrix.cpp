@@ -45,4 +45,29 @@ Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const Vec
   return Status::Ok;
 }
 
+Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::Ref<Eigen::VectorXd> out) noexcept {
+  if (y.size() != model.nv || out.size() != model.nv) return Status::InvalidSize;
+  if (!y.allFinite()) return Status::NonFinite;
+  for (int i = 0; i < model.nv; ++i) {  // w_i = J_i y, wd_i = J-dot_i y
+    const int p = model.parent[i];
+    data.w[i] = data.S[i] * y[i];
+    data.wd[i] = data.Sdot[i] * y[i];
+    if (p >= 0) {
+      data.w[i] += data.w[p];
+      data.wd[i] += data.wd[p];
+    }
+  }
+  for (int i = model.nv - 1; i >= 0; --i) {  // f_i = I_i wd_i + B_i w_i, summed over subtrees
+    const SpatialInertia& I = data.Iw[i];
+    const Vec6& v = data.v[i];
+    const Vec6& w = data.w[i];
+    data.f[i] = I * data.wd[i] + 0.5 * (crossForce(v, I * w) - I * crossMotion(v, w) + crossForce(w, I * v));
+  }
+  for (int i = model.nv - 1; i >= 0; --i) {
+    out[i] = data.S[i].dot(data.f[i]);
+    if (const int p = model.parent[i]; p >= 0) data.f[p] += data.f[i];
+  }
+  return Status::Ok;
+}
+
 }  // namespace omniwbc

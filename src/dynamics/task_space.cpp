@@ -4,22 +4,61 @@
 #include <cmath>
 #include <limits>
 
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
 
 namespace omniwbc {
 
 TaskSpace::TaskSpace(const Model& model, Bodies b)
     : bodies(b), offset(selectionOffset(model, b)), n(selectionSize(model, b)), J(Matrix6X::Zero(6, n)),
-      Jdot(Matrix6X::Zero(6, n)), Msel(Eigen::MatrixXd::Zero(n, n)), llt(n), MinvJt(Eigen::MatrixXd::Zero(n, 6)),
+      Jdot(Matrix6X::Zero(6, n)), Msel(Eigen::MatrixXd::Zero(n, n)), MinvJt(Eigen::MatrixXd::Zero(n, 6)),
       Jbar(Eigen::MatrixXd::Zero(n, 6)), N(Eigen::MatrixXd::Zero(n, n)), CJbar(Eigen::MatrixXd::Zero(n, 6)),
-      x(Eigen::VectorXd::Zero(n)), y(Eigen::VectorXd::Zero(n)) {}
+      x(Eigen::VectorXd::Zero(n)), y(Eigen::VectorXd::Zero(n)), y_full(Eigen::VectorXd::Zero(model.nv)),
+      Cy_full(Eigen::VectorXd::Zero(model.nv)) {}
 
 namespace {
+// A plain Cholesky for the small (n <= ~30) selection: Eigen's dynamic-size LLT
+// and triangular solves spend most of their time in dispatch at this size
+// (measured: 3x slower on the 10-DOF robot). Lower triangle of A -> L.
+bool choleskyInPlace(Eigen::MatrixXd& A) {
+  const int n = static_cast<int>(A.rows());
+  for (int j = 0; j < n; ++j) {
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0)) return false;
+    const double l = std::sqrt(d);
+    A(j, j) = l;
+    for (int i = j + 1; i < n; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
+      A(i, j) = s / l;
+    }
+  }
+  return true;
+}
+
+/// B <- (L L^T)^-1 B, column by column.
+template <typename Mat>
+void choleskySolveInPlace(const Eigen::MatrixXd& L, Mat& B) {
+  const int n = static_cast<int>(L.rows());
+  for (int c = 0; c < B.cols(); ++c) {
+    for (int i = 0; i < n; ++i) {  // L y = b
+      double s = B(i, c);
+      for (int k = 0; k < i; ++k) s -= L(i, k) * B(k, c);
+      B(i, c) = s / L(i, i);
+    }
+    for (int i = n - 1; i >= 0; --i) {  // L^T x = y
+      double s = B(i, c);
+      for (int k = i + 1; k < n; ++k) s -= L(k, i) * B(k, c);
+      B(i, c) = s / L(i, i);
+    }
+  }
+}
+
 Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
   if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
   ts.Msel = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
-  ts.llt.compute(ts.Msel);
-  return ts.llt.info() == Eigen::Success ? Status::Ok : Status::Singular;
+  return choleskyInPlace(ts.Msel) ? Status::Ok : Status::Singular;
 }
 
 /// J-dot of the selected columns for a point (in S) on a body, from the spatial
@@ -57,7 +96,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   }
   ts.J = data.J.middleCols(ts.offset, ts.n);
   ts.MinvJt = ts.J.transpose();
-  ts.llt.solveInPlace(ts.MinvJt);
+  choleskySolveInPlace(ts.Msel, ts.MinvJt);
   // Small products: coefficient-based (lazyProduct) beats the blocked GEMM path here.
   ts.Lambda_inv.noalias() = ts.J.lazyProduct(ts.MinvJt);
   ts.regularised = false;
@@ -102,15 +141,31 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   ts.Jbar.noalias() = ts.MinvJt.lazyProduct(ts.Lambda);  // eq. 2.53b
   ts.N.setIdentity();
   ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81
-  if (opt.with_mu) {
+  if (opt.with_mu || opt.with_jdot) {
     const Frame& f = model.frames[frame];
     selectedJacobianDerivative(model, data, f.body, data.oMi[f.body].act(f.placement.p), ts);
+  }
+  if (opt.with_mu) {
     // mu = J-bar^T C J-bar - Lambda J-dot J-bar (eq. 2.53c with J-bar^T M J-bar = Lambda).
     ts.CJbar.noalias() = data.C.block(ts.offset, ts.offset, ts.n, ts.n).lazyProduct(ts.Jbar);
     ts.mu.noalias() = ts.Jbar.transpose().lazyProduct(ts.CJbar);
     const Mat6 JdJbar = ts.Jdot.lazyProduct(ts.Jbar);
     ts.mu.noalias() -= ts.Lambda * JdJbar;
   }
+  return Status::Ok;
+}
+
+Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept {
+  out.setZero();
+  if (!v.allFinite()) return Status::NonFinite;
+  if (ts.y_full.size() != model.nv) return Status::InvalidSize;
+  ts.x.noalias() = ts.Jbar * v;  // J-bar v
+  ts.y_full.setZero();
+  ts.y_full.segment(ts.offset, ts.n) = ts.x;
+  if (const Status s = coriolisProduct(model, data, ts.y_full, ts.Cy_full); s != Status::Ok) return s;
+  out.noalias() = ts.Jbar.transpose() * ts.Cy_full.segment(ts.offset, ts.n);
+  const Vec6 jd = ts.Jdot * ts.x;
+  out.noalias() -= ts.Lambda * jd;
   return Status::Ok;
 }
 
@@ -125,7 +180,7 @@ Status reflectedMass(const Model& model, Data& data, int body, const Vec3& point
   // u^T J_tr M^-1 J_tr^T u with x = J_tr^T u.
   ws.x.noalias() = data.J.block(0, ws.offset, 3, ws.n).transpose() * (u / norm);
   ws.y = ws.x;
-  ws.llt.solveInPlace(ws.y);
+  choleskySolveInPlace(ws.Msel, ws.y);
   const double inv = ws.x.dot(ws.y);
   if (!(inv > 1e-15)) return Status::Singular;
   mass = 1.0 / inv;  // eq. 2.83

@@ -29,7 +29,7 @@ Data::Data(const Model& model)
     : oMi(model.nv), oMf(model.frames.size()), axis(model.nv, Vec3::Zero()),
       omega(model.nv, Vec3::Zero()), vel(model.nv, Vec3::Zero()), J(Matrix6X::Zero(6, model.nv)),
       S(model.nv, Vec6::Zero()), v(model.nv, Vec6::Zero()), a(model.nv, Vec6::Zero()), f(model.nv, Vec6::Zero()),
-      Sdot(model.nv, Vec6::Zero()), Iw(model.nv), Ic(model.nv), Bc(model.nv, Mat6::Zero()),
+      Sdot(model.nv, Vec6::Zero()), w(model.nv, Vec6::Zero()), wd(model.nv, Vec6::Zero()), Iw(model.nv), Ic(model.nv), Bc(model.nv, Mat6::Zero()),
       Ic6(model.nv, Mat6::Zero()), M(Eigen::MatrixXd::Zero(model.nv, model.nv)),
       C(Eigen::MatrixXd::Zero(model.nv, model.nv)), tau(Eigen::VectorXd::Zero(model.nv)),
       bias(Eigen::VectorXd::Zero(model.nv)), gravity(Eigen::VectorXd::Zero(model.nv)),

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "omniwbc/control/damping_design.hpp"
+#include "omniwbc/control/admittance.hpp"
 #include "omniwbc/control/impedance_law.hpp"
 #include "omniwbc/description/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"

@@ -105,7 +105,7 @@ TEST(PoseError, BadInputGivesAStatusAndAZeroError) {
   DesiredPose d;
   PoseError e;
   d.q.coeffs() << 0, 0, 0, 2;  // not unit
-  EXPECT_EQ(poseError(SE3(), Vec6::Zero(), d, e), Status::InvalidSize);
+  EXPECT_EQ(poseError(SE3(), Vec6::Zero(), d, e), Status::NotUnitQuaternion);
   EXPECT_TRUE(e.x.isZero(0.0));
   d.q = Eigen::Quaterniond::Identity();
   d.p.x() = NAN;

@@ -1,6 +1,9 @@
 #include "support/test_robots.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
 #include "omniwbc/description/robot_loader.hpp"
 
@@ -35,6 +38,14 @@ Eigen::VectorXd randomVelocity(const Model& model, std::mt19937& rng, double sca
   Eigen::VectorXd v(model.nv);
   for (int i = 0; i < model.nv; ++i) v[i] = u(rng);
   return v;
+}
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read " + path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace omniwbc::test

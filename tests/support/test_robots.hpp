@@ -9,6 +9,8 @@
 namespace omniwbc::test {
 
 std::string sourcePath(const std::string& relative);
+/// The whole text of a file (throws std::runtime_error if unreadable).
+std::string readFile(const std::string& path);
 
 struct NamedRobot {
   std::string label;

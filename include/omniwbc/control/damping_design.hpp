@@ -8,6 +8,10 @@ namespace omniwbc {
 /// with the symmetric square roots of Lambda and K. Exact per-axis damping ratios
 /// when Lambda and K share eigenvectors; robust near singularities.
 Mat6 factorizationDamping(const Mat6& Lambda, const Mat6& K, const Vec6& xi) noexcept;
+/// The same with K^1/2 given (it changes only with K: compute it once).
+Mat6 factorizationDampingSqrtK(const Mat6& Lambda, const Mat6& K_sqrt, const Vec6& xi) noexcept;
+/// Symmetric positive semi-definite square root (negative eigenvalues clipped to 0).
+Mat6 symmetricSqrt(const Mat6& A) noexcept;
 
 /// Double diagonalization (eq. 2.64, corrected): Lambda = Q Q^T, K = Q diag(k) Q^T,
 /// D = Q diag(2 xi_i sqrt(k_i)) Q^T, so every mode of Lambda x'' + D x' + K x = 0

@@ -13,8 +13,25 @@ namespace omniwbc {
 /// feed-forward must be added to give the closed loop of eq. 3.10 (docs/control.md).
 /// K and D are in D's axes. `feed_forward` = false drops the Lambda, mu terms.
 /// tau has ts.n entries. Needs computeAllTerms, computeTaskSpace (mu only if with_mu).
+/// mu_v_t: if given, the product mu v_t in S axes (taskCoriolisProduct of the
+/// S-axes v_t), used instead of ts.mu, so that mu need not be formed.
 Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
-                       const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau) noexcept;
+                       const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau,
+                       const Vec6* mu_v_t = nullptr) noexcept;
+
+/// Inertia shaping (eq. 2.61, in D axes, with the measured external wrench F_ext
+/// at the task point, [force; moment] in S): F = Lambda v_t-dot + mu (J_x qd)
+/// - Lambda Lambda_d^-1 (K x-tilde + D x-tilde-dot) + (Lambda Lambda_d^-1 - I) F_ext,
+/// which gives Lambda_d x-tilde-ddot + D x-tilde-dot + K x-tilde = F_ext. The
+/// Coriolis term takes the whole task velocity J_x qd = x-tilde-dot + v_t, so mu
+/// cancels (thesis 2.61). Lambda_d_inv in D axes. D should be designed with Lambda_d.
+/// mu_v: if given, mu (J_x qd) in S axes, used instead of ts.mu.
+Status impedanceTorqueShaped(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
+                             const Mat6& K, const Mat6& D, const Mat6& Lambda_d_inv, const Vec6& F_ext_S,
+                             Eigen::Ref<Eigen::VectorXd> tau, const Vec6* mu_v = nullptr) noexcept;
+
+/// Task-space matrix from S axes into D axes: diag(R^T, R^T) A diag(R, R).
+Mat6 taskMatrixInD(const Mat3& R_SD, const Mat6& A) noexcept;
 
 /// tau_n = -N M grad V with grad V = [k_v qd_v; k_p (q_a - q_a,d) + k_d qd_a] (eqs. 3.11-3.12)
 /// over the selection's coordinates. kp, kd: gains per selected coordinate (the
@@ -25,12 +42,5 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
                        const Eigen::Ref<const Eigen::VectorXd>& q_desired, const Eigen::Ref<const Eigen::VectorXd>& kp,
                        const Eigen::Ref<const Eigen::VectorXd>& kd, Eigen::Ref<Eigen::VectorXd> work,
                        Eigen::Ref<Eigen::VectorXd> tau) noexcept;
-
-/// Admittance interface, first stage (eq. 3.13): the base acceleration that the
-/// base torques tau_v (3 entries) would produce in free motion,
-/// qdd_v,cmd = (M_v + M_a,up)^-1 (tau_v - C_v qd_v), with the base block of
-/// data.C (coriolisMatrix). Needs crba/computeAllTerms and coriolisMatrix.
-Status admittanceAcceleration(const Model& model, const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
-                              const Eigen::Vector3d& tau_v, Eigen::Vector3d& qdd_cmd) noexcept;
 
 }  // namespace omniwbc

@@ -26,7 +26,7 @@ struct PoseError {
 };
 
 /// Error of the end-effector pose (X_SE, its twist [p-dot; omega] in S) from the
-/// desired pose. NonFinite for NaN input, InvalidSize for a quaternion whose
+/// desired pose. NonFinite for NaN input, NotUnitQuaternion for a quaternion whose
 /// norm is not 1 within 1e-6; the error is then zero.
 Status poseError(const SE3& X_SE, const Vec6& twist_E, const DesiredPose& desired, PoseError& out) noexcept;
 

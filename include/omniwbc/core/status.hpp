@@ -11,6 +11,7 @@ enum class Status : std::uint8_t {
   UnknownIndex,       ///< a body, frame or joint index out of range
   Singular,           ///< a matrix that must be invertible is (numerically) singular
   NotAvailable,       ///< the robot lacks the feature (e.g. no mecanum wheels)
+  NotUnitQuaternion,  ///< a quaternion whose norm is not 1 (within 1e-6)
 };
 
 /// Human-readable name of a status, e.g. "non-finite value".

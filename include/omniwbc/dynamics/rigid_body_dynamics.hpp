@@ -27,6 +27,10 @@ Status gravityTorques(const Model& model, Data& data, const VecRef& q) noexcept;
 /// Christoffel symmetry C(q, x) y = C(q, y) x.
 Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const VecRef& qd) noexcept;
 
+/// out = C(q, qd) y without forming C (the same Christoffel-consistent C as
+/// coriolisMatrix), in O(n): C y = sum_i J_i^T (I_i J-dot_i y + B_i J_i y).
+/// Needs computeAllTerms (or rnea/nonLinearEffects) at (q, qd) first; out has nv entries.
+Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::Ref<Eigen::VectorXd> out) noexcept;
 /// Forward dynamics -> data.qdd = M^-1 (tau + tau_ext - C qd - g). Also leaves
 /// data.M, data.M_llt and data.bias. Singular if M is not positive definite.
 Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,

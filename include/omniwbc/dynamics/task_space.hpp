@@ -16,6 +16,7 @@ struct TaskSpaceOptions {
   double damping = 0.0;
   double threshold = 1e-3;
   bool with_mu = true;  ///< compute mu (needs data.C and J-dot)
+  bool with_jdot = false;  ///< compute J-dot (implied by with_mu), for taskCoriolisProduct
 };
 
 /// Workspace and results for one selection (allocate once, reuse every cycle).
@@ -26,8 +27,7 @@ struct TaskSpace {
   int offset, n;                    ///< selected coordinates: [offset, offset + n)
   Matrix6X J;                       ///< 6 x n Jacobian of the selection, in S
   Matrix6X Jdot;                    ///< 6 x n
-  Eigen::MatrixXd Msel;             ///< n x n
-  Eigen::LLT<Eigen::MatrixXd> llt;
+  Eigen::MatrixXd Msel;             ///< n x n; after computeTaskSpace its lower triangle holds L, M = L L^T
   Eigen::MatrixXd MinvJt;           ///< n x 6
   Mat6 Lambda_inv = Mat6::Zero();
   Mat6 Lambda = Mat6::Zero();       ///< eq. 2.53a
@@ -36,6 +36,7 @@ struct TaskSpace {
   Eigen::MatrixXd N;                ///< n x n null-space projector of eq. 2.81
   Eigen::MatrixXd CJbar;            ///< n x 6 scratch
   Eigen::VectorXd x, y;             ///< n scratch
+  Eigen::VectorXd y_full, Cy_full;  ///< nv scratch of taskCoriolisProduct
   /// Conditioning of Lambda^-1. Exact eigenvalue ratio when the eigen-decomposition
   /// ran (robust mode near a singularity, or a failed Cholesky); otherwise the
   /// ratio of the Cholesky pivots, an estimate. Infinite when singular.
@@ -51,6 +52,11 @@ struct TaskSpace {
 /// (and zero outputs) if Lambda^-1 is singular and damping is off.
 Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
                         const TaskSpaceOptions& options = {}) noexcept;
+
+/// mu v without forming C or mu (eq. 2.53c applied to a vector):
+/// mu v = J-bar^T C (J-bar v) - Lambda J-dot (J-bar v), with C y from coriolisProduct.
+/// v and out in S axes. Needs computeTaskSpace with with_jdot (or with_mu).
+Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept;
 
 /// Reflected mass along the unit direction u at a point fixed on a body (eq. 2.83):
 /// m_u = 1 / (u^T J_tr M^-1 J_tr^T u), with M and J of the selection. Needs

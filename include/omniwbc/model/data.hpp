@@ -25,6 +25,7 @@ struct Data {
   std::vector<Vec6> S;                ///< joint motion subspaces
   std::vector<Vec6> v, a, f;          ///< body velocities, accelerations, forces
   std::vector<Vec6> Sdot;             ///< time derivatives of S
+  std::vector<Vec6> w, wd;            ///< scratch of coriolisProduct (J_i y, J-dot_i y)
   std::vector<SpatialInertia> Iw;     ///< body inertias
   std::vector<SpatialInertia> Ic;     ///< composite (subtree) inertias
   std::vector<Mat6> Bc;               ///< composite Coriolis factors (coriolisMatrix)

@@ -1,0 +1,78 @@
+#pragma once
+// The whole-body Cartesian impedance controller (section 3.3) as a
+// middleware-free class: built once (allocates, may throw), then update() at
+// the control rate (allocation-free, exception-free, bounded time).
+//
+//   tau = tau_imp + tau_n                        (control law under 3.9, 3.11)
+//   base rows -> eq. 3.13 -> integrated base velocity -> wheel speeds
+//   arm rows  -> torque (or the arm admittance for a velocity/position arm)
+//
+// Bad input (NaN/Inf state, a non-unit quaternion, a wrong size) gives the safe
+// output: base velocity command 0, arm torque = gravity compensation at the
+// last valid configuration (the torque-rate limit still applies), and the
+// status says why. The controller never emits NaN.
+#include <cstdint>
+
+#include "omniwbc/control/controller_config.hpp"
+#include "omniwbc/control/pose_error.hpp"
+
+namespace omniwbc {
+
+struct ControllerOutput {
+  Eigen::VectorXd tau;              ///< nv; arm rows: the torques to send; base rows: tau_v
+  Eigen::Vector3d base_acceleration = Eigen::Vector3d::Zero();  ///< eq. 3.13, rates in S
+  Eigen::Vector3d base_velocity = Eigen::Vector3d::Zero();      ///< command, rates in S
+  Eigen::Vector3d base_twist = Eigen::Vector3d::Zero();         ///< command, (v_x, v_y, omega_z) in V
+  Eigen::VectorXd wheel_speeds;     ///< n_w, rad/s
+  Eigen::VectorXd arm_velocity, arm_position;  ///< n_a, for ArmInterface Velocity/Position
+  PoseError error;
+  Status status = Status::Ok;
+  std::uint32_t limits = 0;         ///< LimitFlag bits that clipped this cycle
+  double condition = 0;             ///< conditioning of Lambda^-1
+  bool safe_output = false;         ///< the safe output replaced the law
+};
+
+class Controller {
+ public:
+  /// Throws omniwbc::Error for a configuration that does not fit the model.
+  Controller(const Model& model, ControllerConfig config);
+
+  /// One control cycle from the measured state (nv each) and the set point.
+  /// wrench_ext: the measured external wrench at the task point ([force; moment]
+  /// in S), used by inertia shaping (nullptr = none).
+  Status update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                const DesiredPose& desired, const Vec6* wrench_ext = nullptr) noexcept;
+  const ControllerOutput& output() const noexcept { return out_; }
+
+  /// Restarts the admittance integrators from a measured state (nv each).
+  void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+  /// Run-time changes; InvalidSize / NonFinite leave the old values.
+  Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
+  Status setStiffness(const Mat6& K) noexcept;
+
+  const ControllerConfig& config() const noexcept { return cfg_; }
+  const Model& model() const noexcept { return model_; }
+  const Data& data() const noexcept { return data_; }
+  const TaskSpace& taskSpace() const noexcept { return ts_; }
+  const Mat6& damping() const noexcept { return D_; }  ///< D_d of the last cycle, D axes
+
+ private:
+  Status runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                const DesiredPose& desired, const Vec6* wrench_ext) noexcept;
+  void safeOutput(Status why) noexcept;
+  void limitArmTorques() noexcept;
+
+  const Model& model_;
+  ControllerConfig cfg_;
+  Data data_;
+  TaskSpace ts_;
+  BaseAdmittance base_;
+  ArmAdmittance arm_;
+  ControllerOutput out_;
+  Mat6 D_ = Mat6::Zero(), Lambda_d_inv_ = Mat6::Identity(), K_sqrt_ = Mat6::Zero();
+  Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_;
+  long cycle_ = 0;
+  bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
+};
+
+}  // namespace omniwbc

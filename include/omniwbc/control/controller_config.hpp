@@ -1,0 +1,53 @@
+#pragma once
+// Configuration of the whole-body impedance controller (section 3.3), chosen
+// when the controller is built; the posture and the gains can change at run time.
+#include "omniwbc/control/admittance.hpp"
+#include "omniwbc/dynamics/task_space.hpp"
+
+namespace omniwbc {
+
+enum class DampingDesign { Factorization, DoubleDiagonalization };  ///< eqs. 2.67, 2.64
+enum class ArmInterface { Torque, Velocity, Position };             ///< what the arm accepts
+
+struct ImpedanceGains {
+  Mat6 K = Vec6(800, 800, 800, 60, 60, 60).asDiagonal();  ///< SPD, principal axes constant in D
+  Vec6 xi = Vec6::Ones();                                  ///< damping ratio per axis (> 0)
+  DampingDesign design = DampingDesign::Factorization;
+};
+
+/// The potential-field task of eqs. 3.11-3.12, one entry per coordinate (nv):
+/// stiffness kp on the arm joints (base entries ignored) and damping kd on all.
+struct PostureGains {
+  bool enabled = true;
+  Eigen::VectorXd q_desired;  ///< nv (base entries ignored); empty = the first state seen
+  Eigen::VectorXd kp, kd;     ///< nv
+};
+
+struct InertiaShaping {
+  bool enabled = false;  ///< needs the measured external wrench in every update
+  Mat6 Lambda_d = Mat6::Identity();  ///< desired task inertia in D axes, SPD
+};
+
+struct ControllerConfig {
+  Bodies mode = Bodies::Whole;  ///< Base (arm held), Arm (base held) or Whole
+  int frame = -1;               ///< task frame; -1: the tool for Arm/Whole, V for Base
+  double dt = 1e-3;             ///< control period, s
+  ImpedanceGains impedance;
+  bool feed_forward = true;     ///< Lambda v_t-dot + mu v_t
+  PostureGains posture;
+  InertiaShaping shaping;
+  TaskSpaceOptions task_space;  ///< robust mode near singularities (forced on for Base)
+  // Admittance interface of the velocity-controlled base (eq. 3.13).
+  BaseCommandLimits base_limits;
+  Eigen::Vector3d base_virtual_damping = Eigen::Vector3d::Zero();  ///< N s/m, N s/m, N m s/rad in V; 0 = thesis
+  int base_decimation = 1;      ///< the base command is updated every this many cycles
+  ArmInterface arm_interface = ArmInterface::Torque;
+  bool limit_torque = true;       ///< clip to the model's tau_max
+  bool limit_torque_rate = true;  ///< clip to the model's taud_max (1000 Nm/s on the Panda)
+};
+
+/// Checks a configuration against a model; throws omniwbc::Error naming the field.
+/// Fills the defaults (frame, posture vectors) and returns the completed copy.
+ControllerConfig completeConfig(const Model& model, ControllerConfig config);
+
+}  // namespace omniwbc

@@ -1,0 +1,58 @@
+#pragma once
+// The simulated robot: the project's whole-body forward dynamics (eq. 3.1)
+// integrated by semi-implicit (symplectic) Euler, with the base driven like a
+// real velocity-controlled base, by a low-level velocity loop on the base
+// command, or (for comparison with the thesis' Simulink runs) by torque.
+#include "omniwbc/core/status.hpp"
+#include "omniwbc/model/data.hpp"
+
+namespace omniwbc {
+
+enum class BaseDrive {
+  Velocity,  ///< tau_v = (M_v + M_a,up) / T_b (v_cmd - qd_v): a first-order loop of time constant T_b
+  Torque,    ///< tau_v is applied as it is (an ideal torque-controlled base)
+  Locked,    ///< the base does not move (qd_v = 0); only the arm is integrated
+};
+
+struct PlantConfig {
+  double dt = 1e-3;                 ///< integration step, s
+  BaseDrive base_drive = BaseDrive::Velocity;
+  double base_time_constant = 0.05; ///< T_b of the velocity loop, s
+  bool torque_limits = true;        ///< clip arm torques to the model's tau_max
+  double divergence_speed = 100.0;  ///< |qd_i| above this (m/s or rad/s) counts as divergence
+};
+
+class Plant {
+ public:
+  /// Throws omniwbc::Error for a non-positive dt or time constant.
+  Plant(const Model& model, PlantConfig config = {});
+
+  /// Sets the state (nv each); InvalidSize / NonFinite otherwise.
+  Status reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+
+  /// One step of dt: the arm rows of tau are the actuator torques; the base rows
+  /// are used only with BaseDrive::Torque; base_velocity_cmd (rates in S) only with
+  /// BaseDrive::Velocity; tau_ext (nv) the generalized external forces (J^T F).
+  /// Returns NonFinite if the state diverged (NaN, or a speed above divergence_speed);
+  /// the state is then left at the last finite values.
+  Status step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& base_velocity_cmd,
+              const Eigen::Ref<const Eigen::VectorXd>& tau_ext) noexcept;
+
+  const Eigen::VectorXd& q() const noexcept { return q_; }
+  const Eigen::VectorXd& qd() const noexcept { return qd_; }
+  const Eigen::VectorXd& qdd() const noexcept { return data_.qdd; }
+  const Eigen::VectorXd& appliedTorque() const noexcept { return tau_applied_; }  ///< incl. the base loop
+  double time() const noexcept { return t_; }
+  const PlantConfig& config() const noexcept { return cfg_; }
+  Data& data() noexcept { return data_; }
+
+ private:
+  const Model& model_;
+  PlantConfig cfg_;
+  Data data_;
+  Eigen::VectorXd q_, qd_, tau_applied_, qd_next_, rhs_;
+  Eigen::LLT<Eigen::MatrixXd> arm_llt_;
+  double t_ = 0;
+};
+
+}  // namespace omniwbc

@@ -1,0 +1,206 @@
+#include "omniwbc/control/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniwbc/control/damping_design.hpp"
+#include "omniwbc/control/impedance_law.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+
+namespace omniwbc {
+
+Controller::Controller(const Model& model, ControllerConfig config)
+    : model_(model), cfg_(completeConfig(model, std::move(config))), data_(model), ts_(model, cfg_.mode),
+      base_(model), arm_(model) {
+  const int nv = model.nv, na = model.armDofs();
+  out_.tau = Eigen::VectorXd::Zero(nv);
+  out_.wheel_speeds = Eigen::VectorXd::Zero(static_cast<int>(model.wheels.size()));
+  out_.arm_velocity = Eigen::VectorXd::Zero(na);
+  out_.arm_position = Eigen::VectorXd::Zero(na);
+  tau_sel_ = Eigen::VectorXd::Zero(ts_.n);
+  tau_n_ = Eigen::VectorXd::Zero(ts_.n);
+  work_ = Eigen::VectorXd::Zero(ts_.n);
+  tau_prev_ = Eigen::VectorXd::Zero(nv);
+  q_valid_ = Eigen::VectorXd::Zero(nv);
+  posture_from_state_ = cfg_.posture.q_desired.size() == 0;
+  if (posture_from_state_) cfg_.posture.q_desired = Eigen::VectorXd::Zero(nv);
+  if (cfg_.shaping.enabled) Lambda_d_inv_ = cfg_.shaping.Lambda_d.llt().solve(Mat6::Identity());
+  K_sqrt_ = symmetricSqrt(cfg_.impedance.K);
+}
+
+void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  if (q.size() != model_.nv || qd.size() != model_.nv || !q.allFinite() || !qd.allFinite()) return;
+  base_.reset(cfg_.mode == Bodies::Arm ? Eigen::Vector3d::Zero() : Eigen::Vector3d(qd.head<3>()));
+  arm_.reset(q.tail(model_.armDofs()), qd.tail(model_.armDofs()));
+  cycle_ = 0;
+}
+
+Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
+  if (q_desired.size() != model_.nv) return Status::InvalidSize;
+  if (!q_desired.allFinite()) return Status::NonFinite;
+  cfg_.posture.q_desired = q_desired;
+  posture_from_state_ = false;
+  return Status::Ok;
+}
+
+Status Controller::setStiffness(const Mat6& K) noexcept {
+  if (!K.allFinite()) return Status::NonFinite;
+  if (!K.isApprox(K.transpose(), 1e-9) || Eigen::LLT<Mat6>(K).info() != Eigen::Success) return Status::Singular;
+  cfg_.impedance.K = K;
+  K_sqrt_ = symmetricSqrt(K);
+  return Status::Ok;
+}
+
+Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                          const DesiredPose& desired, const Vec6* wrench_ext) noexcept {
+  out_.limits = 0;
+  out_.safe_output = false;
+  Status s = Status::Ok;
+  if (q.size() != model_.nv || qd.size() != model_.nv)
+    s = Status::InvalidSize;
+  else if (!q.allFinite() || !qd.allFinite() || (wrench_ext && !wrench_ext->allFinite()))
+    s = Status::NonFinite;
+  else if (cfg_.shaping.enabled && !wrench_ext)
+    s = Status::NotAvailable;
+  if (s == Status::Ok) s = runLaw(q, qd, desired, wrench_ext);
+  if (s != Status::Ok) safeOutput(s);
+  out_.status = s;
+  ++cycle_;
+  return s;
+}
+
+Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                          const DesiredPose& desired, const Vec6* wrench_ext) noexcept {
+  const int nv = model_.nv, nb = model_.n_base, o = ts_.offset, n = ts_.n;
+  if (posture_from_state_) {
+    cfg_.posture.q_desired = q;
+    posture_from_state_ = false;
+  }
+  if (Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame); s != Status::Ok) return s;
+  q_valid_ = q;
+  have_valid_ = true;
+  // mu enters only as mu v (the feed-forward), and C only as C y: both come from
+  // O(n) products (coriolisProduct) instead of forming C and mu.
+  const bool need_mu = cfg_.feed_forward || cfg_.shaping.enabled;
+  const bool has_base = cfg_.mode != Bodies::Arm;
+  TaskSpaceOptions opt = cfg_.task_space;
+  opt.with_mu = false;
+  opt.with_jdot = need_mu;
+  if (Status s = computeTaskSpace(model_, data_, cfg_.frame, ts_, opt); s != Status::Ok) return s;
+  out_.condition = ts_.condition;
+  const Vec6 twist = data_.J * qd;  // the whole task-frame twist (the held bodies may still move)
+  if (Status s = poseError(data_.oMf[cfg_.frame], twist, desired, out_.error); s != Status::Ok) return s;
+  const Mat3& R = out_.error.R_SD;
+  Vec6 mu_v = Vec6::Zero();
+  if (need_mu) {
+    // Feed-forward: mu v_t; inertia shaping: mu (J_x qd) = mu (x-tilde-dot + v_t). In S axes.
+    const Vec6 v_D = cfg_.shaping.enabled ? Vec6(out_.error.xd + out_.error.v_t) : out_.error.v_t;
+    Vec6 v_S;
+    v_S << R * v_D.head<3>(), R * v_D.tail<3>();
+    if (!v_S.isZero(0.0))
+      if (Status s = taskCoriolisProduct(model_, data_, ts_, v_S, mu_v); s != Status::Ok) return s;
+  }
+
+  // Primary task (control law under 3.9, or 2.61 with inertia shaping).
+  const Mat6 Lambda_design = cfg_.shaping.enabled ? cfg_.shaping.Lambda_d : taskMatrixInD(R, ts_.Lambda);
+  D_ = cfg_.impedance.design == DampingDesign::Factorization
+           ? factorizationDampingSqrtK(Lambda_design, K_sqrt_, cfg_.impedance.xi)
+           : doubleDiagonalizationDamping(Lambda_design, cfg_.impedance.K, cfg_.impedance.xi);
+  const Status law = cfg_.shaping.enabled
+                         ? impedanceTorqueShaped(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, Lambda_d_inv_,
+                                                 *wrench_ext, tau_sel_, &mu_v)
+                         : impedanceTorque(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, cfg_.feed_forward,
+                                           tau_sel_, &mu_v);
+  if (law != Status::Ok) return law;
+  // Secondary task (eqs. 3.11-3.12), not for the base alone (3 DOF, no redundancy).
+  if (cfg_.posture.enabled && cfg_.mode != Bodies::Base) {
+    if (Status s = nullspaceTorque(model_, data_, ts_, q, qd, cfg_.posture.q_desired, cfg_.posture.kp.segment(o, n),
+                                   cfg_.posture.kd.segment(o, n), work_, tau_n_);
+        s != Status::Ok)
+      return s;
+    tau_sel_ += tau_n_;
+  }
+  out_.tau.setZero();
+  out_.tau.segment(o, n) = tau_sel_;
+  if (cfg_.mode == Bodies::Base) {  // the arm is held: gravity plus a joint-space PD to the posture
+    for (int j = nb; j < nv; ++j)
+      out_.tau[j] = data_.gravity[j] - cfg_.posture.kp[j] * (q[j] - cfg_.posture.q_desired[j]) -
+                    cfg_.posture.kd[j] * qd[j];
+  }
+
+  // Admittance interface of the base (eq. 3.13), at its own rate.
+  if (has_base) {
+    if (cycle_ % cfg_.base_decimation == 0) {
+      const double phi = q[2], c = std::cos(phi), s = std::sin(phi);
+      Eigen::Matrix3d Rv = Eigen::Matrix3d::Identity();
+      Rv.topLeftCorner<2, 2>() << c, -s, s, c;
+      const Eigen::Vector3d damping_force =
+          Rv * cfg_.base_virtual_damping.asDiagonal() * Rv.transpose() * base_.velocity();
+      // C_v qd_v: the base rows of C(q, qd) [qd_v; 0] (eq. 3.13).
+      ts_.y_full.setZero();
+      ts_.y_full.head<3>() = qd.head<3>();
+      if (Status st = coriolisProduct(model_, data_, ts_.y_full, ts_.Cy_full); st != Status::Ok) return st;
+      if (Status st = admittanceAccelerationFrom(data_, ts_.Cy_full.head<3>(), out_.tau.head<3>(),
+                                                 out_.base_acceleration, damping_force);
+          st != Status::Ok)
+        return st;
+      out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
+    }
+    out_.base_velocity = base_.velocity();
+    out_.base_twist = base_.bodyTwist(q[2]);
+    if (!model_.wheels.empty()) base_.wheelSpeeds(model_, q[2], out_.wheel_speeds);
+  } else {
+    out_.base_acceleration.setZero();
+    out_.base_velocity.setZero();
+    out_.base_twist.setZero();
+    out_.wheel_speeds.setZero();
+  }
+  limitArmTorques();
+  if (cfg_.arm_interface != ArmInterface::Torque && model_.armDofs() > 0) {
+    out_.limits |= arm_.step(model_, data_, out_.tau.tail(model_.armDofs()), cfg_.dt);
+    out_.arm_velocity = arm_.velocity();
+    out_.arm_position = arm_.position();
+  }
+  if (!out_.tau.allFinite() || !out_.base_velocity.allFinite() || !out_.wheel_speeds.allFinite())
+    return Status::NonFinite;
+  return Status::Ok;
+}
+
+void Controller::limitArmTorques() noexcept {
+  for (int j = model_.n_base; j < model_.nv; ++j) {
+    const JointLimits& l = model_.limits[j];
+    double t = out_.tau[j];
+    if (cfg_.limit_torque && std::abs(t) > l.tau_max) {
+      t = std::copysign(l.tau_max, t);
+      out_.limits |= kTorqueClipped;
+    }
+    if (cfg_.limit_torque_rate && have_prev_ && std::isfinite(l.taud_max)) {
+      const double step = l.taud_max * cfg_.dt;
+      const double lo = tau_prev_[j] - step, hi = tau_prev_[j] + step;
+      if (t < lo || t > hi) {
+        t = std::clamp(t, lo, hi);
+        out_.limits |= kTorqueRateClipped;
+      }
+    }
+    out_.tau[j] = t;
+  }
+  tau_prev_ = out_.tau;
+  have_prev_ = true;
+}
+
+void Controller::safeOutput(Status) noexcept {
+  out_.safe_output = true;
+  out_.tau.setZero();
+  if (have_valid_ && gravityTorques(model_, data_, q_valid_) == Status::Ok && data_.gravity.allFinite())
+    out_.tau.tail(model_.armDofs()) = data_.gravity.tail(model_.armDofs());
+  base_.reset(Eigen::Vector3d::Zero());
+  out_.base_acceleration.setZero();
+  out_.base_velocity.setZero();
+  out_.base_twist.setZero();
+  out_.wheel_speeds.setZero();
+  limitArmTorques();
+  out_.arm_velocity.setZero();  // a velocity/position arm holds its last position command
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,61 @@
+#include "omniwbc/control/controller_config.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+
+namespace omniwbc {
+
+namespace {
+void require(bool ok, const std::string& field, const std::string& problem) {
+  if (!ok) throw Error("controller." + field, problem);
+}
+bool spd(const Mat6& A) {
+  if (!A.allFinite() || !A.isApprox(A.transpose(), 1e-9)) return false;
+  return Eigen::SelfAdjointEigenSolver<Mat6>(A).eigenvalues().minCoeff() > 0;
+}
+void fillVector(Eigen::VectorXd& v, int n, double value, const std::string& field) {
+  if (v.size() == 0) v = Eigen::VectorXd::Constant(n, value);
+  require(v.size() == n, field, fmt::format("has {} entries, the model has {} coordinates", v.size(), n));
+  require(v.allFinite() && (v.array() >= 0).all(), field, "entries must be finite and >= 0");
+}
+}  // namespace
+
+ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
+  const int nf = static_cast<int>(model.frames.size());
+  if (c.mode != Bodies::Arm)
+    require(model.n_base == Model::kBaseDofs, "mode", "base and whole-body modes need a mobile base");
+  require(model.armDofs() > 0 || c.mode == Bodies::Base, "mode", "arm and whole-body modes need an arm");
+  if (c.frame < 0) c.frame = c.mode == Bodies::Base ? model.vehicle_frame : model.tool_frame;
+  require(c.frame >= 0 && c.frame < nf, "frame", fmt::format("index {} out of range (0..{})", c.frame, nf - 1));
+  require(std::isfinite(c.dt) && c.dt > 0, "dt", "must be positive");
+  require(spd(c.impedance.K), "impedance.K", "must be symmetric positive definite");
+  require(c.impedance.xi.allFinite() && (c.impedance.xi.array() > 0).all(), "impedance.xi", "must be positive");
+  if (c.shaping.enabled) require(spd(c.shaping.Lambda_d), "shaping.Lambda_d", "must be symmetric positive definite");
+  fillVector(c.posture.kp, model.nv, 0.0, "posture.kp");
+  fillVector(c.posture.kd, model.nv, 0.0, "posture.kd");
+  if (c.posture.q_desired.size() != 0) {
+    require(c.posture.q_desired.size() == model.nv, "posture.q_desired",
+            fmt::format("has {} entries, the model has {} coordinates", c.posture.q_desired.size(), model.nv));
+    require(c.posture.q_desired.allFinite(), "posture.q_desired", "not finite");
+  }
+  require((c.base_limits.v_max.array() > 0).all() && (c.base_limits.a_max.array() > 0).all(), "base_limits",
+          "velocity and acceleration limits must be positive");
+  require(c.base_virtual_damping.allFinite() && (c.base_virtual_damping.array() >= 0).all(),
+          "base_virtual_damping", "must be finite and >= 0");
+  require(c.base_decimation >= 1, "base_decimation", "must be >= 1");
+  require(c.task_space.damping >= 0 && c.task_space.threshold > 0, "task_space", "damping >= 0, threshold > 0");
+  // The base alone spans 3 of the 6 task directions: Lambda^-1 has rank 3 and the
+  // robust mode (zero eigenvalues -> 0) gives its pseudo-inverse.
+  if (c.mode == Bodies::Base && c.task_space.damping == 0) {
+    c.task_space.damping = 1e-3;
+    c.task_space.threshold = 1e-6;
+  }
+  if (c.arm_interface != ArmInterface::Torque)
+    require(c.mode != Bodies::Base, "arm_interface", "a velocity/position arm needs mode arm or whole");
+  return c;
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,71 @@
+#include "omniwbc/sim/plant.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+
+namespace omniwbc {
+
+Plant::Plant(const Model& model, PlantConfig config)
+    : model_(model), cfg_(config), data_(model), q_(Eigen::VectorXd::Zero(model.nv)),
+      qd_(Eigen::VectorXd::Zero(model.nv)), tau_applied_(Eigen::VectorXd::Zero(model.nv)),
+      qd_next_(Eigen::VectorXd::Zero(model.nv)), rhs_(Eigen::VectorXd::Zero(model.armDofs())),
+      arm_llt_(model.armDofs()) {
+  if (!(cfg_.dt > 0) || !std::isfinite(cfg_.dt)) throw Error("plant.dt", "must be positive");
+  if (cfg_.base_drive == BaseDrive::Velocity && !(cfg_.base_time_constant > 0))
+    throw Error("plant.base_time_constant", "must be positive");
+  if (!(cfg_.divergence_speed > 0)) throw Error("plant.divergence_speed", "must be positive");
+}
+
+Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  if (q.size() != model_.nv || qd.size() != model_.nv) return Status::InvalidSize;
+  if (!q.allFinite() || !qd.allFinite()) return Status::NonFinite;
+  q_ = q;
+  qd_ = qd;
+  t_ = 0;
+  return Status::Ok;
+}
+
+Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& v_cmd,
+                   const Eigen::Ref<const Eigen::VectorXd>& tau_ext) noexcept {
+  const int nv = model_.nv, nb = model_.n_base;
+  if (tau.size() != nv || tau_ext.size() != nv) return Status::InvalidSize;
+  if (!tau.allFinite() || !tau_ext.allFinite() || !v_cmd.allFinite()) return Status::NonFinite;
+  tau_applied_ = tau;
+  for (int j = nb; j < nv && cfg_.torque_limits; ++j)
+    tau_applied_[j] = std::clamp(tau_applied_[j], -model_.limits[j].tau_max, model_.limits[j].tau_max);
+  if (nb > 0 && cfg_.base_drive == BaseDrive::Velocity) {
+    // The base's own velocity loop: a force proportional to the velocity error,
+    // scaled by the base inertia so that every axis responds with T_b.
+    if (Status s = crba(model_, data_, q_); s != Status::Ok) return s;
+    tau_applied_.head(nb).noalias() =
+        data_.M.topLeftCorner(nb, nb) * ((v_cmd.head(nb) - qd_.head(nb)) / cfg_.base_time_constant);
+  }
+  if (nb > 0 && cfg_.base_drive == BaseDrive::Locked) {
+    // M_a qdd_a = tau_a + tau_ext,a - b_a with qd_v = qdd_v = 0.
+    qd_.head(nb).setZero();
+    tau_applied_.head(nb).setZero();
+    const int na = nv - nb;
+    if (Status s = crba(model_, data_, q_); s != Status::Ok) return s;
+    if (Status s = nonLinearEffects(model_, data_, q_, qd_); s != Status::Ok) return s;
+    arm_llt_.compute(data_.M.bottomRightCorner(na, na));
+    if (arm_llt_.info() != Eigen::Success) return Status::Singular;
+    rhs_ = tau_applied_.tail(na) + tau_ext.tail(na) - data_.bias.tail(na);
+    arm_llt_.solveInPlace(rhs_);
+    data_.qdd.setZero();
+    data_.qdd.tail(na) = rhs_;
+  } else if (Status s = forwardDynamics(model_, data_, q_, qd_, tau_applied_, tau_ext); s != Status::Ok) {
+    return s;
+  }
+  // Semi-implicit Euler: velocity first, then position with the new velocity.
+  qd_next_ = qd_ + cfg_.dt * data_.qdd;
+  if (!qd_next_.allFinite() || qd_next_.cwiseAbs().maxCoeff() > cfg_.divergence_speed) return Status::NonFinite;
+  qd_ = qd_next_;
+  q_ += cfg_.dt * qd_;
+  t_ += cfg_.dt;
+  return Status::Ok;
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,68 @@
+// The O(n) products C y and mu v against the formed matrices.
+#include <gtest/gtest.h>
+
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/dynamics/task_space.hpp"
+#include "support/alloc_counter.hpp"
+#include "support/test_robots.hpp"
+
+namespace omniwbc {
+namespace {
+
+TEST(CoriolisProduct, EqualsTheMatrixTimesTheVectorOnEveryRobot) {
+  std::mt19937 rng(11);
+  for (const auto& [label, m] : test::allTestRobots()) {
+    Data d(m);
+    Eigen::VectorXd out(m.nv);
+    for (int k = 0; k < 20; ++k) {
+      const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng),
+                            y = test::randomVelocity(m, rng);
+      coriolisMatrix(m, d, q, qd);
+      const Eigen::VectorXd expected = d.C * y;
+      computeAllTerms(m, d, q, qd, m.tool_frame);
+      ASSERT_EQ(coriolisProduct(m, d, y, out), Status::Ok);
+      EXPECT_LT((out - expected).norm(), 1e-10 * std::max(1.0, expected.norm())) << label;
+    }
+  }
+}
+
+TEST(CoriolisProduct, TaskSpaceProductEqualsMuTimesTheVector) {
+  std::mt19937 rng(12);
+  for (const auto& [label, m] : test::allTestRobots()) {
+    Data d(m);
+    for (const Bodies b : {Bodies::Whole, Bodies::Arm}) {
+      TaskSpace ts(m, b);
+      for (int k = 0; k < 10; ++k) {
+        const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
+        Vec6 v;
+        v.setRandom();
+        computeAllTerms(m, d, q, qd, m.tool_frame);
+        coriolisMatrix(m, d, q, qd);
+        if (computeTaskSpace(m, d, m.tool_frame, ts) != Status::Ok) continue;
+        const Vec6 expected = ts.mu * v;
+        Vec6 out;
+        TaskSpaceOptions opt;
+        opt.with_mu = false;
+        opt.with_jdot = true;
+        ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, ts, opt), Status::Ok);
+        ASSERT_EQ(taskCoriolisProduct(m, d, ts, v, out), Status::Ok);
+        EXPECT_LT((out - expected).norm(), 1e-8 * std::max(1.0, expected.norm())) << label;
+      }
+    }
+  }
+}
+
+TEST(CoriolisProduct, IsAllocationFree) {
+  const Model m = test::allTestRobots().front().model;
+  Data d(m);
+  std::mt19937 rng(1);
+  const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
+  Eigen::VectorXd out(m.nv);
+  computeAllTerms(m, d, q, qd, m.tool_frame);
+  test::AllocationScope scope;
+  coriolisProduct(m, d, qd, out);
+  EXPECT_EQ(scope.count(), 0u);
+}
+
+}  // namespace
+}  // namespace omniwbc
