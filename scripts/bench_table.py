@@ -20,6 +20,7 @@ else:
 
 median = {}
 allocs = {}
+percentiles = {}
 for b in data["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
@@ -27,6 +28,8 @@ for b in data["benchmarks"]:
     median[name] = b["real_time"] if b["time_unit"] == "ns" else b["real_time"] * 1e3
     if "allocs_per_iter" in b:
         allocs[name] = b["allocs_per_iter"]
+    if "p99_us" in b:
+        percentiles[name] = (b["p50_us"], b["p99_us"])
 
 rows = defaultdict(dict)
 for name, t in median.items():
@@ -41,7 +44,8 @@ print(f"machine: {data['context'].get('num_cpus')} x {data['context'].get('mhz_p
 print("| robot | quantity | omniwbc (ns) | KDL (ns) | MuJoCo (ns) | KDL / omniwbc | MuJoCo / omniwbc | allocs/call |")
 print("|---|---|---:|---:|---:|---:|---:|---:|")
 order = ["panda7", "rbkairos10", "chain7", "chain14", "chain28"]
-quantities = ["jacobian", "jdot_qd", "mass_matrix", "bias", "gravity", "model_all", "coriolis_matrix", "task_space"]
+quantities = ["jacobian", "jdot_qd", "mass_matrix", "bias", "gravity", "model_all", "coriolis_matrix", "task_space",
+              "controller_step"]
 for robot in order:
     for q in quantities:
         r = rows.get((robot, q))
@@ -51,3 +55,7 @@ for robot in order:
         ratio = lambda p: f"{p / o:.2f}x" if p else "-"
         a = allocs.get(f"omniwbc/{q}/{robot}")
         print(f"| {robot} | {q} | {fmt(o)} | {fmt(k)} | {fmt(m)} | {ratio(k)} | {ratio(m)} | {a:g} |")
+
+for name, (p50, p99) in sorted(percentiles.items()):
+    print(f"\n{name}: per-call median {p50:.2f} us, 99th percentile {p99:.2f} us "
+          f"(medians over the repetitions)")
