@@ -29,43 +29,34 @@ Status admittanceAccelerationFrom(const Data& data, const Eigen::Vector3d& corio
   return Status::Ok;
 }
 
-namespace {
-Eigen::Matrix3d planarRotation(double phi) {
-  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-  const double c = std::cos(phi), s = std::sin(phi);
-  R(0, 0) = c;
-  R(0, 1) = -s;
-  R(1, 0) = s;
-  R(1, 1) = c;
-  return R;
-}
-}  // namespace
-
 BaseAdmittance::BaseAdmittance(const Model&) {}
 
 std::uint32_t BaseAdmittance::step(double phi, const Eigen::Vector3d& qdd_cmd, double dt,
                                    const BaseCommandLimits& limits) noexcept {
   std::uint32_t flags = 0;
   if (!qdd_cmd.allFinite() || !(dt > 0) || !std::isfinite(phi)) return flags;
-  const Eigen::Matrix3d R = planarRotation(phi);  // S rates = R * V twist
-  Eigen::Vector3d a_V = R.transpose() * qdd_cmd;
+  Eigen::Vector3d a_V = bodyTwistFromBaseRates(phi, qdd_cmd);
   for (int i = 0; i < 3; ++i)
     if (std::abs(a_V[i]) > limits.a_max[i]) {
       a_V[i] = std::copysign(limits.a_max[i], a_V[i]);
       flags |= kBaseAccelerationClipped;
     }
-  Eigen::Vector3d v_V = R.transpose() * qd_cmd_ + dt * a_V;
+  Eigen::Vector3d v_V = bodyTwistFromBaseRates(phi, qd_cmd_) + dt * a_V;
   for (int i = 0; i < 3; ++i)
     if (std::abs(v_V[i]) > limits.v_max[i]) {
       v_V[i] = std::copysign(limits.v_max[i], v_V[i]);
       flags |= kBaseVelocityClipped;
     }
-  qd_cmd_ = R * v_V;
+  qd_cmd_ = baseRatesFromBodyTwist(phi, v_V);
   return flags;
 }
 
 Eigen::Vector3d BaseAdmittance::bodyTwist(double phi) const noexcept {
-  return planarRotation(phi).transpose() * qd_cmd_;
+  return bodyTwistFromBaseRates(phi, qd_cmd_);
+}
+
+Eigen::Vector3d BaseAdmittance::dampingForce(double phi, const Eigen::Vector3d& damping_V) const noexcept {
+  return baseRatesFromBodyTwist(phi, damping_V.cwiseProduct(bodyTwistFromBaseRates(phi, qd_cmd_)));
 }
 
 Status BaseAdmittance::wheelSpeeds(const Model& model, double phi, Eigen::Ref<Eigen::VectorXd> out) const noexcept {

@@ -132,11 +132,8 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   // Admittance interface of the base (eq. 3.13), at its own rate.
   if (has_base) {
     if (cycle_ % cfg_.base_decimation == 0) {
-      const double phi = q[2], c = std::cos(phi), s = std::sin(phi);
-      Eigen::Matrix3d Rv = Eigen::Matrix3d::Identity();
-      Rv.topLeftCorner<2, 2>() << c, -s, s, c;
-      const Eigen::Vector3d damping_force =
-          Rv * cfg_.base_virtual_damping.asDiagonal() * Rv.transpose() * base_.velocity();
+      const double phi = q[2];
+      const Eigen::Vector3d damping_force = base_.dampingForce(phi, cfg_.base_virtual_damping);
       // C_v qd_v: the base rows of C(q, qd) [qd_v; 0] (eq. 3.13).
       ts_.y_full.setZero();
       ts_.y_full.head<3>() = qd.head<3>();

@@ -16,10 +16,7 @@ Status wheelSpeedsFromBodyTwist(const Model& model, const Eigen::Vector3d& twist
 Status wheelSpeedsFromBaseRates(const Model& model, double phi, const Eigen::Vector3d& qd_v,
                                 Eigen::Ref<Eigen::VectorXd> wheel_speeds) noexcept {
   if (!std::isfinite(phi)) return Status::NonFinite;
-  // Body twist = R(phi)^T [x-dot, y-dot], phi-dot (the rotation factor of eq. 2.27).
-  const double c = std::cos(phi), s = std::sin(phi);
-  const Eigen::Vector3d twist(c * qd_v.x() + s * qd_v.y(), -s * qd_v.x() + c * qd_v.y(), qd_v.z());
-  return wheelSpeedsFromBodyTwist(model, twist, wheel_speeds);
+  return wheelSpeedsFromBodyTwist(model, bodyTwistFromBaseRates(phi, qd_v), wheel_speeds);
 }
 
 Status bodyTwistFromWheelSpeeds(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& wheel_speeds,
@@ -57,6 +54,12 @@ Status wheelConstraintMatrix(const Model& m, double phi, Eigen::Ref<Eigen::Matri
 Eigen::Vector3d baseRatesFromBodyTwist(double phi, const Eigen::Vector3d& twist_V) noexcept {
   const double c = std::cos(phi), s = std::sin(phi);
   return {c * twist_V.x() - s * twist_V.y(), s * twist_V.x() + c * twist_V.y(), twist_V.z()};
+}
+
+Eigen::Vector3d bodyTwistFromBaseRates(double phi, const Eigen::Vector3d& qd_v) noexcept {
+  // R(phi)^T [x-dot, y-dot], phi-dot (the rotation factor of eq. 2.27).
+  const double c = std::cos(phi), s = std::sin(phi);
+  return {c * qd_v.x() + s * qd_v.y(), -s * qd_v.x() + c * qd_v.y(), qd_v.z()};
 }
 
 }  // namespace omniwbc

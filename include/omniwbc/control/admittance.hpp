@@ -54,6 +54,8 @@ class BaseAdmittance {
   std::uint32_t step(double phi, const Eigen::Vector3d& qdd_cmd, double dt, const BaseCommandLimits& limits) noexcept;
   const Eigen::Vector3d& velocity() const noexcept { return qd_cmd_; }  ///< in S
   Eigen::Vector3d bodyTwist(double phi) const noexcept;                 ///< in V
+  /// Virtual damping force in S for damping coefficients in V's axes: R diag(d) R^T qd_cmd.
+  Eigen::Vector3d dampingForce(double phi, const Eigen::Vector3d& damping_V) const noexcept;
   /// Wheel speed commands for the current velocity command (NotAvailable without wheels).
   Status wheelSpeeds(const Model& model, double phi, Eigen::Ref<Eigen::VectorXd> out) const noexcept;
 

@@ -27,5 +27,7 @@ Status wheelConstraintMatrix(const Model& wheel_model, double phi, Eigen::Ref<Ei
 
 /// Base coordinate rates in S from a body twist in V: rotate by phi.
 Eigen::Vector3d baseRatesFromBodyTwist(double phi, const Eigen::Vector3d& twist_V) noexcept;
+/// Body twist in V from base coordinate rates in S: rotate by -phi (the inverse).
+Eigen::Vector3d bodyTwistFromBaseRates(double phi, const Eigen::Vector3d& qd_v) noexcept;
 
 }  // namespace omniwbc
