@@ -57,6 +57,13 @@ add_library(omniwbc
   src/control/controller_config.cpp
   src/control/controller.cpp
   src/sim/plant.cpp
+  src/sim/scenario_loader.cpp
+  src/sim/scenario_trajectory.cpp
+  src/sim/wrench_profile.cpp
+  src/sim/sensor.cpp
+  src/sim/sim_log.cpp
+  src/sim/simulator.cpp
+  src/sim/metrics.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::omniwbc ALIAS omniwbc)
@@ -80,9 +87,18 @@ function(omniwbc_enable_ipo target)
 endfunction()
 omniwbc_enable_ipo(omniwbc)
 
+# The report's replay script is embedded in the tool.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/apps/omniwbc/report/viewer.js OMNIWBC_VIEWER_JS)
+configure_file(cmake/report_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/report/viewer.js)
+
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
-  apps/omniwbc/cmd_demo.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
-  apps/omniwbc/cmd_identify.cpp)
+  apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
+  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp
+  apps/omniwbc/report/run_files.cpp apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
+target_compile_definitions(omniwbc_cli PRIVATE
+  OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(omniwbc_cli PRIVATE omniwbc nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)

@@ -13,13 +13,17 @@ int main(int argc, char** argv) {
   omniwbc::cli::addDynCommand(app);
   omniwbc::cli::addExportCommand(app);
   omniwbc::cli::addIdentifyCommand(app);
+  omniwbc::cli::addSimCommand(app);
   omniwbc::cli::addDemoCommand(app);
+  omniwbc::cli::addInfoCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
     return app.exit(e);
+  } catch (const CLI::RuntimeError& e) {
+    return e.get_exit_code();  // the command has printed why
   } catch (const CLI::ParseError& e) {
     std::cerr << "omniwbc: " << e.what() << " (see --help)\n";
     return 2;

@@ -6,6 +6,7 @@
 #include "omniwbc/control/damping_design.hpp"
 #include "omniwbc/control/impedance_law.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
 
 namespace omniwbc {
 
@@ -24,6 +25,9 @@ Controller::Controller(const Model& model, ControllerConfig config)
   q_valid_ = Eigen::VectorXd::Zero(nv);
   posture_from_state_ = cfg_.posture.q_desired.size() == 0;
   if (posture_from_state_) cfg_.posture.q_desired = Eigen::VectorXd::Zero(nv);
+  q_ref_ = cfg_.posture.q_desired;
+  qd_ref_ = Eigen::VectorXd::Zero(nv);
+  if (!posture_from_state_) postureChanged();
   if (cfg_.shaping.enabled) Lambda_d_inv_ = cfg_.shaping.Lambda_d.llt().solve(Mat6::Identity());
   K_sqrt_ = symmetricSqrt(cfg_.impedance.K);
 }
@@ -41,7 +45,35 @@ Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired
   if (!q_desired.allFinite()) return Status::NonFinite;
   cfg_.posture.q_desired = q_desired;
   posture_from_state_ = false;
+  postureChanged();
   return Status::Ok;
+}
+
+void Controller::postureChanged() noexcept {
+  q_ref_ = cfg_.posture.q_desired;
+  qd_ref_.setZero();
+  if (!cfg_.posture.base_follows_task) return;
+  // ^V T_E at the desired arm posture: forward kinematics with the base at the origin.
+  q_ref_.head<3>().setZero();
+  bodyPlacements(model_, data_, q_ref_);
+  const Frame& f = model_.frames[cfg_.frame];
+  X_VE_posture_ = data_.oMi[Model::kChassisBody].inverse() * (data_.oMi[f.body] * f.placement);
+  q_ref_ = cfg_.posture.q_desired;
+}
+
+void Controller::baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept {
+  // ^S T_V,ref = ^S T_D (^V T_E)^-1, projected on the plane (x, y, yaw), and its
+  // rates from the desired twist: p-dot_V = v_D - omega_D x (p_D - p_V), phi-dot = omega_z.
+  const Mat3 R = desired.q.toRotationMatrix() * X_VE_posture_.R.transpose();
+  const Vec3 p_V = desired.p - R * X_VE_posture_.p;
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  q_ref_[0] = p_V.x();
+  q_ref_[1] = p_V.y();
+  q_ref_[2] = q[2] + std::remainder(yaw - q[2], 2.0 * M_PI);
+  const Vec3 v_V = desired.v - desired.w.cross(desired.p - p_V);
+  qd_ref_[0] = v_V.x();
+  qd_ref_[1] = v_V.y();
+  qd_ref_[2] = desired.w.z();
 }
 
 Status Controller::setStiffness(const Mat6& K) noexcept {
@@ -76,6 +108,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (posture_from_state_) {
     cfg_.posture.q_desired = q;
     posture_from_state_ = false;
+    postureChanged();
   }
   if (Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame); s != Status::Ok) return s;
   q_valid_ = q;
@@ -115,8 +148,9 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (law != Status::Ok) return law;
   // Secondary task (eqs. 3.11-3.12), not for the base alone (3 DOF, no redundancy).
   if (cfg_.posture.enabled && cfg_.mode != Bodies::Base) {
-    if (Status s = nullspaceTorque(model_, data_, ts_, q, qd, cfg_.posture.q_desired, cfg_.posture.kp.segment(o, n),
-                                   cfg_.posture.kd.segment(o, n), work_, tau_n_);
+    if (cfg_.posture.base_follows_task) baseReference(q, desired);
+    if (Status s = nullspaceTorque(model_, data_, ts_, q, qd, q_ref_, cfg_.posture.kp.segment(o, n),
+                                   cfg_.posture.kd.segment(o, n), work_, tau_n_, &qd_ref_);
         s != Status::Ok)
       return s;
     tau_sel_ += tau_n_;

@@ -36,6 +36,8 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   if (c.shaping.enabled) require(spd(c.shaping.Lambda_d), "shaping.Lambda_d", "must be symmetric positive definite");
   fillVector(c.posture.kp, model.nv, 0.0, "posture.kp");
   fillVector(c.posture.kd, model.nv, 0.0, "posture.kd");
+  require(!c.posture.base_follows_task || (c.mode == Bodies::Whole && model.n_base > 0), "posture.base_follows_task",
+          "needs the whole-body mode of a mobile manipulator");
   if (c.posture.q_desired.size() != 0) {
     require(c.posture.q_desired.size() == model.nv, "posture.q_desired",
             fmt::format("has {} entries, the model has {} coordinates", c.posture.q_desired.size(), model.nv));

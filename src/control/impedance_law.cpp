@@ -1,5 +1,7 @@
 #include "omniwbc/control/impedance_law.hpp"
 
+#include <cmath>
+
 namespace omniwbc {
 
 Mat6 taskMatrixInD(const Mat3& R, const Mat6& A) noexcept {
@@ -69,15 +71,18 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
                        const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                        const Eigen::Ref<const Eigen::VectorXd>& q_desired, const Eigen::Ref<const Eigen::VectorXd>& kp,
                        const Eigen::Ref<const Eigen::VectorXd>& kd, Eigen::Ref<Eigen::VectorXd> work,
-                       Eigen::Ref<Eigen::VectorXd> tau) noexcept {
+                       Eigen::Ref<Eigen::VectorXd> tau, const Eigen::VectorXd* qd_desired) noexcept {
   const int n = ts.n, o = ts.offset;
+  if (qd_desired && qd_desired->size() != model.nv) return Status::InvalidSize;
   if (q.size() != model.nv || qd.size() != model.nv || q_desired.size() != model.nv || kp.size() != n ||
       kd.size() != n || work.size() != n || tau.size() != n)
     return Status::InvalidSize;
   for (int i = 0; i < n; ++i) {
     const int j = o + i;
-    const bool base = j < model.n_base;  // eq. 3.12: only damping on the base coordinates
-    work[i] = (base ? 0.0 : kp[i] * (q[j] - q_desired[j])) + kd[i] * qd[j];
+    double dq = q[j] - q_desired[j];
+    if (model.n_base > 0 && j == 2) dq = std::remainder(dq, 2.0 * M_PI);  // the base yaw
+    const double dqd = qd[j] - (qd_desired ? (*qd_desired)[j] : 0.0);
+    work[i] = kp[i] * dq + kd[i] * dqd;
   }
   if (!work.allFinite()) return Status::NonFinite;
   tau.noalias() = data.M.block(o, o, n, n) * work;  // M grad V (eq. 3.11)

@@ -61,6 +61,8 @@ class Controller {
                 const DesiredPose& desired, const Vec6* wrench_ext) noexcept;
   void safeOutput(Status why) noexcept;
   void limitArmTorques() noexcept;
+  void postureChanged() noexcept;
+  void baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept;
 
   const Model& model_;
   ControllerConfig cfg_;
@@ -71,6 +73,8 @@ class Controller {
   ControllerOutput out_;
   Mat6 D_ = Mat6::Zero(), Lambda_d_inv_ = Mat6::Identity(), K_sqrt_ = Mat6::Zero();
   Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_;
+  Eigen::VectorXd q_ref_, qd_ref_;  // posture reference (base entries follow the task)
+  SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   long cycle_ = 0;
   bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
 };

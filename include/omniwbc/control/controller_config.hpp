@@ -16,11 +16,16 @@ struct ImpedanceGains {
 };
 
 /// The potential-field task of eqs. 3.11-3.12, one entry per coordinate (nv):
-/// stiffness kp on the arm joints (base entries ignored) and damping kd on all.
+/// stiffness kp and damping kd. The thesis only damps the base (base kp = 0).
+/// With base_follows_task, the base entries of the posture follow the set
+/// point: the base pose at which the arm, in its desired posture, would put the
+/// task frame on the desired pose (and that pose's rates), so a base stiffness
+/// kp pulls the base along instead of leaving it to drift (docs/control.md).
 struct PostureGains {
   bool enabled = true;
-  Eigen::VectorXd q_desired;  ///< nv (base entries ignored); empty = the first state seen
-  Eigen::VectorXd kp, kd;     ///< nv
+  Eigen::VectorXd q_desired;  ///< nv; empty = the first state seen
+  Eigen::VectorXd kp, kd;     ///< nv; kp in 1/s^2, kd in 1/s (the gradient is weighted by M, eq. 3.11)
+  bool base_follows_task = false;  ///< Whole mode only
 };
 
 struct InertiaShaping {

@@ -33,14 +33,16 @@ Status impedanceTorqueShaped(const Model& model, const Data& data, const TaskSpa
 /// Task-space matrix from S axes into D axes: diag(R^T, R^T) A diag(R, R).
 Mat6 taskMatrixInD(const Mat3& R_SD, const Mat6& A) noexcept;
 
-/// tau_n = -N M grad V with grad V = [k_v qd_v; k_p (q_a - q_a,d) + k_d qd_a] (eqs. 3.11-3.12)
-/// over the selection's coordinates. kp, kd: gains per selected coordinate (the
-/// base entries of kp are ignored: the potential only damps the base).
-/// `work` needs ts.n entries.
+/// tau_n = -N M grad V with grad V = k_p (q - q_d) + k_d (qd - qd_d) (eqs. 3.11-3.12)
+/// over the selection's coordinates. kp, kd: gains per selected coordinate. The
+/// thesis' potential only damps the base (base kp = 0, qd_d = 0); a base
+/// stiffness towards a moving base reference (q_d, qd_d) is the extension of
+/// PostureGains::base_follows_task. The yaw difference is wrapped to (-pi, pi].
+/// qd_desired: nv entries, nullptr = 0. `work` needs ts.n entries.
 Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts,
                        const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                        const Eigen::Ref<const Eigen::VectorXd>& q_desired, const Eigen::Ref<const Eigen::VectorXd>& kp,
                        const Eigen::Ref<const Eigen::VectorXd>& kd, Eigen::Ref<Eigen::VectorXd> work,
-                       Eigen::Ref<Eigen::VectorXd> tau) noexcept;
+                       Eigen::Ref<Eigen::VectorXd> tau, const Eigen::VectorXd* qd_desired = nullptr) noexcept;
 
 }  // namespace omniwbc

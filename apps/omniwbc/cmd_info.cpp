@@ -1,5 +1,5 @@
-// omniwbc demo: the main job. Until the controller exists it prints the
-// default robot's kinematic summary (or that of --robot).
+// omniwbc info: the kinematic and dynamic summary of a robot (the default one
+// or --robot).
 #include <iostream>
 
 #include <fmt/format.h>
@@ -15,7 +15,7 @@
 namespace omniwbc::cli {
 
 namespace {
-void runDemo(const std::string& robot) {
+void runInfo(const std::string& robot) {
   const Model model = loadRobotOption(robot);
   Data data(model);
   // A typical ready pose of the arm; zero for other arms.
@@ -88,11 +88,11 @@ void runDemo(const std::string& robot) {
 }
 }  // namespace
 
-void addDemoCommand(CLI::App& app) {
+void addInfoCommand(CLI::App& app) {
   auto robot = std::make_shared<std::string>();
-  CLI::App* c = app.add_subcommand("demo", "Run the default demo (currently: the robot's kinematic summary)");
+  CLI::App* c = app.add_subcommand("info", "kinematic and dynamic summary of a robot");
   c->add_option("--robot", *robot, "Robot file (.yaml or .urdf); default: the embedded RB-KAIROS+ Panda");
-  c->callback([robot] { runDemo(*robot); });
+  c->callback([robot] { runInfo(*robot); });
 }
 
 }  // namespace omniwbc::cli

@@ -1,0 +1,162 @@
+// omniwbc sim SCENARIO --out DIR: runs every variant of a scenario file in the
+// built-in simulator and writes the CSV logs, metrics.json, the plots and
+// report.html (docs/simulator.md). omniwbc demo runs the default scenario.
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+
+#include <unistd.h>
+
+#include <fmt/format.h>
+
+#include "cli_common.hpp"
+#include "commands.hpp"
+#include "omniwbc/core/error.hpp"
+#include "report/plots.hpp"
+#include "report/report_html.hpp"
+#include "report/run_files.hpp"
+
+namespace omniwbc::cli {
+namespace {
+
+struct SimOptions {
+  std::string scenario;
+  std::string out = "omniwbc-out";
+  std::vector<std::string> variants;  // empty = all
+  bool quiet = false;
+  bool plots = true;
+};
+
+class Progress {
+ public:
+  Progress(bool enabled, std::string label) : enabled_(enabled), label_(std::move(label)) {}
+  void operator()(double f) {
+    if (!enabled_) return;
+    const int pct = static_cast<int>(f * 100.0);
+    if (pct == last_) return;
+    last_ = pct;
+    const int bar = pct / 4;
+    std::fprintf(stderr, "\r  %-24s [%-25s] %3d %%", label_.c_str(), std::string(bar, '#').c_str(), pct);
+    if (pct >= 100) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  bool enabled_;
+  std::string label_;
+  int last_ = -1;
+};
+
+/// Runs a scenario file; returns the process exit status (0 ok, 3 a run diverged).
+int runScenarioFile(const SimOptions& opt, bool print_summary) {
+  std::vector<Scenario> scenarios;
+  try {
+    scenarios = loadScenarios(opt.scenario);
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  }
+  if (!opt.variants.empty()) {
+    std::vector<Scenario> picked;
+    for (const std::string& v : opt.variants) {
+      bool found = false;
+      for (const Scenario& s : scenarios)
+        if (s.label() == v) {
+          picked.push_back(s);
+          found = true;
+        }
+      if (!found) {
+        std::string names;
+        for (const Scenario& s : scenarios) names += (names.empty() ? "" : ", ") + s.label();
+        throw UsageError(fmt::format("{}: no variant '{}' (the file has: {})", opt.scenario, v, names));
+      }
+    }
+    scenarios = picked;
+  }
+  const bool want_plots = opt.plots && scenarios.front().outputs.plots;
+  if (want_plots && !report::gnuplotAvailable())
+    throw UsageError("gnuplot is not installed (apt-get install gnuplot-nox, or pass --no-plots)");
+  std::filesystem::create_directories(opt.out);
+  const bool show_progress = !opt.quiet && isatty(STDERR_FILENO);
+  if (!opt.quiet)
+    std::cerr << fmt::format("omniwbc sim: {} ({} variant{})\n", opt.scenario, scenarios.size(),
+                             scenarios.size() == 1 ? "" : "s");
+  std::vector<std::unique_ptr<Model>> models;
+  std::vector<std::unique_ptr<Simulator>> sims;
+  std::vector<report::RunRecord> runs;
+  int status = 0;
+  for (const Scenario& s : scenarios) {
+    try {
+      models.push_back(std::make_unique<Model>(scenarioModel(s)));
+      sims.push_back(std::make_unique<Simulator>(*models.back(), s));
+    } catch (const Error& e) {
+      throw UsageError(fmt::format("{} [{}]: {}", s.source, s.label(), e.what()));
+    }
+    Progress progress(show_progress, s.label());
+    report::RunRecord run;
+    run.sim = sims.back().get();
+    run.result = sims.back()->run([&](double f) { progress(f); });
+    run.metrics = computeMetrics(*sims.back(), run.result);
+    run.file_stem = report::fileStem(s.label());
+    if (!run.result.completed()) {
+      std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", s.label(), run.result.message);
+      status = 3;
+    }
+    report::writeFileAtomically((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(),
+                                report::csvLog(*run.sim, s.outputs.log_rate_hz));
+    runs.push_back(std::move(run));
+  }
+  std::vector<std::string> plots;
+  if (want_plots) plots = report::renderPlots(runs, opt.out);
+  report::writeFileAtomically((std::filesystem::path(opt.out) / "metrics.json").string(),
+                              report::scenarioJson(runs).dump(2) + "\n");
+  report::writeFileAtomically((std::filesystem::path(opt.out) / "report.html").string(),
+                              report::reportHtml(runs, plots));
+  if (print_summary || !opt.quiet) {
+    std::cout << fmt::format("{:<22} {:>7} {:>12} {:>12} {:>10} {:>10} {:>9} {:>8}\n", "variant", "stable",
+                             "final e [m]", "max e [m]", "overshoot", "settle [s]", "max tau", "RTF");
+    for (const report::RunRecord& r : runs) {
+      const SimMetrics& m = r.metrics;
+      std::cout << fmt::format("{:<22} {:>7} {:>12.3e} {:>12.3e} {:>10.4f} {:>10} {:>9.1f} {:>8.0f}\n",
+                               r.sim->scenario().label(), m.stable ? "yes" : "NO", m.final_position_error_m,
+                               m.max_position_error_m, m.overshoot_ratio,
+                               m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
+                               m.max_abs_joint_torque_nm, m.real_time_factor);
+    }
+    std::cout << fmt::format("report: {}\n", (std::filesystem::absolute(opt.out) / "report.html").string());
+  }
+  return status;
+}
+
+}  // namespace
+
+void addSimCommand(CLI::App& app) {
+  auto opt = std::make_shared<SimOptions>();
+  CLI::App* sim = app.add_subcommand("sim", "run a scenario file in the built-in simulator and write a report");
+  sim->add_option("scenario", opt->scenario, "scenario file (YAML, docs/scenario-format.md)")->required();
+  sim->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
+  sim->add_option("--variant", opt->variants, "run only these variants (repeatable)");
+  sim->add_flag("--quiet", opt->quiet, "no progress and no table");
+  sim->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
+  sim->callback([opt] {
+    const int status = runScenarioFile(*opt, false);
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+void addDemoCommand(CLI::App& app) {
+  auto opt = std::make_shared<SimOptions>();
+  opt->scenario = OMNIWBC_DEMO_SCENARIO;
+  opt->out = "omniwbc-demo";
+  CLI::App* demo = app.add_subcommand(
+      "demo", "the main job: whole-body control with a 100 N push (scenarios/thesis/whole_body_push.yaml), report");
+  demo->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
+  demo->add_option("--scenario", opt->scenario, "another scenario file")->capture_default_str();
+  demo->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
+  demo->callback([opt] {
+    const int status = runScenarioFile(*opt, true);
+    if (status != 0) throw CLI::RuntimeError(status);
+  });
+}
+
+}  // namespace omniwbc::cli

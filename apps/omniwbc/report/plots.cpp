@@ -1,0 +1,131 @@
+#include "plots.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+
+namespace omniwbc::report {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string quoted(const std::string& s) { return "'" + s + "'"; }
+
+struct Script {
+  std::string text;
+  std::vector<std::string> outputs;  // relative to dir
+  void figure(const std::string& name, int width, int height) {
+    text += fmt::format("set terminal pngcairo noenhanced size {},{} font 'DejaVu Sans,10'\n", width, height);
+    text += fmt::format("set output {}\n", quoted("plots/" + name + ".tmp"));
+    outputs.push_back("plots/" + name);
+  }
+};
+
+/// "plot" clauses, one line per run, of column `col` (1-based) against time.
+std::string timeLines(const std::vector<RunRecord>& runs, int col, const std::string& dash = "") {
+  std::string s;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (i) s += ", ";
+    s += fmt::format("{} skip 1 using 1:{} with lines lw 1.5 lc {} {} title {}", quoted(runs[i].file_stem + ".csv"),
+                     col, i + 1, dash, quoted(runs[i].sim->scenario().label()));
+  }
+  return s;
+}
+
+}  // namespace
+
+bool gnuplotAvailable() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
+
+std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const std::string& dir) {
+  fs::create_directories(fs::path(dir) / "plots");
+  const Simulator& first = *runs.front().sim;
+  const SimLog& log = first.log();
+  const Model& model = first.model();
+  const bool moving_base = model.n_base > 0 && first.scenario().controller.mode != Bodies::Arm;
+  Script g;
+  g.text = "# Drawn by omniwbc sim from the CSV logs; run with: cd <report folder> && gnuplot plots/plots.gp\n"
+           "set datafile separator ','\nset grid\nset key outside right top\nset xlabel 'time [s]'\n";
+  const char* axes[] = {"x", "y", "z"};
+  // Tracking error per axis, in D (thesis Figs. 5.1-5.12).
+  for (const auto& [name, block, unit, label] :
+       {std::tuple{"error_position.png", log.error.at, "m", "position error"},
+        std::tuple{"error_orientation.png", log.error.at + 3, "rad", "orientation error 2 eps"}}) {
+    g.figure(name, 900, 720);
+    g.text += fmt::format("set multiplot layout 3,1 title '{} in D'\n", label);
+    for (int i = 0; i < 3; ++i) {
+      g.text += fmt::format("set ylabel '{} {} [{}]'\n", label[0] == 'p' ? "e" : "2eps", axes[i], unit);
+      g.text += "plot " + timeLines(runs, block + i + 1) + "\n";
+    }
+    g.text += "unset multiplot\n";
+  }
+  if (moving_base) {
+    g.figure("base_velocity.png", 900, 720);
+    g.text += "set multiplot layout 3,1 title 'base velocity: achieved (solid) and commanded (dashed), S rates'\n";
+    const char* names[] = {"x-dot [m/s]", "y-dot [m/s]", "phi-dot [rad/s]"};
+    for (int i = 0; i < 3; ++i) {
+      g.text += fmt::format("set ylabel '{}'\n", names[i]);
+      g.text += "plot " + timeLines(runs, log.qd.at + i + 1) + ", " +
+                timeLines(runs, log.base_cmd.at + i + 1, "dt 2") + "\n";
+    }
+    g.text += "unset multiplot\n";
+  }
+  // Paths seen from above.
+  g.figure("base_path.png", 760, 700);
+  g.text += "set title 'paths from above: base (thick), task frame (thin), set point (dashed)'\n"
+            "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\nplot ";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string f = quoted(runs[i].file_stem + ".csv"), t = quoted(runs[i].sim->scenario().label());
+    if (i) g.text += ", ";
+    if (model.n_base > 0)
+      g.text += fmt::format("{} skip 1 using {}:{} with lines lw 3 lc {} title {}, ", f, log.q.at + 1, log.q.at + 2,
+                            i + 1, t);
+    g.text += fmt::format("{} skip 1 using {}:{} with lines lw 1 lc {} notitle, ", f, log.pose_p.at + 1,
+                          log.pose_p.at + 2, i + 1);
+    g.text += fmt::format("{} skip 1 using {}:{} with lines dt 2 lc {} notitle", f, log.desired_p.at + 1,
+                          log.desired_p.at + 2, i + 1);
+  }
+  g.text += "\nset size noratio\nunset title\nset xlabel 'time [s]'\n";
+  // Arm torques per variant.
+  for (const RunRecord& r : runs) {
+    g.figure("joint_torques_" + r.file_stem + ".png", 900, 420);
+    g.text += fmt::format("set title 'applied arm joint torques: {}'\nset ylabel 'tau [Nm]'\nplot ",
+                          r.sim->scenario().label());
+    for (int j = model.n_base; j < model.nv; ++j)
+      g.text += fmt::format("{}{} skip 1 using 1:{} with lines title {}", j > model.n_base ? ", " : "",
+                            quoted(r.file_stem + ".csv"), log.tau.at + j + 1, quoted(model.joint_names[j]));
+    g.text += "\nunset title\n";
+  }
+  if (!first.scenario().disturbances.empty()) {
+    g.figure("external_force.png", 900, 360);
+    g.text += "set title 'external force, S'\nset ylabel 'F [N]'\nplot ";
+    for (int i = 0; i < 3; ++i)
+      g.text += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 title 'F{}'", i ? ", " : "",
+                            quoted(runs.front().file_stem + ".csv"), log.wrench.at + i + 1, axes[i]);
+    g.text += "\nunset title\n";
+  }
+  g.text += "unset output\n";
+  const fs::path script = fs::path(dir) / "plots" / "plots.gp";
+  writeFileAtomically(script.string(), g.text);
+  const std::string cmd = fmt::format("cd {} && gnuplot plots/plots.gp 2>&1", quoted(fs::absolute(dir).string()));
+  std::string messages;
+  if (FILE* p = popen(cmd.c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) messages += buf;
+    const int rc = pclose(p);
+    if (rc != 0) throw Error(script.string(), "gnuplot failed: " + messages);
+  } else {
+    throw Error(script.string(), "cannot start gnuplot");
+  }
+  for (const std::string& out : g.outputs) {
+    const fs::path tmp = fs::path(dir) / (out + ".tmp"), final_path = fs::path(dir) / out;
+    if (!fs::exists(tmp) || fs::file_size(tmp) == 0) throw Error(final_path.string(), "gnuplot did not draw it: " + messages);
+    fs::rename(tmp, final_path);
+  }
+  return g.outputs;
+}
+
+}  // namespace omniwbc::report

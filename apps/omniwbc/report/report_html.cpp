@@ -1,0 +1,175 @@
+#include "report_html.hpp"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
+
+namespace omniwbc::report {
+
+extern const char* const kViewerJs;
+
+namespace {
+
+nlohmann::json point(const Vec3& p) {
+  auto r = [](double v) { return std::round(v * 1e4) / 1e4; };
+  return nlohmann::json::array({r(p.x()), r(p.y()), r(p.z())});
+}
+
+std::string escape(const std::string& s) {
+  std::string o;
+  for (char c : s) {
+    switch (c) {
+      case '<': o += "&lt;"; break;
+      case '>': o += "&gt;"; break;
+      case '&': o += "&amp;"; break;
+      case '"': o += "&quot;"; break;
+      default: o += c;
+    }
+  }
+  return o;
+}
+
+nlohmann::json geometry(const Model& m) {
+  nlohmann::json g;
+  g["has_base"] = m.n_base > 0;
+  double L = 0.3, W = 0.25, r = 0.1;
+  g["wheels"] = nlohmann::json::array();
+  for (const MecanumWheel& w : m.wheels) {
+    L = std::max(L, std::abs(w.position.x()));
+    W = std::max(W, std::abs(w.position.y()) - 0.06);
+    r = w.radius;
+    g["wheels"].push_back({w.position.x(), w.position.y(), w.position.z(), w.radius});
+  }
+  // The chassis box between the wheels: from just above the wheel axles to h.
+  const double z0 = m.wheels.empty() ? 0.1 : m.wheels.front().position.z() + 0.02;
+  g["chassis"] = {2 * (L + 0.5 * r), 2 * W, z0, std::max(z0 + 0.1, m.base_height)};
+  return g;
+}
+
+}  // namespace
+
+nlohmann::json animationJson(const RunRecord& run) {
+  const Simulator& sim = *run.sim;
+  const Model& m = sim.model();
+  const SimLog& log = sim.log();
+  const double dt = sim.scenario().plant.dt;
+  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (sim.scenario().outputs.animation_fps * dt))));
+  Data data(m);
+  nlohmann::json frames = nlohmann::json::array();
+  Eigen::VectorXd wheel_angle = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.wheels.size()));
+  Eigen::VectorXd w_speed(wheel_angle.size());
+  double xmin = 1e9, xmax = -1e9, ymin = 1e9, ymax = -1e9;
+  const int n = log.rows();
+  for (int r = 0; r < n; ++r) {
+    if (m.n_base > 0 && !m.wheels.empty()) {
+      const Eigen::VectorXd qd = log.block(r, log.qd);
+      wheelSpeedsFromBaseRates(m, log.at(r, log.q, 2), qd.head<3>(), w_speed);
+      wheel_angle += dt * w_speed;
+    }
+    if (r % every != 0 && r != n - 1) continue;
+    const Eigen::VectorXd q = log.block(r, log.q);
+    forwardKinematics(m, data, q);
+    nlohmann::json f;
+    f["t"] = std::round(log.at(r, log.t) * 1e3) / 1e3;
+    if (m.n_base > 0) f["base"] = point(q.head<3>());
+    nlohmann::json arm = nlohmann::json::array();
+    const int first_arm = m.n_base;  // the mount on the chassis, then each joint origin
+    if (m.n_base > 0) arm.push_back(point(data.oMi[m.parent[first_arm]].act(m.joint_placement[first_arm].p)));
+    for (int b = first_arm; b < m.nv; ++b) arm.push_back(point(data.oMi[b].p));
+    const Vec3 tool = log.vec<3>(r, log.pose_p);
+    arm.push_back(point(tool));
+    f["arm"] = arm;
+    f["tool"] = point(tool);
+    f["desired"] = point(log.vec<3>(r, log.desired_p));
+    f["force"] = point(log.vec<3>(r, log.wrench));
+    if (wheel_angle.size() > 0) {
+      nlohmann::json a = nlohmann::json::array();
+      for (Eigen::Index i = 0; i < wheel_angle.size(); ++i) a.push_back(std::round(wheel_angle[i] * 1e3) / 1e3);
+      f["wheel_angles"] = a;
+    }
+    for (const Vec3& p : {tool, Vec3(log.vec<3>(r, log.desired_p)), Vec3(q.head<3>())}) {
+      xmin = std::min(xmin, p.x());
+      xmax = std::max(xmax, p.x());
+      ymin = std::min(ymin, p.y());
+      ymax = std::max(ymax, p.y());
+    }
+    frames.push_back(std::move(f));
+  }
+  nlohmann::json j;
+  j["label"] = sim.scenario().label();
+  j["frames"] = std::move(frames);
+  j["bounds"] = {xmin, xmax, ymin, ymax};
+  if (!run.result.completed()) j["end_message"] = run.result.message;
+  return j;
+}
+
+std::string reportHtml(const std::vector<RunRecord>& runs, const std::vector<std::string>& plots) {
+  const Scenario& s0 = runs.front().sim->scenario();
+  nlohmann::json anim;
+  anim["fps"] = s0.outputs.animation_fps;
+  anim["geometry"] = geometry(runs.front().sim->model());
+  anim["runs"] = nlohmann::json::array();
+  if (s0.outputs.animation)
+    for (const RunRecord& r : runs) anim["runs"].push_back(animationJson(r));
+  std::string anim_text = anim.dump();
+  // Keep "</script>" out of the embedded JSON.
+  for (std::size_t at = anim_text.find("</"); at != std::string::npos; at = anim_text.find("</", at + 2))
+    anim_text.replace(at, 2, "<\\/");
+
+  std::string html = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n";
+  html += fmt::format("<title>omniwbc: {}</title>\n", escape(s0.name));
+  html += R"css(<style>
+body { font-family: sans-serif; margin: 1.5em auto; max-width: 1100px; color: #222; }
+table { border-collapse: collapse; margin: 0.5em 0 1.5em; }
+td, th { border: 1px solid #ccc; padding: 3px 8px; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+.bad { background: #fdd; } .good { background: #dfd; }
+.banner { background: #b00020; color: #fff; padding: 0.6em 1em; font-weight: bold; }
+img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
+#scene { border: 1px solid #bbb; background: #f4f6f8; width: 100%; max-width: 1000px; }
+.controls { margin: 0.4em 0; } .controls input[type=range] { width: 50%; vertical-align: middle; }
+</style>
+</head>
+<body>
+)css";
+  html += fmt::format("<h1>{}</h1>\n<p>{}</p>\n<p>Scenario file: <code>{}</code>; engine: built-in simulator.</p>\n",
+                      escape(s0.name), escape(s0.description), escape(s0.source));
+  for (const RunRecord& r : runs)
+    if (!r.result.completed())
+      html += fmt::format("<p class=\"banner\">Variant '{}' did not complete: {}</p>\n", escape(r.sim->scenario().label()),
+                          escape(r.result.message));
+  html += "<h2>Metrics</h2>\n<table>\n<tr><th>variant</th><th>stable</th><th>final position error [m]</th>"
+          "<th>final orientation error [rad]</th><th>max position error [m]</th><th>rms position error [m]</th>"
+          "<th>overshoot</th><th>settling [s]</th><th>max |tau| [Nm]</th><th>deflection [m]</th><th>real-time factor</th></tr>\n";
+  for (const RunRecord& r : runs) {
+    const SimMetrics& m = r.metrics;
+    html += fmt::format(
+        "<tr><td><a href=\"{}.csv\">{}</a></td><td class=\"{}\">{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.3e}</td>"
+        "<td>{:.3e}</td><td>{:.4f}</td><td>{}</td><td>{:.1f}</td><td>{}</td><td>{:.0f}</td></tr>\n",
+        r.file_stem, escape(r.sim->scenario().label()), m.stable ? "good" : "bad", m.stable ? "yes" : "no",
+        m.final_position_error_m, m.final_orientation_error_rad, m.max_position_error_m, m.rms_position_error_m,
+        m.overshoot_ratio, m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
+        m.max_abs_joint_torque_nm, m.disturbance_deflection_m ? fmt::format("{:.4f}", *m.disturbance_deflection_m) : "-",
+        m.real_time_factor);
+  }
+  html += "</table>\n<p>All metrics, per variant: <a href=\"metrics.json\">metrics.json</a>.</p>\n";
+  html += R"html(<h2>Replay</h2>
+<div class="controls"><button id="play">pause</button> <select id="variant"></select>
+<input id="time" type="range" min="0" max="0" value="0"> <span id="clock"></span>
+<span style="color:#666">(drag to orbit, wheel to zoom)</span></div>
+<canvas id="scene" width="1000" height="600"></canvas>
+<div id="status" data-frame="0" data-drawn="0" data-errors="0">loading</div>
+)html";
+  if (!plots.empty()) {
+    html += "<h2>Plots</h2>\n";
+    for (const std::string& p : plots) html += fmt::format("<p><img src=\"{}\" alt=\"{}\"></p>\n", p, p);
+  }
+  html += "<script type=\"application/json\" id=\"animation-data\">" + anim_text + "</script>\n";
+  html += std::string("<script>\n") + kViewerJs + "</script>\n</body>\n</html>\n";
+  return html;
+}
+
+}  // namespace omniwbc::report

@@ -1,0 +1,95 @@
+#include "run_files.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+
+namespace omniwbc::report {
+
+void writeFileAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw Error(tmp, "cannot write");
+    out << text;
+    if (!out.flush()) throw Error(tmp, "write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(path, "cannot rename from " + tmp + ": " + ec.message());
+}
+
+std::string fileStem(const std::string& label) {
+  std::string s;
+  for (char c : label) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
+  while (!s.empty() && s.back() == '_') s.pop_back();
+  return s.empty() ? "run" : s;
+}
+
+std::string csvLog(const Simulator& sim, double log_rate_hz) {
+  const SimLog& log = sim.log();
+  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (log_rate_hz * sim.scenario().plant.dt))));
+  std::string out;
+  for (std::size_t i = 0; i < log.names.size(); ++i) out += (i ? "," : "") + log.names[i];
+  out += '\n';
+  const int n = log.rows();
+  for (int r = 0; r < n; ++r) {
+    if (r % every != 0 && r != n - 1) continue;
+    const double* row = &log.values[static_cast<std::size_t>(r) * log.width];
+    for (int c = 0; c < log.width; ++c) {
+      if (c) out += ',';
+      out += fmt::format("{:.9g}", row[c]);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+nlohmann::json metricsJson(const RunRecord& run) {
+  const SimMetrics& m = run.metrics;
+  nlohmann::json j;
+  j["stable"] = m.stable;
+  j["completed"] = run.result.completed();
+  j["end_time_s"] = run.result.end_time;
+  if (!run.result.message.empty()) j["message"] = run.result.message;
+  j["final_position_error_m"] = m.final_position_error_m;
+  j["final_orientation_error_rad"] = m.final_orientation_error_rad;
+  j["max_position_error_m"] = m.max_position_error_m;
+  j["rms_position_error_m"] = m.rms_position_error_m;
+  j["max_orientation_error_rad"] = m.max_orientation_error_rad;
+  j["overshoot_ratio"] = m.overshoot_ratio;
+  j["settling_time_s"] = m.settling_time_s ? nlohmann::json(*m.settling_time_s) : nlohmann::json(nullptr);
+  j["oscillations"] = m.oscillations;
+  j["max_abs_joint_torque_nm"] = m.max_abs_joint_torque_nm;
+  j["final_speed"] = m.final_speed;
+  j["base_travel_m"] = m.base_travel_m;
+  j["base_velocity_tracking_rms"] = m.base_velocity_tracking_rms;
+  j["arm_motion_after_trajectory_rad"] = m.arm_motion_after_trajectory_rad;
+  j["max_posture_deviation_rad"] = m.max_posture_deviation_rad;
+  j["disturbance_deflection_m"] =
+      m.disturbance_deflection_m ? nlohmann::json(*m.disturbance_deflection_m) : nlohmann::json(nullptr);
+  j["safe_output_cycles"] = run.result.safe_output_cycles;
+  j["limit_flags"] = run.result.limits;
+  j["real_time_factor"] = m.real_time_factor;
+  j["log"] = run.file_stem + ".csv";
+  return j;
+}
+
+nlohmann::json scenarioJson(const std::vector<RunRecord>& runs) {
+  nlohmann::json j;
+  const Scenario& s = runs.front().sim->scenario();
+  j["scenario"] = s.name;
+  j["source"] = s.source;
+  j["description"] = s.description;
+  j["engine"] = "builtin";
+  j["variants"] = nlohmann::json::object();
+  for (const RunRecord& r : runs) j["variants"][r.sim->scenario().label()] = metricsJson(r);
+  return j;
+}
+
+}  // namespace omniwbc::report

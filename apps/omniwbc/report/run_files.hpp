@@ -1,0 +1,32 @@
+#pragma once
+// Files of one `omniwbc sim` run: the CSV log, metrics.json. Each file is
+// written under a temporary name and renamed when complete, so a file with
+// its final name is never a partial one.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "omniwbc/sim/metrics.hpp"
+
+namespace omniwbc::report {
+
+/// One simulated variant with its outcome.
+struct RunRecord {
+  const Simulator* sim = nullptr;
+  SimResult result;
+  SimMetrics metrics;
+  std::string file_stem;  ///< label made safe for file names
+};
+
+/// Writes `text` to `path` through `path.tmp` + rename; throws omniwbc::Error.
+void writeFileAtomically(const std::string& path, const std::string& text);
+/// "K=50 N/m" -> "K_50_N_m".
+std::string fileStem(const std::string& label);
+/// The CSV log, decimated to log_rate_hz (every row of the log when it is higher).
+std::string csvLog(const Simulator& sim, double log_rate_hz);
+nlohmann::json metricsJson(const RunRecord& run);
+/// {scenario, description, variants: {label: metrics}}.
+nlohmann::json scenarioJson(const std::vector<RunRecord>& runs);
+
+}  // namespace omniwbc::report

@@ -1,0 +1,33 @@
+#pragma once
+// Figures of merit of one simulated run (docs/simulator.md defines each).
+#include <optional>
+
+#include "omniwbc/sim/simulator.hpp"
+
+namespace omniwbc {
+
+struct SimMetrics {
+  bool stable = false;                      ///< completed, no safe output, at rest at the end
+  double final_position_error_m = 0;
+  double final_orientation_error_rad = 0;
+  double max_position_error_m = 0;
+  double rms_position_error_m = 0;
+  double max_orientation_error_rad = 0;
+  double overshoot_ratio = 0;               ///< past the goal along the motion, / its length
+  std::optional<double> settling_time_s;    ///< after the last leg ends; none = never settles
+  int oscillations = 0;                     ///< sign changes of the error along the motion, after the last leg
+  double max_abs_joint_torque_nm = 0;       ///< arm joints, as applied
+  double final_speed = 0;                   ///< max |q-dot_i| over the last 0.5 s
+  double base_travel_m = 0;                 ///< |(x, y)| of the base, end - start
+  double base_velocity_tracking_rms = 0;    ///< rms of base command - achieved base rates (m/s, rad/s)
+  double arm_motion_after_trajectory_rad = 0;  ///< max |q_a(T) - q_a(end of the last leg)|
+  double max_posture_deviation_rad = 0;     ///< max over time of max_i |q_a,i - q_a,i(0)|
+  std::optional<double> disturbance_deflection_m;  ///< mean error over the last half of the push plateau
+  double real_time_factor = 0;              ///< simulated s per wall s
+};
+
+/// Computes the metrics from a recorded run; settle_band_m: the settling band
+/// (default: 2 % of the motion, at least 1 mm).
+SimMetrics computeMetrics(const Simulator& sim, const SimResult& result);
+
+}  // namespace omniwbc

@@ -1,0 +1,96 @@
+#pragma once
+// An experiment for the simulator (docs/scenario-format.md): the robot, the
+// controller, the plant, the set-point trajectory, disturbances, sensor
+// imperfections and the outputs. A scenario file may list variants (a sweep);
+// each variant is the base scenario with some fields replaced, and is read
+// into one Scenario of its own.
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "omniwbc/control/controller_config.hpp"
+#include "omniwbc/control/trajectory.hpp"
+#include "omniwbc/sim/plant.hpp"
+
+namespace omniwbc {
+
+/// One leg of the set-point motion, relative to where the previous one ended.
+struct TrajectorySegment {
+  Vec3 offset = Vec3::Zero();            ///< translation of the task frame, in S
+  Vec3 axis = Vec3::UnitZ();             ///< rotation axis, in S
+  double angle = 0.0;                    ///< rad, about axis
+  enum class Law { Trapezoid, Quintic, Step } law = Law::Trapezoid;
+  double duration = 0.0;                 ///< 0 = as fast as the limits allow
+  double accel_fraction = 0.25;
+  PathLimits limits;
+  double pause = 0.0;                    ///< s to hold the end pose before the next leg
+};
+
+/// A force and moment on a point of a link, in S, shaped in time (eq. 3.1's tau_ext = J^T F).
+struct WrenchProfile {
+  enum class Shape { Constant, Impulse, Trapezoid, Sampled } shape = Shape::Constant;
+  std::string link;                      ///< body the wrench acts on
+  int body = -1;
+  Vec3 point = Vec3::Zero();             ///< in the body frame
+  Vec6 wrench = Vec6::Zero();            ///< [force; moment] in S at full amplitude
+  double start = 0.0, end = 0.0;         ///< s; Impulse: end = start + width
+  double ramp = 0.0;                     ///< Trapezoid: rise and fall time, s
+  std::vector<double> times;             ///< Sampled: strictly increasing, s
+  std::vector<Vec6> samples;             ///< Sampled: wrench at each time (linear in between, 0 outside)
+  /// The wrench at time t.
+  Vec6 at(double t) const noexcept;
+};
+
+/// Imperfect measurement of the state the controller sees.
+struct SensorModel {
+  double noise_q = 0.0, noise_qd = 0.0;  ///< standard deviation of white noise (m or rad, per s)
+  double quantum_q = 0.0, quantum_qd = 0.0;  ///< resolution; 0 = none
+  double delay = 0.0;                    ///< s, a whole number of plant steps
+  unsigned seed = 1;
+};
+
+struct ScenarioOutputs {
+  double log_rate_hz = 200.0;            ///< CSV rows per simulated second
+  bool plots = true;
+  bool animation = true;
+  double animation_fps = 30.0;
+};
+
+struct Scenario {
+  std::string name;                      ///< scenario name (the file's)
+  std::string variant;                   ///< variant name ("" when there are none)
+  std::string description;
+  std::string source;                    ///< file it was read from
+  std::string robot_path;                ///< "" = the embedded default robot
+  bool decouple_base = false;            ///< thesis 5.2.1 footnote 2: no base couplings
+  double duration = 0.0;                 ///< simulated s
+  Eigen::VectorXd q0, qd0;               ///< nv each
+  ControllerConfig controller;
+  double controller_rate_hz = 1000.0;    ///< the controller runs every plant_dt * k
+  PlantConfig plant;
+  double trajectory_start = 0.0;         ///< s before the first leg starts
+  std::vector<TrajectorySegment> trajectory;
+  std::vector<WrenchProfile> disturbances;
+  SensorModel sensors;
+  ScenarioOutputs outputs;
+  /// "variant" or "name" when there is one variant.
+  std::string label() const { return variant.empty() ? name : variant; }
+};
+
+/// Reads a scenario file: one Scenario per variant (one if it lists none).
+/// Throws omniwbc::Error "file:line:col: field 'a.b': problem" on anything
+/// malformed, unknown or out of range. The robot is loaded to check the
+/// frame, link and vector sizes.
+std::vector<Scenario> loadScenarios(const std::string& path);
+/// The same from text; relative robot paths are taken from base_dir.
+std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::string& source_name,
+                                        const std::string& base_dir);
+
+/// The model a scenario runs on (its robot file, with decouple_base applied).
+Model scenarioModel(const Scenario& scenario);
+/// Removes the base couplings: the chassis COM onto the z axis of V, no
+/// products of inertia, the arm mounted on that axis (thesis 5.2.1, footnote 2).
+void decoupleBase(Model& model);
+
+}  // namespace omniwbc

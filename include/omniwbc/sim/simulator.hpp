@@ -1,0 +1,64 @@
+#pragma once
+// The built-in simulator (docs/simulator.md): the Plant (whole-body forward
+// dynamics, semi-implicit Euler at plant.dt) with the Controller in the loop at
+// its own rate (zero-order hold in between), the base driven only through the
+// admittance interface and the base's low-level velocity loop, the scenario's
+// external wrenches applied at their points, and the Sensor between them.
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "omniwbc/control/controller.hpp"
+#include "omniwbc/sim/plant.hpp"
+#include "omniwbc/sim/scenario.hpp"
+#include "omniwbc/sim/scenario_trajectory.hpp"
+#include "omniwbc/sim/sensor.hpp"
+#include "omniwbc/sim/sim_log.hpp"
+
+namespace omniwbc {
+
+struct SimResult {
+  enum class End { Completed, Diverged, ControllerFault } end = End::Completed;
+  double end_time = 0;           ///< simulated s reached
+  std::string message;           ///< why it ended early: the time, the status and the state
+  int safe_output_cycles = 0;    ///< controller cycles that gave the safe output
+  std::uint32_t limits = 0;      ///< every LimitFlag raised during the run
+  double wall_seconds = 0;
+  bool completed() const { return end == End::Completed; }
+};
+
+class Simulator {
+ public:
+  /// Builds the plant, the controller and the trajectory; throws omniwbc::Error
+  /// if the scenario does not fit the model.
+  Simulator(const Model& model, const Scenario& scenario);
+
+  /// Runs the whole scenario. progress(fraction) is called about every 1 %.
+  /// record = false skips the log (for benchmarks).
+  SimResult run(const std::function<void(double)>& progress = {}, bool record = true);
+
+  const SimLog& log() const { return log_; }
+  const Scenario& scenario() const { return scenario_; }
+  const Model& model() const { return model_; }
+  int taskFrame() const { return controller_.config().frame; }
+  const ScenarioTrajectory& trajectory() const { return *trajectory_; }
+
+ private:
+  void externalTorques(double t);
+  void recordRow(double t, const DesiredPose& desired);
+
+  const Model& model_;
+  Scenario scenario_;
+  Controller controller_;
+  Plant plant_;
+  Sensor sensor_;
+  std::unique_ptr<ScenarioTrajectory> trajectory_;
+  Data truth_;  // kinematics of the true state (poses, wrench Jacobians)
+  SimLog log_;
+  Eigen::VectorXd tau_ext_, tau_one_, tau_hold_;
+  Matrix6X J_;
+  Eigen::Vector3d base_cmd_hold_ = Eigen::Vector3d::Zero();
+  Vec6 wrench_task_ = Vec6::Zero();  // the disturbance wrench at the task point, S
+};
+
+}  // namespace omniwbc

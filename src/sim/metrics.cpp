@@ -1,0 +1,139 @@
+#include "omniwbc/sim/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace omniwbc {
+namespace {
+
+double angleOf(const Vec3& two_eps) { return 2.0 * std::asin(std::min(1.0, 0.5 * two_eps.norm())); }
+
+Eigen::Quaterniond quat(const SimLog& log, int r, const SimLog::Block& b) {
+  return {log.at(r, b, 0), log.at(r, b, 1), log.at(r, b, 2), log.at(r, b, 3)};
+}
+
+}  // namespace
+
+SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
+  SimMetrics m;
+  const SimLog& log = sim.log();
+  const int n = log.rows();
+  const Model& model = sim.model();
+  const Scenario& sc = sim.scenario();
+  m.real_time_factor = result.wall_seconds > 0 ? result.end_time / result.wall_seconds : 0.0;
+  if (n == 0) return m;
+  const int last = n - 1;
+  const double t_end = log.at(last, log.t);
+
+  // Errors along the run.
+  double sum_sq = 0;
+  for (int r = 0; r < n; ++r) {
+    const double ep = log.vec<3>(r, log.error).norm();
+    m.max_position_error_m = std::max(m.max_position_error_m, ep);
+    m.max_orientation_error_rad = std::max(m.max_orientation_error_rad, angleOf(log.vec<3>(r, log.error, 3)));
+    sum_sq += ep * ep;
+    for (int j = model.n_base; j < model.nv; ++j)
+      m.max_abs_joint_torque_nm = std::max(m.max_abs_joint_torque_nm, std::abs(log.at(r, log.tau, j)));
+  }
+  m.rms_position_error_m = std::sqrt(sum_sq / n);
+  m.final_position_error_m = log.vec<3>(last, log.error).norm();
+  m.final_orientation_error_rad = angleOf(log.vec<3>(last, log.error, 3));
+
+  // Overshoot and oscillation along the whole motion, settling after the last leg.
+  const ScenarioTrajectory& traj = sim.trajectory();
+  const Vec3 p0 = log.vec<3>(0, log.pose_p);
+  const Eigen::Quaterniond q0 = quat(log, 0, log.pose_q);
+  const Vec3 dp = traj.finalPosition() - p0;
+  const Eigen::AngleAxisd rot_goal(traj.finalOrientation() * q0.inverse());
+  const double L = dp.norm(), theta = std::abs(rot_goal.angle());
+  const bool translational = L > 1e-3;
+  const bool rotational = theta > 1e-3;
+  const Vec3 u = translational ? Vec3(dp / L) : Vec3::UnitX();
+  const Vec3 axis = rot_goal.angle() < 0 ? Vec3(-rot_goal.axis()) : rot_goal.axis();
+  double over = 0;
+  const double t_motion_end = traj.endTime();
+  const double band = translational ? std::max(0.02 * L, 1e-3) : std::max(0.02 * theta, 1e-3);
+  const double osc_threshold = 0.1 * band;
+  int sign = 0;
+  std::optional<double> last_outside;
+  bool outside_after = false;
+  for (int r = 0; r < n; ++r) {
+    const double t = log.at(r, log.t);
+    double along = 0;  // progress towards the goal, and the error in the same measure
+    if (translational) {
+      const double s = (log.vec<3>(r, log.pose_p) - p0).dot(u);
+      over = std::max(over, (s - L) / L);
+      along = (traj.finalPosition() - log.vec<3>(r, log.pose_p)).dot(u);
+    }
+    if (rotational) {
+      const Eigen::AngleAxisd rel(quat(log, r, log.pose_q) * q0.inverse());
+      const double s = rel.angle() * rel.axis().dot(axis);
+      over = std::max(over, (s - theta) / theta);
+      if (!translational) along = theta - s;
+    }
+    if (t < t_motion_end) continue;
+    const double err = translational ? log.vec<3>(r, log.error).norm() : angleOf(log.vec<3>(r, log.error, 3));
+    if (err > band) {
+      last_outside = t;
+      outside_after = true;
+    }
+    if (std::abs(along) > osc_threshold) {
+      const int sg = along > 0 ? 1 : -1;
+      if (sign != 0 && sg != sign) ++m.oscillations;
+      sign = sg;
+    }
+  }
+  m.overshoot_ratio = std::max(0.0, over);
+  if (result.completed()) {
+    if (!outside_after) m.settling_time_s = 0.0;
+    else if (*last_outside < t_end - 1e-9) m.settling_time_s = *last_outside - t_motion_end;
+  }
+
+  // Rest at the end, base and arm motion.
+  for (int r = 0; r < n; ++r) {
+    const double t = log.at(r, log.t);
+    if (t >= t_end - 0.5) m.final_speed = std::max(m.final_speed, log.block(r, log.qd).cwiseAbs().maxCoeff());
+  }
+  if (model.n_base > 0) m.base_travel_m = (log.vec<2>(last, log.q) - log.vec<2>(0, log.q)).norm();
+  const int na = model.armDofs();
+  int r_motion_end = last;
+  for (int r = 0; r < n; ++r)
+    if (log.at(r, log.t) >= t_motion_end) {
+      r_motion_end = r;
+      break;
+    }
+  for (int r = 0; r < n; ++r) {
+    const Eigen::VectorXd qa = log.block(r, log.q).tail(na);
+    m.max_posture_deviation_rad =
+        std::max(m.max_posture_deviation_rad, (qa - log.block(0, log.q).tail(na)).cwiseAbs().maxCoeff());
+  }
+  m.arm_motion_after_trajectory_rad =
+      (log.block(last, log.q).tail(na) - log.block(r_motion_end, log.q).tail(na)).cwiseAbs().maxCoeff();
+  if (model.n_base > 0 && sc.controller.mode != Bodies::Arm) {
+    double s2 = 0;
+    for (int r = 0; r < n; ++r) s2 += (log.vec<3>(r, log.base_cmd) - log.vec<3>(r, log.qd)).squaredNorm();
+    m.base_velocity_tracking_rms = std::sqrt(s2 / n);
+  }
+
+  // Deflection under the first push with a plateau.
+  for (const WrenchProfile& w : sc.disturbances) {
+    if (w.shape != WrenchProfile::Shape::Constant && w.shape != WrenchProfile::Shape::Trapezoid) continue;
+    const double a = w.start + w.ramp, b = std::min(w.end - w.ramp, t_end);
+    if (!(b > a)) continue;
+    Vec3 sum = Vec3::Zero();
+    int count = 0;
+    for (int r = 0; r < n; ++r) {
+      const double t = log.at(r, log.t);
+      if (t >= 0.5 * (a + b) && t <= b) {
+        sum += log.vec<3>(r, log.error);
+        ++count;
+      }
+    }
+    if (count > 0) m.disturbance_deflection_m = (sum / count).norm();
+    break;
+  }
+  m.stable = result.completed() && m.final_speed < 0.05;
+  return m;
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,434 @@
+// Reading scenario files (docs/scenario-format.md), strictly: every key is
+// known, every number finite and in range, every name resolved on the robot.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "../description/yaml_reader.hpp"
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/sim/scenario.hpp"
+
+namespace omniwbc {
+namespace {
+
+using detail::YamlReader;
+
+/// Variants: maps merge key by key, anything else replaces.
+YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
+  if (!base.IsMap() || !over.IsMap()) return YAML::Clone(over);
+  YAML::Node out = YAML::Clone(base);
+  for (const auto& kv : over) {
+    const std::string k = kv.first.as<std::string>();
+    out[k] = out[k].IsDefined() ? merged(out[k], kv.second) : YAML::Clone(kv.second);
+  }
+  return out;
+}
+
+class ScenarioReader {
+ public:
+  ScenarioReader(const YamlReader& r, std::string base_dir) : r_(r), base_dir_(std::move(base_dir)) {}
+
+  Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) {
+    r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
+                            "plant", "trajectory", "disturbances", "sensors", "outputs", "variants"});
+    Scenario s;
+    s.name = name;
+    s.variant = variant;
+    s.source = r_.source();
+    if (root["description"]) s.description = r_.text(root["description"], "description");
+    if (root["robot"]) {
+      const std::string robot = r_.text(root["robot"], "robot");
+      if (robot != "default") {
+        const std::filesystem::path p(robot);
+        s.robot_path = p.is_absolute() ? robot : (std::filesystem::path(base_dir_) / p).lexically_normal().string();
+      }
+    }
+    if (root["decouple_base"]) s.decouple_base = flag(root["decouple_base"], "decouple_base");
+    Model model = [&] {
+      try {
+        Scenario probe;
+        probe.robot_path = s.robot_path;
+        probe.decouple_base = s.decouple_base;
+        return scenarioModel(probe);
+      } catch (const Error& e) {
+        r_.fail(root["robot"], "robot", e.what());
+      }
+    }();
+    s.duration = positive(r_.require(root, "duration", ""), "duration");
+    readStart(r_.require(root, "start", ""), model, s);
+    readPlant(root["plant"], s);
+    readController(r_.require(root, "controller", ""), model, s);
+    if (root["trajectory"]) readTrajectory(root["trajectory"], s);
+    if (root["disturbances"]) readDisturbances(root["disturbances"], model, s);
+    if (root["sensors"]) readSensors(root["sensors"], s);
+    if (root["outputs"]) readOutputs(root["outputs"], s);
+    try {
+      s.controller = completeConfig(model, s.controller);
+    } catch (const Error& e) {
+      r_.fail(root["controller"], "controller", e.what());
+    }
+    return s;
+  }
+
+ private:
+  bool flag(const YAML::Node& n, const std::string& path) const {
+    if (!n.IsScalar()) r_.fail(n, path, "must be true or false");
+    const std::string v = n.Scalar();
+    if (v == "true") return true;
+    if (v == "false") return false;
+    r_.fail(n, path, "'" + v + "' is not true or false");
+  }
+  double positive(const YAML::Node& n, const std::string& path) const {
+    const double v = r_.number(n, path);
+    if (!(v > 0)) r_.fail(n, path, "must be positive");
+    return v;
+  }
+  double nonNegative(const YAML::Node& n, const std::string& path) const {
+    const double v = r_.number(n, path);
+    if (v < 0) r_.fail(n, path, "must not be negative");
+    return v;
+  }
+  Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
+    if (!n.IsSequence() || static_cast<int>(n.size()) != size)
+      r_.fail(n, path, fmt::format("must be a list of {} numbers", size));
+    Eigen::VectorXd v(size);
+    for (int i = 0; i < size; ++i) v[i] = r_.number(n[i], fmt::format("{}[{}]", path, i));
+    return v;
+  }
+  /// A scalar (all entries) or a list of `size`.
+  Eigen::VectorXd vectorOrScalar(const YAML::Node& n, const std::string& path, int size) const {
+    if (n.IsScalar()) return Eigen::VectorXd::Constant(size, r_.number(n, path));
+    return vector(n, path, size);
+  }
+  template <typename Enum>
+  Enum choice(const YAML::Node& n, const std::string& path,
+              std::initializer_list<std::pair<const char*, Enum>> options) const {
+    const std::string v = r_.text(n, path);
+    std::string list;
+    for (const auto& [key, value] : options) {
+      if (v == key) return value;
+      list += list.empty() ? key : std::string(", ") + key;
+    }
+    r_.fail(n, path, "'" + v + "' is not one of: " + list);
+  }
+  int frameOf(const Model& m, const YAML::Node& n, const std::string& path) const {
+    const std::string name = r_.text(n, path);
+    const int f = m.frameId(name);
+    if (f < 0) r_.fail(n, path, "unknown frame '" + name + "' (the robot has: " + m.frameNames() + ")");
+    return f;
+  }
+
+  void readStart(const YAML::Node& n, const Model& m, Scenario& s) const {
+    r_.allowOnly(n, "start", {"q", "qd"});
+    s.q0 = vector(r_.require(n, "q", "start"), "start.q", m.nv);
+    s.qd0 = n["qd"] ? vector(n["qd"], "start.qd", m.nv) : Eigen::VectorXd::Zero(m.nv);
+    for (int j = m.n_base; j < m.nv; ++j)
+      if (s.q0[j] < m.limits[j].q_min || s.q0[j] > m.limits[j].q_max)
+        r_.fail(n["q"][j], fmt::format("start.q[{}]", j),
+                fmt::format("{} is outside the limits [{}, {}] of joint '{}'", s.q0[j], m.limits[j].q_min,
+                            m.limits[j].q_max, m.joint_names[j]));
+  }
+
+  void readPlant(const YAML::Node& n, Scenario& s) const {
+    if (!n) return;
+    r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "divergence_speed"});
+    PlantConfig& p = s.plant;
+    if (n["dt"]) p.dt = positive(n["dt"], "plant.dt");
+    if (p.dt > 0.01) r_.fail(n["dt"], "plant.dt", "must be at most 0.01 s");
+    if (n["base_drive"])
+      p.base_drive = choice<BaseDrive>(n["base_drive"], "plant.base_drive",
+                                       {{"velocity", BaseDrive::Velocity},
+                                        {"torque", BaseDrive::Torque},
+                                        {"locked", BaseDrive::Locked}});
+    if (n["base_time_constant"]) p.base_time_constant = positive(n["base_time_constant"], "plant.base_time_constant");
+    if (n["torque_limits"]) p.torque_limits = flag(n["torque_limits"], "plant.torque_limits");
+    if (n["divergence_speed"]) p.divergence_speed = positive(n["divergence_speed"], "plant.divergence_speed");
+  }
+
+  void readController(const YAML::Node& n, const Model& m, Scenario& s) const {
+    r_.allowOnly(n, "controller", {"mode", "frame", "rate_hz", "stiffness", "damping_ratio", "damping_design",
+                                   "feed_forward", "posture", "inertia_shaping", "base", "arm_interface",
+                                   "limits", "singularity_damping"});
+    ControllerConfig& c = s.controller;
+    c.mode = choice<Bodies>(r_.require(n, "mode", "controller"), "controller.mode",
+                            {{"base", Bodies::Base}, {"arm", Bodies::Arm}, {"whole", Bodies::Whole}});
+    if (n["frame"]) c.frame = frameOf(m, n["frame"], "controller.frame");
+    if (n["rate_hz"]) s.controller_rate_hz = positive(n["rate_hz"], "controller.rate_hz");
+    const double steps = 1.0 / (s.controller_rate_hz * s.plant.dt);
+    if (std::abs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1)
+      r_.fail(n["rate_hz"], "controller.rate_hz", "must divide the plant rate 1/plant.dt into whole steps");
+    c.dt = 1.0 / s.controller_rate_hz;
+    if (n["stiffness"]) {
+      const YAML::Node k = n["stiffness"];
+      if (k.IsSequence() && k.size() == 36) {
+        const Eigen::VectorXd v = vector(k, "controller.stiffness", 36);
+        c.impedance.K = Eigen::Map<const Mat6>(v.data()).transpose();
+      } else {
+        c.impedance.K = vector(k, "controller.stiffness", 6).asDiagonal();
+      }
+    }
+    if (n["damping_ratio"]) c.impedance.xi = vectorOrScalar(n["damping_ratio"], "controller.damping_ratio", 6);
+    if (n["damping_design"])
+      c.impedance.design = choice<DampingDesign>(n["damping_design"], "controller.damping_design",
+                                                 {{"factorization", DampingDesign::Factorization},
+                                                  {"double_diagonalization", DampingDesign::DoubleDiagonalization}});
+    if (n["feed_forward"]) c.feed_forward = flag(n["feed_forward"], "controller.feed_forward");
+    if (n["singularity_damping"]) c.task_space.damping = nonNegative(n["singularity_damping"], "controller.singularity_damping");
+    if (const YAML::Node p = n["posture"]) {
+      r_.allowOnly(p, "controller.posture", {"enabled", "q", "kp", "kd", "base_follows_task"});
+      if (p["base_follows_task"]) c.posture.base_follows_task = flag(p["base_follows_task"], "controller.posture.base_follows_task");
+      if (p["enabled"]) c.posture.enabled = flag(p["enabled"], "controller.posture.enabled");
+      if (p["q"]) c.posture.q_desired = vector(p["q"], "controller.posture.q", m.nv);
+      c.posture.kp = p["kp"] ? vector(p["kp"], "controller.posture.kp", m.nv) : Eigen::VectorXd::Zero(m.nv);
+      c.posture.kd = p["kd"] ? vector(p["kd"], "controller.posture.kd", m.nv) : Eigen::VectorXd::Zero(m.nv);
+    } else {
+      c.posture.enabled = false;
+    }
+    if (c.mode == Bodies::Base && m.armDofs() > 0 &&
+        (c.posture.kp.size() != m.nv || c.posture.kp.tail(m.armDofs()).minCoeff() <= 0))
+      r_.fail(n["posture"] ? n["posture"] : n, "controller.posture.kp",
+              "base mode holds the arm with a joint PD: give a positive stiffness for every arm joint");
+    if (const YAML::Node sh = n["inertia_shaping"]) {
+      r_.allowOnly(sh, "controller.inertia_shaping", {"enabled", "inertia"});
+      if (sh["enabled"]) c.shaping.enabled = flag(sh["enabled"], "controller.inertia_shaping.enabled");
+      if (sh["inertia"]) c.shaping.Lambda_d = vector(sh["inertia"], "controller.inertia_shaping.inertia", 6).asDiagonal();
+    }
+    if (const YAML::Node b = n["base"]) {
+      r_.allowOnly(b, "controller.base", {"v_max", "a_max", "virtual_damping", "rate_hz"});
+      if (b["v_max"]) c.base_limits.v_max = vector(b["v_max"], "controller.base.v_max", 3);
+      if (b["a_max"]) c.base_limits.a_max = vector(b["a_max"], "controller.base.a_max", 3);
+      if (b["virtual_damping"]) c.base_virtual_damping = vector(b["virtual_damping"], "controller.base.virtual_damping", 3);
+      if (b["rate_hz"]) {
+        const double rate = positive(b["rate_hz"], "controller.base.rate_hz");
+        const double k = s.controller_rate_hz / rate;
+        if (std::abs(k - std::round(k)) > 1e-6 || std::round(k) < 1)
+          r_.fail(b["rate_hz"], "controller.base.rate_hz", "must divide controller.rate_hz into whole cycles");
+        c.base_decimation = static_cast<int>(std::round(k));
+      }
+    }
+    if (n["arm_interface"])
+      c.arm_interface = choice<ArmInterface>(n["arm_interface"], "controller.arm_interface",
+                                             {{"torque", ArmInterface::Torque},
+                                              {"velocity", ArmInterface::Velocity},
+                                              {"position", ArmInterface::Position}});
+    if (const YAML::Node l = n["limits"]) {
+      r_.allowOnly(l, "controller.limits", {"torque", "torque_rate"});
+      if (l["torque"]) c.limit_torque = flag(l["torque"], "controller.limits.torque");
+      if (l["torque_rate"]) c.limit_torque_rate = flag(l["torque_rate"], "controller.limits.torque_rate");
+    }
+  }
+
+  void readTrajectory(const YAML::Node& n, Scenario& s) const {
+    r_.allowOnly(n, "trajectory", {"start", "segments"});
+    if (n["start"]) s.trajectory_start = nonNegative(n["start"], "trajectory.start");
+    const YAML::Node segs = r_.require(n, "segments", "trajectory");
+    r_.requireSequence(segs, "trajectory.segments");
+    for (std::size_t i = 0; i < segs.size(); ++i) {
+      const std::string path = fmt::format("trajectory.segments[{}]", i);
+      const YAML::Node g = segs[i];
+      r_.allowOnly(g, path, {"offset", "rotation", "law", "duration", "accel_fraction", "limits", "pause"});
+      TrajectorySegment seg;
+      if (g["offset"]) seg.offset = r_.vec3(g["offset"], path + ".offset");
+      if (const YAML::Node rot = g["rotation"]) {
+        r_.allowOnly(rot, path + ".rotation", {"axis", "angle"});
+        seg.axis = rot["axis"] ? r_.vec3(rot["axis"], path + ".rotation.axis") : Vec3::UnitZ();
+        if (seg.axis.norm() < 1e-9) r_.fail(rot["axis"], path + ".rotation.axis", "must not be zero");
+        seg.axis.normalize();
+        seg.angle = r_.number(r_.require(rot, "angle", path + ".rotation"), path + ".rotation.angle");
+        if (std::abs(seg.angle) >= M_PI)
+          r_.fail(rot["angle"], path + ".rotation.angle", "must be less than pi in magnitude (split the turn)");
+      }
+      if (g["law"])
+        seg.law = choice<TrajectorySegment::Law>(g["law"], path + ".law",
+                                                 {{"trapezoid", TrajectorySegment::Law::Trapezoid},
+                                                  {"quintic", TrajectorySegment::Law::Quintic},
+                                                  {"step", TrajectorySegment::Law::Step}});
+      if (g["duration"]) seg.duration = nonNegative(g["duration"], path + ".duration");
+      if (g["accel_fraction"]) {
+        seg.accel_fraction = r_.number(g["accel_fraction"], path + ".accel_fraction");
+        if (!(seg.accel_fraction > 0 && seg.accel_fraction <= 0.5))
+          r_.fail(g["accel_fraction"], path + ".accel_fraction", "must be in (0, 0.5]");
+      }
+      if (const YAML::Node l = g["limits"]) {
+        const std::string lp = path + ".limits";
+        r_.allowOnly(l, lp, {"v_max", "a_max", "w_max", "alpha_max"});
+        if (l["v_max"]) seg.limits.v_max = positive(l["v_max"], lp + ".v_max");
+        if (l["a_max"]) seg.limits.a_max = positive(l["a_max"], lp + ".a_max");
+        if (l["w_max"]) seg.limits.w_max = positive(l["w_max"], lp + ".w_max");
+        if (l["alpha_max"]) seg.limits.alpha_max = positive(l["alpha_max"], lp + ".alpha_max");
+      }
+      if (g["pause"]) seg.pause = nonNegative(g["pause"], path + ".pause");
+      s.trajectory.push_back(seg);
+    }
+  }
+
+  void readDisturbances(const YAML::Node& n, const Model& m, Scenario& s) const {
+    r_.requireSequence(n, "disturbances");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string path = fmt::format("disturbances[{}]", i);
+      const YAML::Node d = n[i];
+      r_.allowOnly(d, path, {"shape", "link", "frame", "point", "force", "moment", "start", "end", "width", "ramp",
+                             "times", "forces", "moments"});
+      WrenchProfile w;
+      w.shape = choice<WrenchProfile::Shape>(r_.require(d, "shape", path), path + ".shape",
+                                             {{"constant", WrenchProfile::Shape::Constant},
+                                              {"impulse", WrenchProfile::Shape::Impulse},
+                                              {"trapezoid", WrenchProfile::Shape::Trapezoid},
+                                              {"sampled", WrenchProfile::Shape::Sampled}});
+      if (d["link"] && d["frame"]) r_.fail(d, path, "give either link or frame, not both");
+      Vec3 offset = Vec3::Zero();
+      Mat3 R = Mat3::Identity();
+      if (d["frame"]) {
+        const Frame& f = m.frames[frameOf(m, d["frame"], path + ".frame")];
+        w.body = f.body;
+        offset = f.placement.p;
+        R = f.placement.R;
+      } else {
+        const std::string link = r_.text(r_.require(d, "link", path), path + ".link");
+        w.body = m.bodyId(link);
+        if (w.body < 0) r_.fail(d["link"], path + ".link", "unknown link '" + link + "'");
+      }
+      w.link = m.body_names[w.body];
+      w.point = offset + R * (d["point"] ? r_.vec3(d["point"], path + ".point") : Vec3::Zero());
+      if (d["force"]) w.wrench.head<3>() = r_.vec3(d["force"], path + ".force");
+      if (d["moment"]) w.wrench.tail<3>() = r_.vec3(d["moment"], path + ".moment");
+      if (d["start"]) w.start = nonNegative(d["start"], path + ".start");
+      switch (w.shape) {
+        case WrenchProfile::Shape::Constant:
+          w.end = d["end"] ? r_.number(d["end"], path + ".end") : 1e300;
+          break;
+        case WrenchProfile::Shape::Impulse:
+          w.end = w.start + positive(r_.require(d, "width", path), path + ".width");
+          break;
+        case WrenchProfile::Shape::Trapezoid:
+          w.end = r_.number(r_.require(d, "end", path), path + ".end");
+          w.ramp = d["ramp"] ? nonNegative(d["ramp"], path + ".ramp") : 0.0;
+          if (2 * w.ramp > w.end - w.start) r_.fail(d["ramp"], path + ".ramp", "two ramps must fit between start and end");
+          break;
+        case WrenchProfile::Shape::Sampled: {
+          const YAML::Node t = r_.require(d, "times", path), f = r_.require(d, "forces", path);
+          r_.requireSequence(t, path + ".times");
+          r_.requireSequence(f, path + ".forces");
+          if (t.size() < 2 || f.size() != t.size()) r_.fail(f, path + ".forces", "needs one force per time (at least 2)");
+          const YAML::Node mo = d["moments"];
+          if (mo && (!mo.IsSequence() || mo.size() != t.size())) r_.fail(mo, path + ".moments", "needs one moment per time");
+          for (std::size_t k = 0; k < t.size(); ++k) {
+            const double tk = r_.number(t[k], fmt::format("{}.times[{}]", path, k));
+            if (!w.times.empty() && !(tk > w.times.back()))
+              r_.fail(t[k], fmt::format("{}.times[{}]", path, k), "times must increase strictly");
+            w.times.push_back(tk);
+            Vec6 v = Vec6::Zero();
+            v.head<3>() = r_.vec3(f[k], fmt::format("{}.forces[{}]", path, k));
+            if (mo) v.tail<3>() = r_.vec3(mo[k], fmt::format("{}.moments[{}]", path, k));
+            w.samples.push_back(v);
+          }
+          w.start = w.times.front();
+          w.end = w.times.back();
+          break;
+        }
+      }
+      if (!(w.end > w.start)) r_.fail(d, path, "must end after it starts");
+      s.disturbances.push_back(w);
+    }
+  }
+
+  void readSensors(const YAML::Node& n, Scenario& s) const {
+    r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed"});
+    if (const YAML::Node z = n["noise"]) {
+      r_.allowOnly(z, "sensors.noise", {"q", "qd"});
+      if (z["q"]) s.sensors.noise_q = nonNegative(z["q"], "sensors.noise.q");
+      if (z["qd"]) s.sensors.noise_qd = nonNegative(z["qd"], "sensors.noise.qd");
+    }
+    if (const YAML::Node z = n["quantisation"]) {
+      r_.allowOnly(z, "sensors.quantisation", {"q", "qd"});
+      if (z["q"]) s.sensors.quantum_q = nonNegative(z["q"], "sensors.quantisation.q");
+      if (z["qd"]) s.sensors.quantum_qd = nonNegative(z["qd"], "sensors.quantisation.qd");
+    }
+    if (n["delay"]) {
+      s.sensors.delay = nonNegative(n["delay"], "sensors.delay");
+      const double k = s.sensors.delay / s.plant.dt;
+      if (std::abs(k - std::round(k)) > 1e-6) r_.fail(n["delay"], "sensors.delay", "must be a whole number of plant.dt");
+      if (k > 1000) r_.fail(n["delay"], "sensors.delay", "must be at most 1000 plant steps");
+    }
+    if (n["seed"]) s.sensors.seed = static_cast<unsigned>(nonNegative(n["seed"], "sensors.seed"));
+  }
+
+  void readOutputs(const YAML::Node& n, Scenario& s) const {
+    r_.allowOnly(n, "outputs", {"log_rate_hz", "plots", "animation", "animation_fps"});
+    if (n["log_rate_hz"]) s.outputs.log_rate_hz = positive(n["log_rate_hz"], "outputs.log_rate_hz");
+    if (n["plots"]) s.outputs.plots = flag(n["plots"], "outputs.plots");
+    if (n["animation"]) s.outputs.animation = flag(n["animation"], "outputs.animation");
+    if (n["animation_fps"]) s.outputs.animation_fps = positive(n["animation_fps"], "outputs.animation_fps");
+  }
+
+  const YamlReader& r_;
+  std::string base_dir_;
+};
+
+}  // namespace
+
+void decoupleBase(Model& model) {
+  if (model.n_base == 0) return;
+  Inertia& chassis = model.body_inertia[Model::kChassisBody];
+  chassis.com.head<2>().setZero();
+  chassis.I_com = Mat3(chassis.I_com.diagonal().asDiagonal());
+  for (int b = Model::kChassisBody + 1; b < model.nv; ++b)
+    if (model.parent[b] == Model::kChassisBody) model.joint_placement[b].p.head<2>().setZero();
+}
+
+Model scenarioModel(const Scenario& scenario) {
+  Model m = scenario.robot_path.empty() ? loadDefaultRobot() : loadRobot(scenario.robot_path);
+  if (scenario.decouple_base) decoupleBase(m);
+  return m;
+}
+
+std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::string& source_name,
+                                        const std::string& base_dir) {
+  const YamlReader r(source_name);
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}:{}", source_name, e.mark.line + 1, e.mark.column + 1), e.msg);
+  }
+  r.requireMap(root, "");
+  std::string name = std::filesystem::path(source_name).stem().string();
+  if (root["name"]) name = r.text(root["name"], "name");
+  ScenarioReader reader(r, base_dir);
+  std::vector<Scenario> out;
+  const YAML::Node variants = root["variants"];
+  if (!variants) {
+    out.push_back(reader.read(root, name, ""));
+    return out;
+  }
+  r.requireSequence(variants, "variants");
+  if (variants.size() == 0) r.fail(variants, "variants", "must list at least one variant");
+  YAML::Node base = YAML::Clone(root);
+  base.remove("variants");
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const std::string path = fmt::format("variants[{}]", i);
+    r.allowOnly(variants[i], path, {"name", "set"});
+    const std::string vname = r.text(r.require(variants[i], "name", path), path + ".name");
+    for (const Scenario& prev : out)
+      if (prev.variant == vname) r.fail(variants[i]["name"], path + ".name", "'" + vname + "' is used twice");
+    const YAML::Node set = r.require(variants[i], "set", path);
+    r.requireMap(set, path + ".set");
+    if (set["variants"]) r.fail(set, path + ".set", "a variant cannot have variants");
+    out.push_back(reader.read(merged(base, set), name, vname));
+  }
+  return out;
+}
+
+std::vector<Scenario> loadScenarios(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(path, "cannot open scenario file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return loadScenariosYaml(ss.str(), path, std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace omniwbc

@@ -1,0 +1,151 @@
+#include "omniwbc/sim/simulator.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
+
+namespace omniwbc {
+namespace {
+
+PlantConfig plantOf(const Scenario& s) {
+  PlantConfig p = s.plant;
+  if (s.controller.mode == Bodies::Arm && p.base_drive == BaseDrive::Velocity) p.base_drive = BaseDrive::Locked;
+  return p;
+}
+
+std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+  Eigen::IOFormat f(4, Eigen::DontAlignCols, " ", " ");
+  std::ostringstream os;
+  os << "q = [" << q.transpose().format(f) << "], qd = [" << qd.transpose().format(f) << "]";
+  return os.str();
+}
+
+}  // namespace
+
+Simulator::Simulator(const Model& model, const Scenario& scenario)
+    : model_(model), scenario_(scenario), controller_(model, scenario.controller), plant_(model, plantOf(scenario)),
+      sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
+      tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {
+  if (scenario.q0.size() != model.nv || scenario.qd0.size() != model.nv)
+    throw Error(scenario.source, "start state does not have nv entries");
+  for (const WrenchProfile& w : scenario.disturbances)
+    if (w.body < 0 || w.body >= model.nv) throw Error(scenario.source, "disturbance on unknown link '" + w.link + "'");
+  const int frame = controller_.config().frame;
+  forwardKinematics(model_, truth_, scenario.q0);
+  const SE3& X0 = truth_.oMf[frame];
+  trajectory_ = std::make_unique<ScenarioTrajectory>(scenario_, X0.p, Eigen::Quaterniond(X0.R));
+  log_.layout(model.joint_names, static_cast<int>(model.wheels.size()));
+}
+
+void Simulator::externalTorques(double t) {
+  tau_ext_.setZero();
+  wrench_task_.setZero();
+  const Frame& task = model_.frames[controller_.config().frame];
+  const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
+  for (const WrenchProfile& w : scenario_.disturbances) {
+    const Vec6 F = w.at(t);
+    if (F.isZero(0.0)) continue;
+    wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_);
+    tau_ext_ += tau_one_;
+    if (w.body == task.body) {  // what a wrist force/torque sensor would read, moved to the task point
+      const Vec3 p = truth_.oMi[w.body].act(w.point);
+      wrench_task_.head<3>() += F.head<3>();
+      wrench_task_.tail<3>() += F.tail<3>() + (p - p_task).cross(F.head<3>());
+    }
+  }
+}
+
+void Simulator::recordRow(double t, const DesiredPose& desired) {
+  const ControllerOutput& out = controller_.output();
+  const int frame = controller_.config().frame;
+  double* row = log_.addRow();
+  auto put = [&](const SimLog::Block& b, const auto& v) {
+    for (int i = 0; i < b.size; ++i) row[b.at + i] = v[i];
+  };
+  row[log_.t.at] = t;
+  put(log_.q, plant_.q());
+  put(log_.qd, plant_.qd());
+  put(log_.tau, plant_.appliedTorque());
+  put(log_.base_cmd, out.base_velocity);
+  put(log_.base_twist_cmd, out.base_twist);
+  if (log_.wheel_cmd.size > 0) put(log_.wheel_cmd, out.wheel_speeds);
+  // The task frame's true pose and the error from the true state.
+  const SE3& X = truth_.oMf[frame];
+  const Eigen::Quaterniond qx(X.R);
+  put(log_.pose_p, X.p);
+  const double qv[4] = {qx.w(), qx.x(), qx.y(), qx.z()};
+  put(log_.pose_q, qv);
+  put(log_.desired_p, desired.p);
+  const double dv[4] = {desired.q.w(), desired.q.x(), desired.q.y(), desired.q.z()};
+  put(log_.desired_q, dv);
+  frameJacobian(model_, truth_, frame, J_);
+  const Vec6 twist = J_ * plant_.qd();
+  PoseError e;
+  poseError(X, twist, desired, e);
+  put(log_.error, e.x);
+  put(log_.error_rate, e.xd);
+  Vec6 w_total = Vec6::Zero();
+  for (const WrenchProfile& w : scenario_.disturbances) w_total += w.at(t);
+  put(log_.wrench, w_total);
+  row[log_.limits.at] = static_cast<double>(out.limits);
+  row[log_.safe.at] = out.safe_output ? 1.0 : 0.0;
+}
+
+SimResult Simulator::run(const std::function<void(double)>& progress, bool record) {
+  using Clock = std::chrono::steady_clock;
+  const auto wall0 = Clock::now();
+  SimResult res;
+  const double dt = scenario_.plant.dt;
+  const long steps = std::lround(scenario_.duration / dt);
+  const long ctl_every = std::max(1L, std::lround(1.0 / (scenario_.controller_rate_hz * dt)));
+  const long progress_every = std::max(1L, steps / 100);
+  const bool shaping = scenario_.controller.shaping.enabled;
+  log_.values.clear();
+  if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
+  plant_.reset(scenario_.q0, scenario_.qd0);
+  sensor_.reset(scenario_.q0, scenario_.qd0);
+  controller_.reset(scenario_.q0, scenario_.qd0);
+  tau_hold_.setZero();
+  base_cmd_hold_.setZero();
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    forwardKinematics(model_, truth_, plant_.q());
+    externalTorques(t);
+    sensor_.measure(plant_.q(), plant_.qd());
+    const DesiredPose desired = trajectory_->at(t);
+    if (k % ctl_every == 0) {
+      const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
+      const ControllerOutput& out = controller_.output();
+      res.limits |= out.limits;
+      if (out.safe_output) ++res.safe_output_cycles;
+      tau_hold_ = out.tau;
+      base_cmd_hold_ = out.base_velocity;
+      if (s != Status::Ok && res.safe_output_cycles == 1)
+        res.message = fmt::format("controller safe output at t = {:.3f} s: {}", t, toString(s));
+    }
+    if (record) recordRow(t, desired);
+    res.end_time = t;
+    if (k == steps) break;
+    const Status ps = plant_.step(tau_hold_, base_cmd_hold_, tau_ext_);
+    if (ps != Status::Ok) {
+      res.end = SimResult::End::Diverged;
+      res.message = fmt::format("diverged at t = {:.3f} s ({}): {}", t + dt, toString(ps),
+                                stateText(plant_.q(), plant_.qd()));
+      break;
+    }
+    if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
+  }
+  if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
+  if (progress) progress(1.0);
+  res.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
+  return res;
+}
+
+}  // namespace omniwbc

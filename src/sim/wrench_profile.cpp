@@ -1,0 +1,31 @@
+// Time shapes of the simulated external wrenches.
+#include <algorithm>
+
+#include "omniwbc/sim/scenario.hpp"
+
+namespace omniwbc {
+
+Vec6 WrenchProfile::at(double t) const noexcept {
+  switch (shape) {
+    case Shape::Constant:
+    case Shape::Impulse:  // a rectangular pulse of width end - start
+      return (t >= start && t < end) ? wrench : Vec6::Zero();
+    case Shape::Trapezoid: {
+      if (t < start || t >= end) return Vec6::Zero();
+      if (ramp <= 0) return wrench;
+      const double k = std::min({1.0, (t - start) / ramp, (end - t) / ramp});
+      return k * wrench;
+    }
+    case Shape::Sampled: {
+      if (times.size() < 2 || t < times.front() || t > times.back()) return Vec6::Zero();
+      const auto hi = std::upper_bound(times.begin(), times.end(), t);
+      const std::size_t i = hi == times.end() ? times.size() - 1 : static_cast<std::size_t>(hi - times.begin());
+      const double t0 = times[i - 1], t1 = times[i];
+      const double a = (t - t0) / (t1 - t0);
+      return (1 - a) * samples[i - 1] + a * samples[i];
+    }
+  }
+  return Vec6::Zero();
+}
+
+}  // namespace omniwbc
