@@ -72,7 +72,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   row[log_.t.at] = t;
   put(log_.q, plant_.q());
   put(log_.qd, plant_.qd());
-  put(log_.tau, plant_.appliedTorque());
+  put(log_.tau, tau_hold_);  // the command held from this instant (arm rows are what the plant applies)
   put(log_.base_cmd, out.base_velocity);
   put(log_.base_twist_cmd, out.base_twist);
   if (log_.wheel_cmd.size > 0) put(log_.wheel_cmd, out.wheel_speeds);

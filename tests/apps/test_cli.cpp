@@ -15,31 +15,11 @@
 #include "omniwbc/identification/inertial_identification.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "apps/cli_runner.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc {
 namespace {
-
-struct CliResult {
-  int status;
-  std::string out, err;
-};
-
-CliResult run(const std::string& args) {
-  static int calls = 0;
-  const std::string err_file =
-      ::testing::TempDir() + "omniwbc_cli_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls);
-  const std::string cmd = std::string(OMNIWBC_CLI) + " " + args + " 2>" + err_file;
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (std::size_t n = fread(buf.data(), 1, buf.size(), p)) out.append(buf.data(), n);
-  const int rc = pclose(p);
-  std::ifstream e(err_file);
-  std::string err((std::istreambuf_iterator<char>(e)), std::istreambuf_iterator<char>());
-  std::remove(err_file.c_str());
-  return {WEXITSTATUS(rc), out, err};
-}
 
 const std::string kQ = "0.3 -0.2 0.7 0.1 -0.4 0.2 -1.9 0.3 1.6 0.5";
 const std::string kQd = "0.1 0.2 -0.3 0.4 -0.1 0.2 0.3 -0.2 0.1 0.5";
@@ -106,8 +86,8 @@ TEST(Cli, BadInputExitsWithStatus2AndOneLine) {
   expectUsageError("kin --json", "--q");
 }
 
-TEST(Cli, DemoPrintsTheKinematicSummary) {
-  const CliResult r = run("demo");
+TEST(Cli, InfoPrintsTheKinematicSummary) {
+  const CliResult r = run("info");
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("rbkairos_panda"), std::string::npos);
   EXPECT_NE(r.out.find("panda_tcp"), std::string::npos);
