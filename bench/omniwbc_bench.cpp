@@ -18,6 +18,7 @@
 #include "omniwbc/dynamics/task_space.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "omniwbc/sim/metrics.hpp"
 #include "peers/peers.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -156,6 +157,45 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   if (ctl.output().status != Status::Ok) st.SkipWithError(toString(ctl.output().status));
 }
 
+// One step of the simulated robot (forward dynamics + semi-implicit Euler),
+// against mj_step on the same model (slide x, slide y, hinge z, the arm).
+void omniwbcPlantStep(benchmark::State& st, std::string name) {
+  const Model& m = robot(name);
+  PlantConfig pc;
+  pc.base_drive = BaseDrive::Torque;
+  Plant plant(m, pc);
+  const State s = sampleState(m);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+  Data d(m);
+  gravityTorques(m, d, s.q);
+  const Eigen::VectorXd tau = d.gravity;  // holds the robot: the state stays bounded
+  plant.reset(s.q, zero);
+  const test::AllocationScope scope;
+  long k = 0;
+  for (auto _ : st) {
+    if (++k % 1000 == 0) plant.reset(s.q, zero);
+    benchmark::DoNotOptimize(plant.step(tau, Eigen::Vector3d::Zero(), zero));
+  }
+  reportAllocs(st, scope.count());
+}
+
+// The whole-body scenario (scenarios/thesis/whole_body.yaml, the default
+// variant) with the controller in the loop at 1 kHz: simulated seconds per
+// wall second (counter real_time_factor), without and with the log.
+void omniwbcSimWholeBody(benchmark::State& st, bool record) {
+  const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
+  const Scenario& s = all.front();
+  const Model m = scenarioModel(s);
+  Simulator sim(m, s);
+  double simulated = 0;
+  for (auto _ : st) {
+    const SimResult r = sim.run({}, record);
+    if (!r.completed()) st.SkipWithError(r.message.c_str());
+    simulated += r.end_time;
+  }
+  st.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
 // ---------------------------------------------------------------- KDL
 struct KdlSetup {
   KDL::Chain chain;
@@ -292,6 +332,23 @@ void mujocoAll(benchmark::State& st, std::string name) {
   }
 }
 
+void mujocoPlantStep(benchmark::State& st, std::string name) {
+  auto& p = mujoco(name);
+  const State s = sampleState(robot(name));
+  p.m->opt.timestep = 1e-3;
+  long k = 0;
+  for (auto _ : st) {
+    if (k++ % 1000 == 0) {
+      for (int i = 0; i < p.m->nv; ++i) {
+        p.d->qpos[i] = s.q[i];
+        p.d->qvel[i] = 0;
+      }
+    }
+    mj_step(p.m, p.d);
+    benchmark::ClobberMemory();
+  }
+}
+
 void registerAll() {
   using Fn = void (*)(benchmark::State&, std::string);
   const std::pair<const char*, Fn> ours[] = {{"jacobian", omniwbcJacobian}, {"jdot_qd", omniwbcJdotQd},
@@ -312,8 +369,15 @@ void registerAll() {
         continue;
       benchmark::RegisterBenchmark(("omniwbc/" + std::string(q) + "/" + rn).c_str(), f, rn);
     }
-    if (rn == "rbkairos10")
+    if (rn == "rbkairos10") {
       benchmark::RegisterBenchmark("omniwbc/controller_step/rbkairos10", omniwbcControllerStep, rn);
+      benchmark::RegisterBenchmark("omniwbc/plant_step/rbkairos10", omniwbcPlantStep, rn);
+      benchmark::RegisterBenchmark("mujoco/plant_step/rbkairos10", mujocoPlantStep, rn);
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", omniwbcSimWholeBody, false)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", omniwbcSimWholeBody, true)
+          ->Unit(benchmark::kMillisecond);
+    }
     if (rn != "rbkairos10")
       for (const auto& [q, f] : kdls) {
         if (chain && std::string(q) != "mass_matrix" && std::string(q) != "bias" && std::string(q) != "model_all")

@@ -21,13 +21,16 @@ else:
 median = {}
 allocs = {}
 percentiles = {}
+rtf = {}
 for b in data["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
     name = b["run_name"]
-    median[name] = b["real_time"] if b["time_unit"] == "ns" else b["real_time"] * 1e3
+    median[name] = b["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6, "s": 1e9}[b["time_unit"]]
     if "allocs_per_iter" in b:
         allocs[name] = b["allocs_per_iter"]
+    if "real_time_factor" in b:
+        rtf[name] = b["real_time_factor"]
     if "p99_us" in b:
         percentiles[name] = (b["p50_us"], b["p99_us"])
 
@@ -45,7 +48,7 @@ print("| robot | quantity | omniwbc (ns) | KDL (ns) | MuJoCo (ns) | KDL / omniwb
 print("|---|---|---:|---:|---:|---:|---:|---:|")
 order = ["panda7", "rbkairos10", "chain7", "chain14", "chain28"]
 quantities = ["jacobian", "jdot_qd", "mass_matrix", "bias", "gravity", "model_all", "coriolis_matrix", "task_space",
-              "controller_step"]
+              "controller_step", "plant_step"]
 for robot in order:
     for q in quantities:
         r = rows.get((robot, q))
@@ -59,3 +62,6 @@ for robot in order:
 for name, (p50, p99) in sorted(percentiles.items()):
     print(f"\n{name}: per-call median {p50:.2f} us, 99th percentile {p99:.2f} us "
           f"(medians over the repetitions)")
+
+for name, f in sorted(rtf.items()):
+    print(f"\n{name}: {f:,.0f}x real time ({median[name] / 1e6:.1f} ms per run of the 14 s scenario)")

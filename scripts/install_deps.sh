@@ -18,6 +18,9 @@ PKGS=(
   libmujoco-dev          # cross-check and physics simulation (MuJoCo 2.2.2)
   libqhull-dev           # libmujoco-dev's CMake config names its headers
   liborocos-kdl-dev      # cross-check of the arm chain (KDL)
+  gnuplot-nox            # the simulator's report plots (omniwbc sim)
+  fonts-dejavu-core      # the plots' font
+  chromium               # the report's headless browser test
 )
 missing=()
 for p in "${PKGS[@]}"; do

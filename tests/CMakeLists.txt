@@ -39,3 +39,9 @@ add_dependencies(test_cli omniwbc_cli)
 
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_check)
+
+# The report in a real browser (headless Chromium from Debian).
+add_test(NAME report.browser_headless_chromium
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:omniwbc_cli> ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/browser_check)
+set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)

@@ -441,6 +441,49 @@ TEST(Controller, UpdateIsAllocationFreeInEveryMode) {
     EXPECT_EQ(scope.count(), 0u) << static_cast<int>(mode);
     EXPECT_TRUE(ctl.output().tau.allFinite());
   }
+  ControllerConfig c = wholeBody(m);
+  c.posture.base_follows_task = true;
+  Controller ctl(m, c);
+  const DesiredPose goal = poseOf(m, q0, ctl.config().frame);
+  ctl.update(q0, qd, goal);
+  test::AllocationScope scope;
+  for (int k = 0; k < 200; ++k) ctl.update(q0, qd, goal);
+  EXPECT_EQ(scope.count(), 0u) << "base_follows_task";
+}
+
+TEST(Controller, BaseFollowsTaskReferenceIsTheBasePoseThatPutsTheToolOnTheSetPoint) {
+  // With the robot at rest exactly where the arm posture puts the tool on the
+  // set point, the posture task has nothing to do; shifting and turning the set
+  // point moves the base reference by the same planar motion, and the null-space
+  // torque then pulls the base that way.
+  const Model m = loadDefaultRobot();
+  ControllerConfig c = wholeBody(m);
+  c.posture.base_follows_task = true;
+  c.posture.kp.head(3).setConstant(16);
+  c.feed_forward = false;
+  Eigen::VectorXd q0 = start(m, 0.4);
+  q0[0] = 0.3;
+  q0[1] = -0.2;
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+  Controller ctl(m, c);
+  const DesiredPose here = poseOf(m, q0, ctl.config().frame);
+  ASSERT_EQ(ctl.update(q0, zero, here), Status::Ok);
+  Data d(m);
+  gravityTorques(m, d, q0);
+  EXPECT_LT((ctl.output().tau - d.gravity).norm(), 1e-6);
+  // Set point 0.2 m further along x of S: the base is pulled along +x.
+  DesiredPose ahead = here;
+  ahead.p.x() += 0.2;
+  Controller ctl2(m, c);
+  ASSERT_EQ(ctl2.update(q0, zero, ahead), Status::Ok);
+  EXPECT_GT(ctl2.output().tau[0], 0.0);
+  EXPECT_THROW(
+      [&] {
+        ControllerConfig arm = c;
+        arm.mode = Bodies::Arm;
+        Controller bad(m, arm);
+      }(),
+      Error);
 }
 
 }  // namespace

@@ -43,9 +43,12 @@ nlohmann::json geometry(const Model& m) {
     r = w.radius;
     g["wheels"].push_back({w.position.x(), w.position.y(), w.position.z(), w.radius});
   }
-  // The chassis box between the wheels: from just above the wheel axles to h.
-  const double z0 = m.wheels.empty() ? 0.1 : m.wheels.front().position.z() + 0.02;
-  g["chassis"] = {2 * (L + 0.5 * r), 2 * W, z0, std::max(z0 + 0.1, m.base_height)};
+  // The chassis box, in V (whose origin is at the height h): from the wheel
+  // axles up to the arm mount.
+  const double z0 = m.wheels.empty() ? -0.2 : m.wheels.front().position.z();
+  const double z1 = m.n_base < m.nv ? m.joint_placement[m.n_base].p.z() : 0.1;
+  g["chassis"] = {2 * (L + 0.5 * r), 2 * W, z0, std::max(z0 + 0.1, z1)};
+  g["base_height"] = m.base_height;
   return g;
 }
 

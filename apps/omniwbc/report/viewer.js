@@ -12,6 +12,8 @@
     status.textContent = "error: " + msg;
   }
   window.addEventListener("error", function (e) { noteError(e.message); });
+  var consoleError = console.error;
+  console.error = function () { noteError(Array.prototype.join.call(arguments, " ")); consoleError.apply(console, arguments); };
   var data = JSON.parse(document.getElementById("animation-data").textContent);
   var canvas = document.getElementById("scene");
   var ctx = canvas.getContext("2d");
@@ -87,9 +89,9 @@
     ctx.arc(s[0], s[1], radius, 0, 2 * Math.PI);
     ctx.fill();
   }
-  function inBase(fr, v) {  // a point given in V to S
+  function inBase(fr, v) {  // a point given in V (origin at the height h) to S
     var c = Math.cos(fr.base[2]), s = Math.sin(fr.base[2]);
-    return [fr.base[0] + c * v[0] - s * v[1], fr.base[1] + s * v[0] + c * v[1], v[2]];
+    return [fr.base[0] + c * v[0] - s * v[1], fr.base[1] + s * v[0] + c * v[1], v[2] + data.geometry.base_height];
   }
   function path(points, color, width, dash) {
     ctx.setLineDash(dash || []);
@@ -170,6 +172,19 @@
     framesShown += 1;
     status.dataset.frame = String(frame);
     status.dataset.drawn = String(framesShown);
+    if (framesShown % 30 === 1) status.dataset.colors = String(distinctColors());
+  }
+
+  // How many distinct colours a sparse grid of the canvas holds (a blank canvas has 1).
+  function distinctColors() {
+    var img = ctx.getImageData(0, 0, canvas.width, canvas.height).data, seen = {}, count = 0;
+    for (var y = 0; y < canvas.height; y += 7) {
+      for (var x = 0; x < canvas.width; x += 7) {
+        var i = 4 * (y * canvas.width + x), key = img[i] + "," + img[i + 1] + "," + img[i + 2];
+        if (!seen[key]) { seen[key] = true; count += 1; }
+      }
+    }
+    return count;
   }
 
   function tick(stamp) {
@@ -183,7 +198,6 @@
       if (steps > 0) frame = (frame + steps) % run.frames.length;
     }
     draw();
-    window.requestAnimationFrame(tick);
   }
 
   select.addEventListener("change", function () { chooseRun(Number(select.value)); });
@@ -203,5 +217,7 @@
   chooseRun(0);
   status.dataset.errors = String(errors);
   status.textContent = "replay running";
-  window.requestAnimationFrame(tick);
+  // A timer rather than requestAnimationFrame: it also runs in hidden and headless pages.
+  draw();
+  window.setInterval(function () { tick(window.performance.now()); }, 1000 / 60);
 })();
