@@ -28,6 +28,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS robots/rbkairos_p
 add_library(omniwbc
   src/core/status.cpp
   src/spatial/se3.cpp
+  src/spatial/jacobi_eigen.cpp
   src/model/model.cpp
   src/model/model_builder.cpp
   src/model/arm_only.cpp

@@ -111,8 +111,9 @@ void omniwbcTaskSpace(benchmark::State& st, std::string name) {
 }
 
 // One whole-body control cycle (model, task space, law, null space, admittance,
-// limits) on varying states; per-call times give the median and the 99th
-// percentile (counters p50_us, p99_us), besides Google Benchmark's mean.
+// limits) on the states a 1 kHz loop sees: a smooth motion of every joint
+// sampled every 1 ms (2 s, then again); per-call times give the median and the
+// 99th percentile (counters p50_us, p99_us), besides Google Benchmark's mean.
 void omniwbcControllerStep(benchmark::State& st, std::string name) {
   const Model& m = robot(name);
   ControllerConfig c;
@@ -120,14 +121,13 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   c.posture.kp = Eigen::VectorXd::Constant(m.nv, 50);
   c.posture.kd = Eigen::VectorXd::Constant(m.nv, 10);
   Controller ctl(m, c);
-  std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-0.3, 0.3);
   const State s0 = sampleState(m);
-  std::vector<State> states(256, s0);
-  for (State& s : states)
+  std::vector<State> states(2000, s0);
+  for (std::size_t k = 0; k < states.size(); ++k)
     for (int i = 0; i < m.nv; ++i) {
-      s.q[i] += u(rng);
-      s.qd[i] = u(rng);
+      const double w = 2.0 * M_PI * (0.5 + 0.1 * i), t = 1e-3 * static_cast<double>(k);
+      states[k].q[i] += 0.3 * std::sin(w * t + i);
+      states[k].qd[i] = 0.3 * w * std::cos(w * t + i);
     }
   Data d(m);
   forwardKinematics(m, d, s0.q);
@@ -141,7 +141,7 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   std::size_t k = 0;
   const test::AllocationScope scope;
   for (auto _ : st) {
-    const State& s = states[k++ & 255];
+    const State& s = states[k++ % states.size()];
     const auto t0 = std::chrono::steady_clock::now();
     ctl.update(s.q, s.qd, goal);
     const auto t1 = std::chrono::steady_clock::now();

@@ -120,6 +120,8 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   TaskSpaceOptions opt = cfg_.task_space;
   opt.with_mu = false;
   opt.with_jdot = need_mu;
+  opt.with_nullspace = false;  // tau_n = -N (M grad V) as a product (nullspaceProject)
+  opt.jacobian_ready = true;   // computeAllTerms left the frame's Jacobian in data.J
   if (Status s = computeTaskSpace(model_, data_, cfg_.frame, ts_, opt); s != Status::Ok) return s;
   out_.condition = ts_.condition;
   const Vec6 twist = data_.J * qd;  // the whole task-frame twist (the held bodies may still move)
@@ -137,9 +139,12 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
 
   // Primary task (control law under 3.9, or 2.61 with inertia shaping).
   const Mat6 Lambda_design = cfg_.shaping.enabled ? cfg_.shaping.Lambda_d : taskMatrixInD(R, ts_.Lambda);
-  D_ = cfg_.impedance.design == DampingDesign::Factorization
-           ? factorizationDampingSqrtK(Lambda_design, K_sqrt_, cfg_.impedance.xi)
-           : doubleDiagonalizationDamping(Lambda_design, cfg_.impedance.K, cfg_.impedance.xi);
+  if (cfg_.impedance.design == DampingDesign::Factorization) {
+    lambda_eigen_.compute(Lambda_design);  // warm-started: one or two Jacobi sweeps a cycle
+    D_ = factorizationDampingFromRoots(lambda_eigen_.sqrtMatrix(), K_sqrt_, cfg_.impedance.xi);
+  } else {
+    D_ = doubleDiagonalizationDamping(Lambda_design, cfg_.impedance.K, cfg_.impedance.xi);
+  }
   const Status law = cfg_.shaping.enabled
                          ? impedanceTorqueShaped(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, Lambda_d_inv_,
                                                  *wrench_ext, tau_sel_, &mu_v)

@@ -15,7 +15,10 @@ Mat6 factorizationDamping(const Mat6& Lambda, const Mat6& K, const Vec6& xi) noe
 }
 
 Mat6 factorizationDampingSqrtK(const Mat6& Lambda, const Mat6& Ks, const Vec6& xi) noexcept {
-  const Mat6 L = symmetricSqrt(Lambda);
+  return factorizationDampingFromRoots(symmetricSqrt(Lambda), Ks, xi);
+}
+
+Mat6 factorizationDampingFromRoots(const Mat6& L, const Mat6& Ks, const Vec6& xi) noexcept {
   const Mat6 A = L * xi.asDiagonal() * Ks;
   return A + A.transpose();  // eq. 2.67 (K^1/2 D_xi L^1/2 = A^T)
 }

@@ -87,7 +87,12 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
   if (!work.allFinite()) return Status::NonFinite;
   tau.noalias() = data.M.block(o, o, n, n) * work;  // M grad V (eq. 3.11)
   work = tau;
-  tau.noalias() = -ts.N * work;
+  if (ts.has_N) {
+    tau.noalias() = -ts.N * work;
+  } else {
+    nullspaceProject(ts, work, tau);
+    tau = -tau;
+  }
   return Status::Ok;
 }
 

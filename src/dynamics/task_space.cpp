@@ -89,7 +89,9 @@ void zeroOutputs(TaskSpace& ts) {
 
 Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
                         const TaskSpaceOptions& opt) noexcept {
-  if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  if (!opt.jacobian_ready)
+    if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  ts.has_N = false;
   if (const Status s = factorSelection(model, data, ts); s != Status::Ok) {
     zeroOutputs(ts);
     return s;
@@ -139,8 +141,11 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
     ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
   }
   ts.Jbar.noalias() = ts.MinvJt.lazyProduct(ts.Lambda);  // eq. 2.53b
-  ts.N.setIdentity();
-  ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81
+  if (opt.with_nullspace) {
+    ts.N.setIdentity();
+    ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81
+    ts.has_N = true;
+  }
   if (opt.with_mu || opt.with_jdot) {
     const Frame& f = model.frames[frame];
     selectedJacobianDerivative(model, data, f.body, data.oMi[f.body].act(f.placement.p), ts);
@@ -166,6 +171,15 @@ Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const 
   out.noalias() = ts.Jbar.transpose() * ts.Cy_full.segment(ts.offset, ts.n);
   const Vec6 jd = ts.Jdot * ts.x;
   out.noalias() -= ts.Lambda * jd;
+  return Status::Ok;
+}
+
+Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,
+                        Eigen::Ref<Eigen::VectorXd> out) noexcept {
+  if (w.size() != ts.n || out.size() != ts.n) return Status::InvalidSize;
+  const Vec6 f = ts.Jbar.transpose() * w;
+  out = w;
+  out.noalias() -= ts.J.transpose() * f;  // eq. 2.81
   return Status::Ok;
 }
 

@@ -25,6 +25,7 @@ Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref
   q_ = q;
   qd_ = qd;
   t_ = 0;
+  have_M_ = false;
   return Status::Ok;
 }
 
@@ -38,8 +39,11 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
     tau_applied_[j] = std::clamp(tau_applied_[j], -model_.limits[j].tau_max, model_.limits[j].tau_max);
   if (nb > 0 && cfg_.base_drive == BaseDrive::Velocity) {
     // The base's own velocity loop: a force proportional to the velocity error,
-    // scaled by the base inertia so that every axis responds with T_b.
-    if (Status s = crba(model_, data_, q_); s != Status::Ok) return s;
+    // scaled by the base inertia so that every axis responds with T_b. The
+    // inertia is the one of the previous step's forward dynamics (1 ms old; it
+    // changes little, and this saves a second CRBA per step).
+    if (!have_M_)
+      if (Status s = crba(model_, data_, q_); s != Status::Ok) return s;
     tau_applied_.head(nb).noalias() =
         data_.M.topLeftCorner(nb, nb) * ((v_cmd.head(nb) - qd_.head(nb)) / cfg_.base_time_constant);
   }
@@ -59,6 +63,7 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
   } else if (Status s = forwardDynamics(model_, data_, q_, qd_, tau_applied_, tau_ext); s != Status::Ok) {
     return s;
   }
+  have_M_ = cfg_.base_drive != BaseDrive::Locked;
   // Semi-implicit Euler: velocity first, then position with the new velocity.
   qd_next_ = qd_ + cfg_.dt * data_.qdd;
   if (!qd_next_.allFinite() || qd_next_.cwiseAbs().maxCoeff() > cfg_.divergence_speed) return Status::NonFinite;

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "omniwbc/control/damping_design.hpp"
+#include "omniwbc/spatial/jacobi_eigen.hpp"
 
 namespace omniwbc {
 namespace {
@@ -65,6 +66,45 @@ TEST(DampingDesign, FactorizationIsSymmetricPositiveDefiniteForFullMatrices) {
     EXPECT_LT((D - D.transpose()).norm(), 1e-9 * D.norm());
     EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(D).eigenvalues().minCoeff(), 0.0);
     for (double r : dampingRatios(L, D, K)) EXPECT_GT(r, 0.0);  // every mode damped
+  }
+}
+
+TEST(WarmSymmetricEigen6, MatchesEigensDecompositionColdAndWarmWithBoundedSweeps) {
+  std::mt19937 rng(4);
+  WarmSymmetricEigen6 jacobi;
+  for (int s = 0; s < 50; ++s) {
+    const Mat6 A = randomSpd(rng, 5.0);
+    jacobi.reset();
+    const int cold = jacobi.compute(A);
+    EXPECT_LE(cold, WarmSymmetricEigen6::kMaxSweeps - 2);  // converged, not cut off
+    const Mat6& V = jacobi.eigenvectors();
+    EXPECT_LT((V * jacobi.eigenvalues().asDiagonal() * V.transpose() - A).norm(), 1e-12 * A.norm());
+    EXPECT_LT((V.transpose() * V - Mat6::Identity()).norm(), 1e-13);
+    EXPECT_LT((jacobi.sqrtMatrix() - symmetricSqrt(A)).norm(), 1e-10 * std::sqrt(A.norm()));
+    // A small change (one control cycle): the warm start needs far fewer sweeps.
+    const Mat6 dA = 1e-4 * randomSpd(rng, 1.0);
+    const int warm = jacobi.compute(A + dA);
+    EXPECT_LE(warm, 3);
+    EXPECT_LT(warm, cold);
+    EXPECT_LT((jacobi.sqrtMatrix() - symmetricSqrt(A + dA)).norm(), 1e-10 * std::sqrt(A.norm()));
+  }
+  // A NaN restarts it instead of poisoning the warm start.
+  Mat6 bad = Mat6::Identity();
+  bad(2, 3) = NAN;
+  jacobi.compute(bad);
+  EXPECT_TRUE(jacobi.eigenvectors().isIdentity());
+  jacobi.compute(2.0 * Mat6::Identity());
+  EXPECT_NEAR(jacobi.eigenvalues().sum(), 12.0, 1e-12);
+}
+
+TEST(DampingDesign, FactorizationFromRootsEqualsTheDesign) {
+  std::mt19937 rng(5);
+  for (int s = 0; s < 20; ++s) {
+    const Mat6 L = randomSpd(rng, 5.0), K = randomSpd(rng, 1000.0);
+    const Vec6 xi = Vec6::Constant(0.7);
+    EXPECT_LT((factorizationDampingFromRoots(symmetricSqrt(L), symmetricSqrt(K), xi) - factorizationDamping(L, K, xi))
+                  .norm(),
+              1e-12 * factorizationDamping(L, K, xi).norm());
   }
 }
 

@@ -81,6 +81,17 @@ TEST(TaskSpace, NullSpaceTorquesGiveNoEndEffectorForceOrAcceleration) {
       ++checked;
       const Eigen::VectorXd tau_n = ts.N * tau0;
       EXPECT_LT((ts.Jbar.transpose() * tau_n).norm(), 1e-9 * tau0.norm()) << label << " cond " << ts.condition;
+      // The product form N w without N, and the task space without forming N.
+      Eigen::VectorXd projected(ts.n);
+      ASSERT_EQ(nullspaceProject(ts, tau0, projected), Status::Ok);
+      EXPECT_LT((projected - tau_n).norm(), 1e-12 * std::max(1.0, tau0.norm()));
+      TaskSpace lean(m, Bodies::Whole);
+      TaskSpaceOptions lean_opt{0.0, 1e-3, false};
+      lean_opt.with_nullspace = false;
+      lean_opt.jacobian_ready = true;  // computeTaskSpace above left the tool Jacobian in d.J
+      ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, lean, lean_opt), Status::Ok);
+      EXPECT_FALSE(lean.has_N);
+      EXPECT_LT((lean.Lambda - ts.Lambda).norm(), 1e-12 * ts.Lambda.norm());
       const Eigen::VectorXd tau = d.bias + tau_n;
       forwardDynamics(m, d, q, qd, tau, zero);
       EXPECT_LT((ts.J * d.qdd).norm(), 1e-7 * std::max(1.0, d.qdd.norm())) << label;

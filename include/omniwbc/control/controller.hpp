@@ -15,6 +15,7 @@
 
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/control/pose_error.hpp"
+#include "omniwbc/spatial/jacobi_eigen.hpp"
 
 namespace omniwbc {
 
@@ -75,6 +76,7 @@ class Controller {
   Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_;
   Eigen::VectorXd q_ref_, qd_ref_;  // posture reference (base entries follow the task)
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
+  WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   long cycle_ = 0;
   bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
 };

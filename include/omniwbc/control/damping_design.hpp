@@ -10,6 +10,9 @@ namespace omniwbc {
 Mat6 factorizationDamping(const Mat6& Lambda, const Mat6& K, const Vec6& xi) noexcept;
 /// The same with K^1/2 given (it changes only with K: compute it once).
 Mat6 factorizationDampingSqrtK(const Mat6& Lambda, const Mat6& K_sqrt, const Vec6& xi) noexcept;
+/// The same from both roots: D = L_sqrt diag(xi) K_sqrt + (...)^T (the controller
+/// keeps L_sqrt from a warm-started WarmSymmetricEigen6).
+Mat6 factorizationDampingFromRoots(const Mat6& Lambda_sqrt, const Mat6& K_sqrt, const Vec6& xi) noexcept;
 /// Symmetric positive semi-definite square root (negative eigenvalues clipped to 0).
 Mat6 symmetricSqrt(const Mat6& A) noexcept;
 

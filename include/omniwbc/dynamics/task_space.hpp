@@ -17,6 +17,8 @@ struct TaskSpaceOptions {
   double threshold = 1e-3;
   bool with_mu = true;  ///< compute mu (needs data.C and J-dot)
   bool with_jdot = false;  ///< compute J-dot (implied by with_mu), for taskCoriolisProduct
+  bool with_nullspace = true;  ///< form N (n x n); without it, use nullspaceProject
+  bool jacobian_ready = false; ///< data.J already holds the frame's Jacobian (computeAllTerms)
 };
 
 /// Workspace and results for one selection (allocate once, reuse every cycle).
@@ -33,7 +35,8 @@ struct TaskSpace {
   Mat6 Lambda = Mat6::Zero();       ///< eq. 2.53a
   Mat6 mu = Mat6::Zero();           ///< eq. 2.53c
   Eigen::MatrixXd Jbar;             ///< n x 6, eq. 2.53b
-  Eigen::MatrixXd N;                ///< n x n null-space projector of eq. 2.81
+  Eigen::MatrixXd N;                ///< n x n null-space projector of eq. 2.81 (with_nullspace)
+  bool has_N = false;               ///< N is current (with_nullspace was set)
   Eigen::MatrixXd CJbar;            ///< n x 6 scratch
   Eigen::VectorXd x, y;             ///< n scratch
   Eigen::VectorXd y_full, Cy_full;  ///< nv scratch of taskCoriolisProduct
@@ -57,6 +60,10 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
 /// mu v = J-bar^T C (J-bar v) - Lambda J-dot (J-bar v), with C y from coriolisProduct.
 /// v and out in S axes. Needs computeTaskSpace with with_jdot (or with_mu).
 Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept;
+
+/// out = N w = w - J^T (J-bar^T w) (eq. 2.81 applied to a vector, O(6n)); w, out: n entries.
+Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,
+                        Eigen::Ref<Eigen::VectorXd> out) noexcept;
 
 /// Reflected mass along the unit direction u at a point fixed on a body (eq. 2.83):
 /// m_u = 1 / (u^T J_tr M^-1 J_tr^T u), with M and J of the selection. Needs

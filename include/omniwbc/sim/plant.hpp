@@ -53,6 +53,7 @@ class Plant {
   Eigen::VectorXd q_, qd_, tau_applied_, qd_next_, rhs_;
   Eigen::LLT<Eigen::MatrixXd> arm_llt_;
   double t_ = 0;
+  bool have_M_ = false;  // data_.M is from the last step's forward dynamics
 };
 
 }  // namespace omniwbc

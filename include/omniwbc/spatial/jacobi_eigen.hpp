@@ -1,0 +1,29 @@
+#pragma once
+// Eigen-decomposition of a symmetric 6 x 6 matrix by cyclic Jacobi rotations,
+// warm-started from the previous call's eigenvectors: in a control loop the
+// matrix (the task inertia Lambda) changes little from one cycle to the next,
+// so V^T A V is already nearly diagonal and one or two sweeps finish it. The
+// sweep count is bounded, so the time is too. Allocation-free.
+#include "omniwbc/spatial/se3.hpp"
+
+namespace omniwbc {
+
+class WarmSymmetricEigen6 {
+ public:
+  static constexpr int kMaxSweeps = 12;  ///< a cold 6 x 6 start needs about 6-8
+  /// Decomposes A (symmetric); returns the number of sweeps used.
+  int compute(const Mat6& A) noexcept;
+  /// A = V diag(e) V^T (unsorted).
+  const Vec6& eigenvalues() const noexcept { return e_; }
+  const Mat6& eigenvectors() const noexcept { return V_; }
+  /// V diag(sqrt(max(e, 0))) V^T of the last decomposition.
+  Mat6 sqrtMatrix() const noexcept;
+  /// Forget the warm start (the next call starts from the identity).
+  void reset() noexcept { V_.setIdentity(); }
+
+ private:
+  Mat6 V_ = Mat6::Identity();
+  Vec6 e_ = Vec6::Zero();
+};
+
+}  // namespace omniwbc
