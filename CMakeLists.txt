@@ -44,6 +44,7 @@ add_library(omniwbc
   src/description/inertia_check.cpp
   src/description/yaml_reader.cpp
   src/description/yaml_robot_loader.cpp
+  src/description/poi_reader.cpp
   src/description/urdf_robot_loader.cpp
   src/description/export_mjcf.cpp
   src/description/export_urdf.cpp
@@ -57,6 +58,9 @@ add_library(omniwbc
   src/control/trajectory.cpp
   src/control/controller_config.cpp
   src/control/controller.cpp
+  src/safety/safety_curves.cpp
+  src/safety/safe_motion_unit.cpp
+  src/safety/safety_setup.cpp
   src/sim/plant.cpp
   src/sim/scenario_loader.cpp
   src/sim/scenario_trajectory.cpp
@@ -95,7 +99,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/repo
 
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
-  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp
+  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_safety.cpp
   apps/omniwbc/report/run_files.cpp apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE

@@ -132,3 +132,18 @@ frames:
     xyz: [0, 0, 0]
     rpy: [0, 0, -pi/4]
     inertial: {mass: 0.73, com: [-0.01, 0, 0.03], inertia: [0.001, 0, 0, 0.0025, 0, 0.0017]}
+
+# Points of interest of the Safe Motion Unit (docs/safety.md): where a contact
+# with a person could hurt, the most harmful direction (here: along the
+# point's own motion), the contact shape and the body region it may hit.
+# The chassis corners are taken from the wheel layout (+-0.215 m, +-0.269 m,
+# wheel radius 0.127 m, width 0.087 m): about +-0.34 m by +-0.31 m.
+points_of_interest:
+  - {name: tool, frame: panda_tcp, along_motion: true, primitive: sphere, size: 0.03, region: chest}
+  - {name: hand, frame: panda_hand, point: [0, 0, 0.05], along_motion: true, primitive: edge, size: 0.01, region: chest}
+  - {name: elbow, frame: panda_link4, along_motion: true, primitive: sphere, size: 0.06, region: chest}
+  - {name: wrist, frame: panda_link6, along_motion: true, primitive: sphere, size: 0.05, region: chest}
+  - {name: base_front_left, frame: rbkairos_chassis, point: [0.34, 0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_front_right, frame: rbkairos_chassis, point: [0.34, -0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_rear_left, frame: rbkairos_chassis, point: [-0.34, 0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_rear_right, frame: rbkairos_chassis, point: [-0.34, -0.31, 0], along_motion: true, primitive: edge, region: lower_leg}

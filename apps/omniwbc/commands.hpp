@@ -8,6 +8,7 @@ void addKinCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
+void addSafetyCommand(CLI::App& app);
 void addDynCommand(CLI::App& app);
 void addExportCommand(CLI::App& app);
 void addIdentifyCommand(CLI::App& app);

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   omniwbc::cli::addSimCommand(app);
   omniwbc::cli::addDemoCommand(app);
   omniwbc::cli::addInfoCommand(app);
+  omniwbc::cli::addSafetyCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "omniwbc/control/damping_design.hpp"
 #include "omniwbc/control/impedance_law.hpp"
@@ -59,6 +60,15 @@ void Controller::postureChanged() noexcept {
   const Frame& f = model_.frames[cfg_.frame];
   X_VE_posture_ = data_.oMi[Model::kChassisBody].inverse() * (data_.oMi[f.body] * f.placement);
   q_ref_ = cfg_.posture.q_desired;
+}
+
+Eigen::Vector3d Controller::baseReferenceRate(const DesiredPose& desired) const noexcept {
+  if (!cfg_.posture.base_follows_task || posture_from_state_)
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  const Mat3 R = desired.q.toRotationMatrix() * X_VE_posture_.R.transpose();
+  const Vec3 p_V = desired.p - R * X_VE_posture_.p;
+  const Vec3 v_V = desired.v - desired.w.cross(desired.p - p_V);
+  return {v_V.x(), v_V.y(), desired.w.z()};
 }
 
 void Controller::baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept {

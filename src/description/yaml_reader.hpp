@@ -5,6 +5,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "omniwbc/model/model.hpp"
 #include "omniwbc/spatial/inertia.hpp"
 
 namespace omniwbc::detail {
@@ -36,5 +37,10 @@ class YamlReader {
  private:
   std::string source_;
 };
+
+/// A list of points of interest (docs/safety.md), each on a frame of the model:
+/// {name, frame, point, direction | along_motion, primitive, size, region}.
+std::vector<PointOfInterest> readPointsOfInterest(const YamlReader& r, const YAML::Node& list, const std::string& path,
+                                                  const Model& model);
 
 }  // namespace omniwbc::detail

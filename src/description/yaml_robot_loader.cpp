@@ -118,7 +118,7 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}:{}", source, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
   }
-  rd.allowOnly(root, "", {"format", "name", "gravity", "base", "arm", "frames"});
+  rd.allowOnly(root, "", {"format", "name", "gravity", "base", "arm", "frames", "points_of_interest"});
   const std::string format = rd.text(rd.require(root, "format", ""), "format");
   if (format != "omniwbc-robot/1") rd.fail(root["format"], "format", "expected 'omniwbc-robot/1'");
   const std::string name = rd.text(rd.require(root, "name", ""), "name");
@@ -271,7 +271,10 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
               "unknown link or frame '" + parentOf(pending[i]) + "'" + (waits_on_pending ? " (a loop of frames)" : ""));
     }
   b.setSpecialFrames(arm_base, flange, tool);
-  return b.build();
+  Model model = b.build();
+  if (root["points_of_interest"])
+    model.points_of_interest = readPointsOfInterest(rd, root["points_of_interest"], "points_of_interest", model);
+  return model;
 }
 
 Model loadRobot(const std::string& path) {

@@ -183,22 +183,34 @@ Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::Vecto
   return Status::Ok;
 }
 
-Status reflectedMass(const Model& model, Data& data, int body, const Vec3& point, const Vec3& u,
-                     TaskSpace& ws, double& mass) noexcept {
+Status factorSelectionInertia(const Model& model, const Data& data, TaskSpace& ts) noexcept {
+  return factorSelection(model, data, ts);
+}
+
+Status reflectedMassFactored(TaskSpace& ws, const Eigen::Ref<const Matrix6X>& J_point, const Vec3& u,
+                             double& mass) noexcept {
   mass = 0.0;
-  if (!u.allFinite() || !point.allFinite()) return Status::NonFinite;
+  if (!u.allFinite()) return Status::NonFinite;
   const double norm = u.norm();
   if (!(norm > 1e-12)) return Status::InvalidSize;
-  if (const Status s = pointJacobian(model, data, body, point, data.J); s != Status::Ok) return s;
-  if (const Status s = factorSelection(model, data, ws); s != Status::Ok) return s;
   // u^T J_tr M^-1 J_tr^T u with x = J_tr^T u.
-  ws.x.noalias() = data.J.block(0, ws.offset, 3, ws.n).transpose() * (u / norm);
+  ws.x.noalias() = J_point.block(0, ws.offset, 3, ws.n).transpose() * (u / norm);
   ws.y = ws.x;
   choleskySolveInPlace(ws.Msel, ws.y);
   const double inv = ws.x.dot(ws.y);
   if (!(inv > 1e-15)) return Status::Singular;
   mass = 1.0 / inv;  // eq. 2.83
   return Status::Ok;
+}
+
+Status reflectedMass(const Model& model, Data& data, int body, const Vec3& point, const Vec3& u,
+                     TaskSpace& ws, double& mass) noexcept {
+  mass = 0.0;
+  if (!u.allFinite() || !point.allFinite()) return Status::NonFinite;
+  if (!(u.norm() > 1e-12)) return Status::InvalidSize;
+  if (const Status s = pointJacobian(model, data, body, point, data.J); s != Status::Ok) return s;
+  if (const Status s = factorSelection(model, data, ws); s != Status::Ok) return s;
+  return reflectedMassFactored(ws, data.J, u, mass);
 }
 
 }  // namespace omniwbc

@@ -132,6 +132,26 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
     if (count > 0) m.disturbance_deflection_m = (sum / count).norm();
     break;
   }
+  // The Safe Motion Unit.
+  if (log.safety.size > 0) {
+    const double dt = sc.plant.dt;
+    const int n_poi = log.poi.size / SimLog::kPoiColumns;
+    for (int r = 0; r < n; ++r) {
+      m.min_safety_scaling = std::min(m.min_safety_scaling, log.at(r, log.safety, 0));
+      m.min_time_rate = std::min(m.min_time_rate, log.at(r, log.safety, 1));
+      bool near = false;
+      for (int i = 0; i < n_poi; ++i) {
+        const int c = SimLog::kPoiColumns * i;
+        if (log.at(r, log.poi, c + 6) < 1.5) continue;  // not within the threshold
+        near = true;
+        const double v_safe = log.at(r, log.poi, c + 1);
+        if (!(v_safe > 0)) continue;
+        m.max_poi_command_ratio = std::max(m.max_poi_command_ratio, log.at(r, log.poi, c + 3) / v_safe);
+        m.max_poi_actual_ratio = std::max(m.max_poi_actual_ratio, log.at(r, log.poi, c + 4) / v_safe);
+      }
+      if (near) m.time_within_threshold_s += dt;
+    }
+  }
   m.stable = result.completed() && m.final_speed < 0.05;
   return m;
 }

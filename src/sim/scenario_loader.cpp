@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "../description/yaml_reader.hpp"
+#include "../safety/safety_reader.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/description/robot_loader.hpp"
 #include "omniwbc/sim/scenario.hpp"
@@ -34,7 +35,7 @@ class ScenarioReader {
 
   Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) {
     r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
-                            "plant", "trajectory", "disturbances", "sensors", "outputs", "variants"});
+                            "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "variants"});
     Scenario s;
     s.name = name;
     s.variant = variant;
@@ -65,6 +66,7 @@ class ScenarioReader {
     if (root["trajectory"]) readTrajectory(root["trajectory"], s);
     if (root["disturbances"]) readDisturbances(root["disturbances"], model, s);
     if (root["sensors"]) readSensors(root["sensors"], s);
+    if (root["safety"]) readSafety(root["safety"], model, s);
     if (root["outputs"]) readOutputs(root["outputs"], s);
     try {
       s.controller = completeConfig(model, s.controller);
@@ -355,6 +357,32 @@ class ScenarioReader {
       if (k > 1000) r_.fail(n["delay"], "sensors.delay", "must be at most 1000 plant steps");
     }
     if (n["seed"]) s.sensors.seed = static_cast<unsigned>(nonNegative(n["seed"], "sensors.seed"));
+  }
+
+  void readSafety(const YAML::Node& n, const Model& m, Scenario& s) const {
+    s.safety.enabled = true;
+    s.safety.setup = detail::readSafetySetup(r_, n, "safety", m, base_dir_, {"humans"});
+    if (!n["max_rate_change"]) s.safety.setup.config.max_rate_change = 2.0;
+    if (const YAML::Node h = n["humans"]) {
+      r_.requireSequence(h, "safety.humans");
+      for (std::size_t i = 0; i < h.size(); ++i) {
+        const std::string p = fmt::format("safety.humans[{}]", i);
+        r_.allowOnly(h[i], p, {"path"});
+        const YAML::Node path = r_.require(h[i], "path", p);
+        r_.requireSequence(path, p + ".path");
+        HumanPath hp;
+        for (std::size_t k = 0; k < path.size(); ++k) {
+          const std::string pk = fmt::format("{}.path[{}]", p, k);
+          if (!path[k].IsSequence() || path[k].size() != 3) r_.fail(path[k], pk, "must be [t, x, y]");
+          const double t = r_.number(path[k][0], pk + "[0]");
+          if (!hp.times.empty() && !(t > hp.times.back())) r_.fail(path[k], pk, "times must increase strictly");
+          hp.times.push_back(t);
+          hp.positions.emplace_back(r_.number(path[k][1], pk + "[1]"), r_.number(path[k][2], pk + "[2]"), 0.0);
+        }
+        if (hp.times.empty()) r_.fail(path, p + ".path", "needs at least one point");
+        s.safety.humans.push_back(hp);
+      }
+    }
   }
 
   void readOutputs(const YAML::Node& n, Scenario& s) const {

@@ -39,4 +39,13 @@ DesiredPose ScenarioTrajectory::at(double t) const noexcept {
   return current->path.at(t - current->t0);
 }
 
+DesiredPose ScenarioTrajectory::atScaled(double tau, double rate, double rate_dot) const noexcept {
+  DesiredPose d = at(tau);
+  d.a = d.a * rate * rate + d.v * rate_dot;
+  d.alpha = d.alpha * rate * rate + d.w * rate_dot;
+  d.v *= rate;
+  d.w *= rate;
+  return d;
+}
+
 }  // namespace omniwbc

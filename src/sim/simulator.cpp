@@ -41,7 +41,18 @@ Simulator::Simulator(const Model& model, const Scenario& scenario)
   forwardKinematics(model_, truth_, scenario.q0);
   const SE3& X0 = truth_.oMf[frame];
   trajectory_ = std::make_unique<ScenarioTrajectory>(scenario_, X0.p, Eigen::Quaterniond(X0.R));
-  log_.layout(model.joint_names, static_cast<int>(model.wheels.size()));
+  std::vector<std::string> poi_names;
+  if (scenario.safety.enabled) {
+    SafetyConfig cfg = scenario.safety.setup.config;
+    cfg.reference_frame = frame;  // the SMU scales the controller's set point
+    smu_ = std::make_unique<SafeMotionUnit>(model, scenario.safety.setup.pois, scenario.safety.setup.curves, cfg);
+    smu_response_ = smu_->makeResponse();
+    smu_request_.moving = scenario.controller.mode;
+    smu_request_.humans.resize(3, static_cast<Eigen::Index>(scenario.safety.humans.size()));
+    clock_ = TimeScaling(cfg.max_rate_change);
+    for (const PointOfInterest& p : smu_->pois()) poi_names.push_back(p.name);
+  }
+  log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
 }
 
 void Simulator::externalTorques(double t) {
@@ -59,6 +70,44 @@ void Simulator::externalTorques(double t) {
       wrench_task_.head<3>() += F.head<3>();
       wrench_task_.tail<3>() += F.tail<3>() + (p - p_task).cross(F.head<3>());
     }
+  }
+}
+
+void Simulator::safetyStep(double t, const DesiredPose& nominal) {
+  // Algorithm 1 on the nominal (unscaled) set-point twist: s is the largest
+  // time rate at which every active POI stays under its curve.
+  smu_request_.q = sensor_.q();
+  smu_request_.base_rates = controller_.baseReferenceRate(nominal);
+  smu_request_.twist << nominal.v, nominal.w;
+  for (std::size_t h = 0; h < scenario_.safety.humans.size(); ++h)
+    smu_request_.humans.col(static_cast<Eigen::Index>(h)) = scenario_.safety.humans[h].at(t);
+  smu_->evaluate(smu_request_, smu_response_);  // bad input: scaling 0 (stop)
+}
+
+void Simulator::clampWithinThreshold() {
+  // Within the threshold the limit is hard: the rate never exceeds s.
+  bool near = false;
+  for (const PoiReport& r : smu_response_.pois) near = near || (r.within_threshold && r.scaling < 1.0);
+  if (near) clock_.clampRate(smu_response_.scaling);
+}
+
+void Simulator::recordSafety(double* row, double t) {
+  (void)t;
+  row[log_.safety.at] = smu_response_.scaling;
+  row[log_.safety.at + 1] = clock_.rate();
+  for (std::size_t i = 0; i < smu_response_.pois.size(); ++i) {
+    const PoiReport& r = smu_response_.pois[i];
+    const PointOfInterest& p = smu_->pois()[i];
+    double* c = row + log_.poi.at + SimLog::kPoiColumns * static_cast<int>(i);
+    pointJacobian(model_, truth_, p.body, p.point, J_);
+    const Vec3 v_actual = J_.topRows<3>() * plant_.qd();
+    c[0] = r.reflected_mass;
+    c[1] = std::isfinite(r.v_safe) ? r.v_safe : 0.0;
+    c[2] = r.v_u;                  // along u at the nominal time law
+    c[3] = r.v_u * clock_.rate();  // what the relaxed time law asks for
+    c[4] = std::abs(v_actual.dot(r.direction));
+    c[5] = std::isfinite(r.distance) ? r.distance : 1e9;
+    c[6] = r.within_threshold ? 2.0 : r.active ? 1.0 : 0.0;
   }
 }
 
@@ -96,6 +145,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   put(log_.wrench, w_total);
   row[log_.limits.at] = static_cast<double>(out.limits);
   row[log_.safe.at] = out.safe_output ? 1.0 : 0.0;
+  if (smu_) recordSafety(row, t);
 }
 
 SimResult Simulator::run(const std::function<void(double)>& progress, bool record) {
@@ -112,6 +162,8 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   plant_.reset(scenario_.q0, scenario_.qd0);
   sensor_.reset(scenario_.q0, scenario_.qd0);
   controller_.reset(scenario_.q0, scenario_.qd0);
+  clock_.reset(0.0, 1.0);
+  if (smu_) smu_->reset();
   tau_hold_.setZero();
   base_cmd_hold_.setZero();
   for (long k = 0; k <= steps; ++k) {
@@ -119,7 +171,17 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     forwardKinematics(model_, truth_, plant_.q());
     externalTorques(t);
     sensor_.measure(plant_.q(), plant_.qd());
-    const DesiredPose desired = trajectory_->at(t);
+    DesiredPose desired;
+    if (smu_) {
+      // The set point runs on the relaxed clock: same path, bounded deceleration.
+      if (k % ctl_every == 0) {
+        safetyStep(t, trajectory_->at(clock_.tau()));
+        clampWithinThreshold();
+      }
+      desired = trajectory_->atScaled(clock_.tau(), clock_.rate(), clock_.rateDot());
+    } else {
+      desired = trajectory_->at(t);
+    }
     if (k % ctl_every == 0) {
       const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
       const ControllerOutput& out = controller_.output();
@@ -133,6 +195,10 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     if (record) recordRow(t, desired);
     res.end_time = t;
     if (k == steps) break;
+    if (smu_) {
+      clock_.step(dt, smu_response_.scaling);
+      clampWithinThreshold();
+    }
     const Status ps = plant_.step(tau_hold_, base_cmd_hold_, tau_ext_);
     if (ps != Status::Ok) {
       res.end = SimResult::End::Diverged;

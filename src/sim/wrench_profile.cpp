@@ -1,4 +1,4 @@
-// Time shapes of the simulated external wrenches.
+// Time shapes of the simulated external wrenches, and the people's paths.
 #include <algorithm>
 
 #include "omniwbc/sim/scenario.hpp"
@@ -26,6 +26,15 @@ Vec6 WrenchProfile::at(double t) const noexcept {
     }
   }
   return Vec6::Zero();
+}
+
+Vec3 HumanPath::at(double t) const noexcept {
+  if (times.empty()) return Vec3::Zero();
+  if (t <= times.front()) return positions.front();
+  if (t >= times.back()) return positions.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(times.begin(), times.end(), t) - times.begin());
+  const double a = (t - times[i - 1]) / (times[i] - times[i - 1]);
+  return (1 - a) * positions[i - 1] + a * positions[i];
 }
 
 }  // namespace omniwbc

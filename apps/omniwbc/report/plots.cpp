@@ -107,6 +107,44 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
                             quoted(runs.front().file_stem + ".csv"), log.wrench.at + i + 1, axes[i]);
     g.text += "\nunset title\n";
   }
+  if (log.safety.size > 0) {
+    // The Safe Motion Unit: the clock's rate and s, then each POI's speed along u
+    // (desired at the nominal time law, commanded, achieved) against its limit.
+    const int n_poi = log.poi.size / SimLog::kPoiColumns;
+    const auto& pois = first.scenario().safety.setup.pois;
+    for (const RunRecord& r : runs) {
+      const std::string f = quoted(r.file_stem + ".csv");
+      g.figure("safety_speed_" + r.file_stem + ".png", 900, 260 + 170 * n_poi);
+      g.text += fmt::format("set multiplot layout {},1 title 'Safe Motion Unit: {} (solid: achieved, dashed: "
+                            "commanded, dotted: desired, black: safe speed)'\n",
+                            n_poi + 1, r.sim->scenario().label());
+      g.text += fmt::format("set ylabel 's, rate'\nset yrange [0:1.05]\nplot {} skip 1 using 1:{} with lines lw 1.5 "
+                            "title 's requested', {} skip 1 using 1:{} with lines lw 1.5 title 'time rate'\n"
+                            "set autoscale y\n",
+                            f, log.safety.at + 1, f, log.safety.at + 2);
+      for (int i = 0; i < n_poi; ++i) {
+        const int c = log.poi.at + SimLog::kPoiColumns * i + 1;  // 1-based first column of this POI
+        g.text += fmt::format("set ylabel '{} [m/s]'\n", pois[i].name);
+        g.text += fmt::format("plot {0} skip 1 using 1:{1} with lines lc rgb 'black' lw 2 title 'v_safe', "
+                              "{0} skip 1 using 1:{2} with lines dt 3 lc 1 title 'desired', "
+                              "{0} skip 1 using 1:{3} with lines dt 2 lc 2 title 'commanded', "
+                              "{0} skip 1 using 1:{4} with lines lc 3 title 'achieved', "
+                              "{0} skip 1 using 1:(${5} > 1.5 ? 0 : 1/0) with points pt 7 ps 0.3 lc rgb 'red' "
+                              "title 'person within threshold'\n",
+                              f, c + 1, c + 2, c + 3, c + 4, c + 6);
+      }
+      g.text += "unset multiplot\n";
+    }
+    g.figure("reflected_mass.png", 900, 420);
+    g.text += fmt::format("set title 'reflected mass along u per POI (eq. 2.83): {}'\nset ylabel 'm_u [kg]'\n"
+                          "set logscale y\nplot ",
+                          runs.front().sim->scenario().label());
+    for (int i = 0; i < n_poi; ++i)
+      g.text += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 title {}", i ? ", " : "",
+                            quoted(runs.front().file_stem + ".csv"), log.poi.at + SimLog::kPoiColumns * i + 1,
+                            quoted(pois[i].name));
+    g.text += "\nunset logscale y\nunset title\n";
+  }
   g.text += "unset output\n";
   const fs::path script = fs::path(dir) / "plots" / "plots.gp";
   writeFileAtomically(script.string(), g.text);

@@ -76,6 +76,13 @@ nlohmann::json metricsJson(const RunRecord& run) {
   j["safe_output_cycles"] = run.result.safe_output_cycles;
   j["limit_flags"] = run.result.limits;
   j["real_time_factor"] = m.real_time_factor;
+  if (run.sim->scenario().safety.enabled) {
+    j["min_safety_scaling"] = m.min_safety_scaling;
+    j["min_time_rate"] = m.min_time_rate;
+    j["time_within_threshold_s"] = m.time_within_threshold_s;
+    j["max_poi_command_ratio"] = m.max_poi_command_ratio;
+    j["max_poi_actual_ratio"] = m.max_poi_actual_ratio;
+  }
   j["log"] = run.file_stem + ".csv";
   return j;
 }

@@ -51,6 +51,10 @@ class Controller {
   Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
   Status setStiffness(const Mat6& K) noexcept;
 
+  /// With PostureGains::base_follows_task: the base rates (S) the posture
+  /// reference asks for at this set point (the rates of ^S T_V,ref); NaN otherwise.
+  Eigen::Vector3d baseReferenceRate(const DesiredPose& desired) const noexcept;
+
   const ControllerConfig& config() const noexcept { return cfg_; }
   const Model& model() const noexcept { return model_; }
   const Data& data() const noexcept { return data_; }

@@ -3,6 +3,8 @@
 // a straight line in position and a slerp in orientation, both on one time law
 // sigma(tau) in [0, 1], and the time-law relaxation that lets a speed scaling
 // s in [0, 1] (from the safety unit) slow the motion along the same path.
+#include <algorithm>
+
 #include "omniwbc/control/pose_error.hpp"
 
 namespace omniwbc {
@@ -72,6 +74,14 @@ class TimeScaling {
   }
   /// One step of dt towards the scaling s (NaN counts as 0: stop).
   void step(double dt, double s) noexcept;
+  /// A hard cap on the rate (the safety limit once a person is within the
+  /// threshold): the rate is cut to max_rate if above; the clock keeps its place.
+  void clampRate(double max_rate) noexcept {
+    if (rate_ > max_rate) {
+      rate_ = std::max(0.0, max_rate);
+      rate_dot_ = 0.0;
+    }
+  }
   double tau() const noexcept { return tau_; }
   double rate() const noexcept { return rate_; }
   double rateDot() const noexcept { return rate_dot_; }

@@ -65,6 +65,15 @@ Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const 
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,
                         Eigen::Ref<Eigen::VectorXd> out) noexcept;
 
+/// The Cholesky factor of the selection's block of M into ts.Msel (needs crba or
+/// computeAllTerms); Singular if it is not positive definite.
+Status factorSelectionInertia(const Model& model, const Data& data, TaskSpace& ts) noexcept;
+/// Reflected mass (eq. 2.83) along u (unit, S) of a point whose Jacobian J_point
+/// (6 x nv, S, linear rows first) is given, with the factor left in ts.Msel by
+/// factorSelectionInertia or computeTaskSpace. Uses ts.x and ts.y as workspace.
+Status reflectedMassFactored(TaskSpace& ts, const Eigen::Ref<const Matrix6X>& J_point, const Vec3& u,
+                             double& mass) noexcept;
+
 /// Reflected mass along the unit direction u at a point fixed on a body (eq. 2.83):
 /// m_u = 1 / (u^T J_tr M^-1 J_tr^T u), with M and J of the selection. Needs
 /// forwardKinematics and crba. Writes 0 and returns Singular if undefined

@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include "omniwbc/model/point_of_interest.hpp"
 #include "omniwbc/spatial/inertia.hpp"
 
 namespace omniwbc {
@@ -70,6 +71,8 @@ struct Model {
   std::vector<MecanumWheel> wheels;
   Eigen::MatrixXd wheel_matrix;            ///< H(0) of eq. 2.30 (n_w x 3), body twist -> wheel speeds
   Eigen::MatrixXd wheel_matrix_pinv;       ///< least-squares inverse (3 x n_w)
+
+  std::vector<PointOfInterest> points_of_interest;  ///< declared in the robot file (safety/)
 
   int vehicle_frame = -1;   ///< V: the chassis body frame
   int arm_base_frame = -1;  ///< A

@@ -24,6 +24,13 @@ struct SimMetrics {
   double max_posture_deviation_rad = 0;     ///< max over time of max_i |q_a,i - q_a,i(0)|
   std::optional<double> disturbance_deflection_m;  ///< mean error over the last half of the push plateau
   double real_time_factor = 0;              ///< simulated s per wall s
+  // With the Safe Motion Unit (safety section):
+  double min_safety_scaling = 1;            ///< smallest s requested
+  double min_time_rate = 1;                 ///< slowest the set point's clock ran
+  double time_within_threshold_s = 0;       ///< how long some person was within the threshold of some POI
+  /// While a person is within the threshold of a POI: the largest ratio of its
+  /// speed along u to its safe speed, as commanded (relaxed set point) and as achieved.
+  double max_poi_command_ratio = 0, max_poi_actual_ratio = 0;
 };
 
 /// Computes the metrics from a recorded run; settle_band_m: the settling band

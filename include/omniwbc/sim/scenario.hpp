@@ -11,6 +11,7 @@
 
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/control/trajectory.hpp"
+#include "omniwbc/safety/safety_setup.hpp"
 #include "omniwbc/sim/plant.hpp"
 
 namespace omniwbc {
@@ -50,6 +51,21 @@ struct SensorModel {
   unsigned seed = 1;
 };
 
+/// A person walking: positions in S at times, linear in between, held outside.
+struct HumanPath {
+  std::vector<double> times;
+  std::vector<Vec3> positions;
+  Vec3 at(double t) const noexcept;
+};
+
+/// The Safe Motion Unit in the loop (docs/safety.md): it scales the set
+/// point's time law so every POI stays under its safety curve.
+struct ScenarioSafety {
+  bool enabled = false;
+  SafetySetup setup;
+  std::vector<HumanPath> humans;
+};
+
 struct ScenarioOutputs {
   double log_rate_hz = 200.0;            ///< CSV rows per simulated second
   bool plots = true;
@@ -73,6 +89,7 @@ struct Scenario {
   std::vector<TrajectorySegment> trajectory;
   std::vector<WrenchProfile> disturbances;
   SensorModel sensors;
+  ScenarioSafety safety;
   ScenarioOutputs outputs;
   /// "variant" or "name" when there is one variant.
   std::string label() const { return variant.empty() ? name : variant; }

@@ -13,6 +13,9 @@ class ScenarioTrajectory {
   /// Throws omniwbc::Error (via PoseTrajectory) for an impossible leg.
   ScenarioTrajectory(const Scenario& scenario, const Vec3& p_start, const Eigen::Quaterniond& q_start);
   DesiredPose at(double t) const noexcept;
+  /// Time-law relaxation: the pose at path time tau, moving at `rate` path
+  /// seconds per second that changes at rate_dot (TimeScaling): v r, a r^2 + v r-dot.
+  DesiredPose atScaled(double tau, double rate, double rate_dot) const noexcept;
   double endTime() const noexcept { return end_time_; }  ///< when the last leg ends
   const Vec3& finalPosition() const noexcept { return p_final_; }
   const Eigen::Quaterniond& finalOrientation() const noexcept { return q_final_; }

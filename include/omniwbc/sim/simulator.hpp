@@ -9,6 +9,8 @@
 #include <string>
 
 #include "omniwbc/control/controller.hpp"
+#include "omniwbc/control/trajectory.hpp"
+#include "omniwbc/safety/safe_motion_unit.hpp"
 #include "omniwbc/sim/plant.hpp"
 #include "omniwbc/sim/scenario.hpp"
 #include "omniwbc/sim/scenario_trajectory.hpp"
@@ -59,6 +61,15 @@ class Simulator {
   Matrix6X J_;
   Eigen::Vector3d base_cmd_hold_ = Eigen::Vector3d::Zero();
   Vec6 wrench_task_ = Vec6::Zero();  // the disturbance wrench at the task point, S
+  // The Safe Motion Unit and the time-law relaxation it drives.
+  std::unique_ptr<SafeMotionUnit> smu_;
+  SafetyRequest smu_request_;
+  SafetyResponse smu_response_;
+  TimeScaling clock_;
+  double desired_speed_scale_ = 1.0;
+  void safetyStep(double t, const DesiredPose& nominal);
+  void recordSafety(double* row, double t);
+  void clampWithinThreshold();
 };
 
 }  // namespace omniwbc
