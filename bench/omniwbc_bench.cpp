@@ -18,6 +18,7 @@
 #include "omniwbc/dynamics/task_space.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "omniwbc/safety/safe_motion_unit.hpp"
 #include "omniwbc/sim/metrics.hpp"
 #include "peers/peers.hpp"
 #include "support/alloc_counter.hpp"
@@ -177,6 +178,34 @@ void omniwbcPlantStep(benchmark::State& st, std::string name) {
     benchmark::DoNotOptimize(plant.step(tau, Eigen::Vector3d::Zero(), zero));
   }
   reportAllocs(st, scope.count());
+}
+
+// Algorithm 1 over the robot file's 8 POIs (tool, hand, elbow, wrist, four
+// chassis corners), whole body moving, a person nearby so every POI is active,
+// on the smooth 1 kHz state sequence of controller_step.
+void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
+  const Model& m = robot(name);
+  SafeMotionUnit smu(m, m.points_of_interest, isoTs15066Curves());
+  SafetyResponse res = smu.makeResponse();
+  SafetyRequest req;
+  req.moving = Bodies::Whole;
+  req.twist << 0.3, 0.1, 0, 0, 0, 0.2;
+  req.humans.resize(3, 1);
+  req.humans.col(0) << 0.5, 0.5, 1.0;
+  const State s0 = sampleState(m);
+  std::vector<Eigen::VectorXd> qs(2000, s0.q);
+  for (std::size_t k = 0; k < qs.size(); ++k)
+    for (int i = 0; i < m.nv; ++i) qs[k][i] += 0.3 * std::sin(2.0 * M_PI * (0.5 + 0.1 * i) * 1e-3 * k + i);
+  req.q = qs[0];
+  smu.evaluate(req, res);
+  std::size_t k = 0;
+  const test::AllocationScope scope;
+  for (auto _ : st) {
+    req.q = qs[k++ % qs.size()];
+    benchmark::DoNotOptimize(smu.evaluate(req, res));
+  }
+  reportAllocs(st, scope.count());
+  if (res.status != Status::Ok) st.SkipWithError(toString(res.status));
 }
 
 // The whole-body scenario (scenarios/thesis/whole_body.yaml, the default
@@ -372,6 +401,7 @@ void registerAll() {
     if (rn == "rbkairos10") {
       benchmark::RegisterBenchmark("omniwbc/controller_step/rbkairos10", omniwbcControllerStep, rn);
       benchmark::RegisterBenchmark("omniwbc/plant_step/rbkairos10", omniwbcPlantStep, rn);
+      benchmark::RegisterBenchmark("omniwbc/safety_8poi/rbkairos10", omniwbcSafety8Poi, rn);
       benchmark::RegisterBenchmark("mujoco/plant_step/rbkairos10", mujocoPlantStep, rn);
       benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", omniwbcSimWholeBody, false)
           ->Unit(benchmark::kMillisecond);

@@ -48,7 +48,7 @@ print("| robot | quantity | omniwbc (ns) | KDL (ns) | MuJoCo (ns) | KDL / omniwb
 print("|---|---|---:|---:|---:|---:|---:|---:|")
 order = ["panda7", "rbkairos10", "chain7", "chain14", "chain28"]
 quantities = ["jacobian", "jdot_qd", "mass_matrix", "bias", "gravity", "model_all", "coriolis_matrix", "task_space",
-              "controller_step", "plant_step"]
+              "controller_step", "plant_step", "safety_8poi"]
 for robot in order:
     for q in quantities:
         r = rows.get((robot, q))

@@ -117,8 +117,20 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
     if (ts.min_eigenvalue <= 1e-12 * pivots.maxCoeff()) fast = false;
   }
   if (fast) {
-    ts.Lambda.setIdentity();
-    chol.solveInPlace(ts.Lambda);
+    // Lambda = (L L^T)^-1 = L^-T L^-1, the 6 x 6 triangular inverse by hand:
+    // Eigen's triangular solve of a matrix goes through its blocked GEMM path,
+    // which costs more than the arithmetic at this size.
+    const Mat6 L = chol.matrixL();
+    Mat6 Li = Mat6::Zero();
+    for (int j = 0; j < 6; ++j) {
+      Li(j, j) = 1.0 / L(j, j);
+      for (int i = j + 1; i < 6; ++i) {
+        double sum = 0;
+        for (int k = j; k < i; ++k) sum -= L(i, k) * Li(k, j);
+        Li(i, j) = sum / L(i, i);
+      }
+    }
+    ts.Lambda.noalias() = Li.transpose() * Li;
   } else {
     const Eigen::SelfAdjointEigenSolver<Mat6> es(ts.Lambda_inv);
     const Vec6 e = es.eigenvalues();

@@ -96,7 +96,9 @@ Status SafeMotionUnit::evaluate(const SafetyRequest& req, SafetyResponse& res) n
   qd_.setZero();
   // Step 2: the joint rates of the desired twist (minimum kinetic energy: J-bar),
   // then each POI's velocity from its own Jacobian.
-  if (Status s = computeAllTerms(model_, data_, req.q, qd_, frame); s != Status::Ok) return fail(s);
+  // Kinematics and M only (no velocities: the SMU works on desired rates).
+  if (Status s = crba(model_, data_, req.q); s != Status::Ok) return fail(s);
+  if (Status s = frameJacobian(model_, data_, frame, data_.J); s != Status::Ok) return fail(s);
   TaskSpace& moving = base_given              ? ts_arm_
                       : req.moving == Bodies::Base ? ts_base_
                       : req.moving == Bodies::Arm  ? ts_arm_
