@@ -1,9 +1,10 @@
 # Thesis Fig. 5.12 and the README's main demo: whole-body control on the tool
 # path of Fig. 5.10, with a 100 N trapezoidal push along y at the tool from 3 s
-# to 7 s, for a soft and a stiff translational impedance. The thesis' soft case,
-# K = 50 N/m, asks for F/K = 2 m of deflection: more than the arm reaches while
-# the torque limits hold, so it diverges here (whole_body_push_k50.yaml, and
-# docs/simulator.md); K = 500 N/m is the soft case instead.
+# to 7 s, for the thesis' soft and stiff translational impedances and one in
+# between. K = 50 N/m asks for F/K = 2 m of deflection, more than the arm can
+# give: the joints hit their torque and speed limits, the tool gives way as far
+# as the arm's strength allows and comes back after the push. Without drive
+# speed limits the same run diverges (whole_body_push_k50.yaml).
 description: "Whole body with a 100 N push along y from 3 to 7 s (thesis Fig. 5.12)"
 robot: default
 duration: 14
@@ -35,6 +36,8 @@ disturbances:
     end: 7
     ramp: 0.5
 variants:
+  - name: K=50
+    set: {controller: {stiffness: [50, 50, 50, 100, 100, 100]}}
   - name: K=500
     set: {controller: {stiffness: [500, 500, 500, 100, 100, 100]}}
   - name: K=5000

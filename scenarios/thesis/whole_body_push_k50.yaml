@@ -1,9 +1,10 @@
-# Thesis Fig. 5.12(a), the soft case: K = 50 N/m under the 100 N push asks for
-# F/K = 2 m of deflection, more than the arm reaches. The tool is pushed into
-# the arm's workspace boundary, the torques saturate and the run diverges; the
-# simulator reports when and in which state and exits with status 3. The
-# thesis' Simulink run had no torque limits. See docs/simulator.md.
-description: "Whole body with a 100 N push along y from 3 to 7 s (thesis Fig. 5.12a, K = 50: diverges)"
+# Thesis Fig. 5.12(a), the soft case, on drives without speed limits: K = 50 N/m
+# under the 100 N push asks for F/K = 2 m of deflection, more than the arm
+# reaches. The tool is pushed to the edge of the workspace, the torques
+# saturate, the joints spin up and the run diverges; the simulator reports when
+# and in which state and exits with status 3. With the drives' speed limits
+# (the default) the same case is stable: whole_body_push.yaml, variant K=50.
+description: "Whole body with a 100 N push along y from 3 to 7 s (thesis Fig. 5.12a, K = 50, no drive speed limits: diverges)"
 robot: default
 duration: 14
 start:
@@ -19,6 +20,8 @@ controller:
   base:
     v_max: [1.0, 1.0, 1.0]
     a_max: [2.0, 2.0, 2.0]
+plant:
+  velocity_limits: false   # ideal drives: no speed limit
 trajectory:
   start: 0.5
   segments:

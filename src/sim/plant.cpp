@@ -26,6 +26,7 @@ Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref
   qd_ = qd;
   t_ = 0;
   have_M_ = false;
+  velocity_clips_ = 0;
   return Status::Ok;
 }
 
@@ -67,6 +68,17 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
   // Semi-implicit Euler: velocity first, then position with the new velocity.
   qd_next_ = qd_ + cfg_.dt * data_.qdd;
   if (!qd_next_.allFinite() || qd_next_.cwiseAbs().maxCoeff() > cfg_.divergence_speed) return Status::NonFinite;
+  if (cfg_.velocity_limits) {
+    bool clipped = false;
+    for (int j = nb; j < nv; ++j) {
+      const double lim = model_.limits[j].qd_max;
+      if (std::abs(qd_next_[j]) > lim) {
+        qd_next_[j] = std::copysign(lim, qd_next_[j]);
+        clipped = true;
+      }
+    }
+    if (clipped) ++velocity_clips_;
+  }
   qd_ = qd_next_;
   q_ += cfg_.dt * qd_;
   t_ += cfg_.dt;

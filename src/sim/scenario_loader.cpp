@@ -137,7 +137,8 @@ class ScenarioReader {
 
   void readPlant(const YAML::Node& n, Scenario& s) const {
     if (!n) return;
-    r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "divergence_speed"});
+    r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "velocity_limits",
+                              "divergence_speed"});
     PlantConfig& p = s.plant;
     if (n["dt"]) p.dt = positive(n["dt"], "plant.dt");
     if (p.dt > 0.01) r_.fail(n["dt"], "plant.dt", "must be at most 0.01 s");
@@ -148,6 +149,7 @@ class ScenarioReader {
                                         {"locked", BaseDrive::Locked}});
     if (n["base_time_constant"]) p.base_time_constant = positive(n["base_time_constant"], "plant.base_time_constant");
     if (n["torque_limits"]) p.torque_limits = flag(n["torque_limits"], "plant.torque_limits");
+    if (n["velocity_limits"]) p.velocity_limits = flag(n["velocity_limits"], "plant.velocity_limits");
     if (n["divergence_speed"]) p.divergence_speed = positive(n["divergence_speed"], "plant.divergence_speed");
   }
 

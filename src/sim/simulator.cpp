@@ -209,6 +209,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
   }
   if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
+  res.velocity_clips = plant_.velocityClips();
   if (progress) progress(1.0);
   res.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;

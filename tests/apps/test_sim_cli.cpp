@@ -117,6 +117,7 @@ TEST(CliDemo, RunsTheWholeBodyPushAndPrintsTheSummary) {
   const CliResult r = run("demo --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("K=5000"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("K=50 "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("report: "), std::string::npos);
   EXPECT_TRUE(fs::exists(out + "/report.html"));
   EXPECT_TRUE(fs::exists(out + "/plots/external_force.png"));

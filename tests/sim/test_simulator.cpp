@@ -216,6 +216,7 @@ Drift energyDrift(double dt) {
   PlantConfig pc;
   pc.dt = dt;
   pc.base_drive = BaseDrive::Locked;
+  pc.velocity_limits = false;  // a free fall, not the drives' speed limit
   Plant plant(m, pc);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
   q.tail(7) << 0, -0.3, 0, -1.8, 0, 1.2, 0;
@@ -280,6 +281,28 @@ TEST(Simulator, ExternalWrenchIsLoggedAndMovesTheRobot) {
   // Pushed down by F = 30 N against K = 1500 N/m: F/K = 2 cm below the set point.
   EXPECT_NEAR(log.at(last, log.desired_p, 2) - log.at(last, log.pose_p, 2), 0.02, 0.001);
   EXPECT_NEAR(std::abs(log.at(last, log.error, 2)), 0.02, 0.001);
+}
+
+TEST(Plant, ArmJointSpeedsSaturateAtTheirLimits) {
+  // The arm falls from upright with no torque: a fast fall, capped at qd_max.
+  const Model m = loadDefaultRobot();
+  PlantConfig pc;
+  pc.base_drive = BaseDrive::Locked;
+  Plant plant(m, pc);
+  Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
+  q[4] = 0.3;  // joint 2 tilted: the arm topples
+  plant.reset(q, Eigen::VectorXd::Zero(m.nv));
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+  double fastest = 0;
+  for (int k = 0; k < 1500; ++k) {
+    ASSERT_EQ(plant.step(zero, Eigen::Vector3d::Zero(), zero), Status::Ok);
+    for (int j = m.n_base; j < m.nv; ++j) {
+      EXPECT_LE(std::abs(plant.qd()[j]), m.limits[j].qd_max + 1e-12);
+      fastest = std::max(fastest, std::abs(plant.qd()[j]) / m.limits[j].qd_max);
+    }
+  }
+  EXPECT_GT(plant.velocityClips(), 0);
+  EXPECT_NEAR(fastest, 1.0, 1e-12);
 }
 
 TEST(DecoupleBase, PutsTheChassisComAndTheArmMountOnTheAxisOfV) {

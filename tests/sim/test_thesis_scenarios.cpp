@@ -100,15 +100,24 @@ TEST(ThesisScenarios, Figs5_10to5_11_WholeBodyTheBaseMovesSoTheArmKeepsItsPostur
   EXPECT_LT(r.metrics.max_position_error_m, 0.005);
   EXPECT_GT(r.metrics.base_travel_m, 3.0);            // the tool moved sqrt(10) = 3.16 m
   EXPECT_LT(r.metrics.max_posture_deviation_rad, 0.15);
-  // The thesis' secondary-task gains: the tool still tracks, but the
-  // self-motion (base yaw with joints 1, 3, 7) winds up (docs/control.md).
+  // The thesis' secondary-task gains: the self-motion (base yaw with joints
+  // 1, 3, 7) winds up until the joints hit their speed limits and the tool
+  // loses its path (docs/control.md).
   const auto& thesis = runs.at("thesis gains");
-  EXPECT_LT(thesis.metrics.max_position_error_m, 0.05);
   EXPECT_GT(thesis.metrics.max_posture_deviation_rad, 1.0);
+  EXPECT_FALSE(thesis.metrics.stable);
+  EXPECT_GT(thesis.metrics.max_position_error_m, 100 * r.metrics.max_position_error_m);
 }
 
 TEST(ThesisScenarios, Fig5_12_DeflectionUnderThePushIsFOverKAndTheRobotRecovers) {
   const auto runs = runScenarioFile("scenarios/thesis/whole_body_push.yaml");
+  // K = 50: F/K = 2 m is more than the arm can give; it yields as far as its
+  // torque and speed limits allow (well short of 2 m) and comes back.
+  const auto& soft = runs.at("K=50");
+  expectStableAndConverged(soft);
+  ASSERT_TRUE(soft.metrics.disturbance_deflection_m.has_value());
+  EXPECT_GT(*soft.metrics.disturbance_deflection_m, 2 * 100.0 / 500);  // far softer than K = 500
+  EXPECT_LT(*soft.metrics.disturbance_deflection_m, 100.0 / 50);
   for (const auto& [label, k] : {std::pair{"K=500", 500.0}, {"K=5000", 5000.0}}) {
     const auto& r = runs.at(label);
     expectStableAndConverged(r);
@@ -118,7 +127,7 @@ TEST(ThesisScenarios, Fig5_12_DeflectionUnderThePushIsFOverKAndTheRobotRecovers)
   }
 }
 
-TEST(ThesisScenarios, Fig5_12_SoftCaseBeyondTheArmsReachIsReportedAsDivergence) {
+TEST(ThesisScenarios, Fig5_12_SoftCaseOnDrivesWithoutSpeedLimitsIsReportedAsDivergence) {
   const auto runs = runScenarioFile("scenarios/thesis/whole_body_push_k50.yaml");
   const auto& r = runs.begin()->second;
   EXPECT_EQ(r.result.end, SimResult::End::Diverged);

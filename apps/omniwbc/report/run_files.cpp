@@ -75,6 +75,7 @@ nlohmann::json metricsJson(const RunRecord& run) {
       m.disturbance_deflection_m ? nlohmann::json(*m.disturbance_deflection_m) : nlohmann::json(nullptr);
   j["safe_output_cycles"] = run.result.safe_output_cycles;
   j["limit_flags"] = run.result.limits;
+  j["velocity_limit_steps"] = run.result.velocity_clips;
   j["real_time_factor"] = m.real_time_factor;
   if (run.sim->scenario().safety.enabled) {
     j["min_safety_scaling"] = m.min_safety_scaling;

@@ -19,6 +19,7 @@ struct PlantConfig {
   BaseDrive base_drive = BaseDrive::Velocity;
   double base_time_constant = 0.05; ///< T_b of the velocity loop, s
   bool torque_limits = true;        ///< clip arm torques to the model's tau_max
+  bool velocity_limits = true;      ///< the arm drives saturate at the model's qd_max
   double divergence_speed = 100.0;  ///< |qd_i| above this (m/s or rad/s) counts as divergence
 };
 
@@ -43,6 +44,7 @@ class Plant {
   const Eigen::VectorXd& qdd() const noexcept { return data_.qdd; }
   const Eigen::VectorXd& appliedTorque() const noexcept { return tau_applied_; }  ///< incl. the base loop
   double time() const noexcept { return t_; }
+  long velocityClips() const noexcept { return velocity_clips_; }  ///< steps a joint hit its speed limit
   const PlantConfig& config() const noexcept { return cfg_; }
   Data& data() noexcept { return data_; }
 
@@ -53,7 +55,8 @@ class Plant {
   Eigen::VectorXd q_, qd_, tau_applied_, qd_next_, rhs_;
   Eigen::LLT<Eigen::MatrixXd> arm_llt_;
   double t_ = 0;
-  bool have_M_ = false;  // data_.M is from the last step's forward dynamics
+  bool have_M_ = false;
+  long velocity_clips_ = 0;  // data_.M is from the last step's forward dynamics
 };
 
 }  // namespace omniwbc

@@ -25,6 +25,7 @@ struct SimResult {
   std::string message;           ///< why it ended early: the time, the status and the state
   int safe_output_cycles = 0;    ///< controller cycles that gave the safe output
   std::uint32_t limits = 0;      ///< every LimitFlag raised during the run
+  long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
   double wall_seconds = 0;
   bool completed() const { return end == End::Completed; }
 };
