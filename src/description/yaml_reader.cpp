@@ -1,6 +1,8 @@
 #include "yaml_reader.hpp"
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <limits>
 #include <optional>
 
@@ -49,6 +51,22 @@ std::optional<double> parseExpression(std::string s) {
   return sign * (t[op] == '*' ? *a * *b : *a / *b);
 }
 }  // namespace
+
+YAML::Node YamlReader::parse(const std::string& text) const {
+  try {
+    return YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw Error(fmt::format("{}:{}:{}", source_, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
+  }
+}
+
+std::string readTextFile(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw Error(path, "cannot open " + what);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
 
 void YamlReader::fail(const YAML::Node& node, const std::string& path, const std::string& problem) const {
   std::string where = source_;

@@ -15,6 +15,8 @@ class YamlReader {
   explicit YamlReader(std::string source) : source_(std::move(source)) {}
 
   [[noreturn]] void fail(const YAML::Node& node, const std::string& path, const std::string& problem) const;
+  /// Parses YAML text; a syntax error becomes "source:line:col: YAML syntax: ...".
+  YAML::Node parse(const std::string& text) const;
   /// A child that must exist.
   YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
   /// Fails on any key of the map that is not listed (catches typos).
@@ -37,6 +39,9 @@ class YamlReader {
  private:
   std::string source_;
 };
+
+/// The whole content of a file; Error "path: cannot open <what>" otherwise.
+std::string readTextFile(const std::string& path, const std::string& what);
 
 /// A list of points of interest (docs/safety.md), each on a frame of the model:
 /// {name, frame, point, direction | along_motion, primitive, size, region}.

@@ -112,12 +112,7 @@ void dhSplit(DhConvention c, const ArmRow& r, SE3& pre, SE3& post) {
 
 Model loadRobotYaml(const std::string& text, const std::string& source) {
   YamlReader rd(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}:{}", source, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
-  }
+  const YAML::Node root = rd.parse(text);
   rd.allowOnly(root, "", {"format", "name", "gravity", "base", "arm", "frames", "points_of_interest"});
   const std::string format = rd.text(rd.require(root, "format", ""), "format");
   if (format != "omniwbc-robot/1") rd.fail(root["format"], "format", "expected 'omniwbc-robot/1'");
@@ -278,14 +273,11 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
 }
 
 Model loadRobot(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open robot file");
-  std::stringstream ss;
-  ss << in.rdbuf();
+  const std::string text = detail::readTextFile(path, "robot file");
   const auto dot = path.rfind('.');
   const std::string ext = dot == std::string::npos ? "" : path.substr(dot);
-  if (ext == ".urdf" || ext == ".xml") return loadRobotUrdf(ss.str(), path);
-  return loadRobotYaml(ss.str(), path);
+  if (ext == ".urdf" || ext == ".xml") return loadRobotUrdf(text, path);
+  return loadRobotYaml(text, path);
 }
 
 Model loadDefaultRobot() { return loadRobotYaml(defaultRobotYaml(), "<embedded rbkairos_panda.yaml>"); }

@@ -13,12 +13,7 @@ namespace omniwbc {
 
 WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std::string& source) {
   detail::YamlReader rd(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}:{}", source, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
-  }
+  const YAML::Node root = rd.parse(text);
   rd.allowOnly(root, "", {"format", "wheels", "scale", "phases", "fixtures", "subtract", "monte_carlo"});
   if (rd.text(rd.require(root, "format", ""), "format") != "omniwbc-wheel-loads/1")
     rd.fail(root["format"], "format", "expected 'omniwbc-wheel-loads/1'");
@@ -143,11 +138,7 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
 }
 
 WheelLoadExperiment loadWheelLoadExperiment(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open wheel-load file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return parseWheelLoadExperiment(ss.str(), path);
+  return parseWheelLoadExperiment(detail::readTextFile(path, "wheel-load file"), path);
 }
 
 }  // namespace omniwbc

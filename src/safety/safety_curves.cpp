@@ -135,12 +135,7 @@ SafetyCurveSet isoTs15066Curves(double transient_factor) {
 
 SafetyCurveSet loadSafetyCurvesYaml(const std::string& text, const std::string& source) {
   const detail::YamlReader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}:{}", source, e.mark.line + 1, e.mark.column + 1), e.msg);
-  }
+  const YAML::Node root = r.parse(text);
   r.allowOnly(root, "", {"format", "iso_default", "transient_factor", "curves"});
   if (root["format"] && r.text(root["format"], "format") != "omniwbc-safety-curves/1")
     r.fail(root["format"], "format", "expected 'omniwbc-safety-curves/1'");
@@ -191,11 +186,7 @@ SafetyCurveSet loadSafetyCurvesYaml(const std::string& text, const std::string& 
 }
 
 SafetyCurveSet loadSafetyCurves(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open safety curve file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return loadSafetyCurvesYaml(ss.str(), path);
+  return loadSafetyCurvesYaml(detail::readTextFile(path, "safety curve file"), path);
 }
 
 }  // namespace omniwbc

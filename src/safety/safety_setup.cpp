@@ -83,12 +83,7 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
 
 SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& source, const std::string& base_dir) {
   const detail::YamlReader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}:{}", source, e.mark.line + 1, e.mark.column + 1), e.msg);
-  }
+  const YAML::Node root = r.parse(text);
   r.requireMap(root, "");
   SafetyCheck c;
   const std::string robot = root["robot"] ? r.text(root["robot"], "robot") : "default";
@@ -124,11 +119,7 @@ SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& sour
 }
 
 SafetyCheck loadSafetyCheck(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open safety request file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return loadSafetyCheckYaml(ss.str(), path, std::filesystem::path(path).parent_path().string());
+  return loadSafetyCheckYaml(detail::readTextFile(path, "safety request file"), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace omniwbc

@@ -419,12 +419,7 @@ Model scenarioModel(const Scenario& scenario) {
 std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::string& source_name,
                                         const std::string& base_dir) {
   const YamlReader r(source_name);
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    throw Error(fmt::format("{}:{}:{}", source_name, e.mark.line + 1, e.mark.column + 1), e.msg);
-  }
+  const YAML::Node root = r.parse(text);
   r.requireMap(root, "");
   std::string name = std::filesystem::path(source_name).stem().string();
   if (root["name"]) name = r.text(root["name"], "name");
@@ -454,11 +449,7 @@ std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::stri
 }
 
 std::vector<Scenario> loadScenarios(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(path, "cannot open scenario file");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return loadScenariosYaml(ss.str(), path, std::filesystem::path(path).parent_path().string());
+  return loadScenariosYaml(detail::readTextFile(path, "scenario file"), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace omniwbc
