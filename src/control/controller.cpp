@@ -62,28 +62,36 @@ void Controller::postureChanged() noexcept {
   q_ref_ = cfg_.posture.q_desired;
 }
 
-Eigen::Vector3d Controller::baseReferenceRate(const DesiredPose& desired) const noexcept {
-  if (!cfg_.posture.base_follows_task || posture_from_state_)
-    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  const Mat3 R = desired.q.toRotationMatrix() * X_VE_posture_.R.transpose();
-  const Vec3 p_V = desired.p - R * X_VE_posture_.p;
-  const Vec3 v_V = desired.v - desired.w.cross(desired.p - p_V);
-  return {v_V.x(), v_V.y(), desired.w.z()};
-}
-
-void Controller::baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept {
+void Controller::planarBaseReference(const DesiredPose& desired, Vec3& p_V, double& yaw,
+                                     Eigen::Vector3d& rate) const noexcept {
   // ^S T_V,ref = ^S T_D (^V T_E)^-1, projected on the plane (x, y, yaw), and its
   // rates from the desired twist: p-dot_V = v_D - omega_D x (p_D - p_V), phi-dot = omega_z.
   const Mat3 R = desired.q.toRotationMatrix() * X_VE_posture_.R.transpose();
-  const Vec3 p_V = desired.p - R * X_VE_posture_.p;
-  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  p_V = desired.p - R * X_VE_posture_.p;
+  yaw = std::atan2(R(1, 0), R(0, 0));
+  const Vec3 v_V = desired.v - desired.w.cross(desired.p - p_V);
+  rate << v_V.x(), v_V.y(), desired.w.z();
+}
+
+Eigen::Vector3d Controller::baseReferenceRate(const DesiredPose& desired) const noexcept {
+  if (!cfg_.posture.base_follows_task || posture_from_state_)
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Vec3 p_V;
+  double yaw;
+  Eigen::Vector3d rate;
+  planarBaseReference(desired, p_V, yaw, rate);
+  return rate;
+}
+
+void Controller::baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept {
+  Vec3 p_V;
+  double yaw;
+  Eigen::Vector3d rate;
+  planarBaseReference(desired, p_V, yaw, rate);
   q_ref_[0] = p_V.x();
   q_ref_[1] = p_V.y();
   q_ref_[2] = q[2] + std::remainder(yaw - q[2], 2.0 * M_PI);
-  const Vec3 v_V = desired.v - desired.w.cross(desired.p - p_V);
-  qd_ref_[0] = v_V.x();
-  qd_ref_[1] = v_V.y();
-  qd_ref_[2] = desired.w.z();
+  qd_ref_.head<3>() = rate;
 }
 
 Status Controller::setStiffness(const Mat6& K) noexcept {

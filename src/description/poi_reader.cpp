@@ -26,25 +26,14 @@ std::vector<PointOfInterest> readPointsOfInterest(const YamlReader& r, const YAM
     const Frame& fr = model.frames[f];
     poi.body = fr.body;
     poi.point = fr.placement.act(n["point"] ? r.vec3(n["point"], p + ".point") : Vec3::Zero());
-    if (n["along_motion"]) {
-      const std::string v = r.text(n["along_motion"], p + ".along_motion");
-      if (v != "true" && v != "false") r.fail(n["along_motion"], p + ".along_motion", "must be true or false");
-      poi.along_motion = v == "true";
-    }
+    if (n["along_motion"]) poi.along_motion = r.boolean(n["along_motion"], p + ".along_motion");
     if (n["direction"] && poi.along_motion) r.fail(n["direction"], p + ".direction", "give a direction or along_motion: true, not both");
     if (!poi.along_motion) {
       const Vec3 u = r.vec3(r.require(n, "direction", p), p + ".direction");
       if (!(u.norm() > 1e-9)) r.fail(n["direction"], p + ".direction", "must not be zero");
       poi.direction = fr.placement.R * u.normalized();
     }
-    if (n["primitive"]) {
-      const std::string v = r.text(n["primitive"], p + ".primitive");
-      bool ok = false;
-      for (ContactPrimitive c : {ContactPrimitive::Any, ContactPrimitive::Sphere, ContactPrimitive::Edge,
-                                 ContactPrimitive::Wedge, ContactPrimitive::Flat})
-        if (v == toString(c)) poi.primitive = c, ok = true;
-      if (!ok) r.fail(n["primitive"], p + ".primitive", "'" + v + "' is not one of: any, sphere, edge, wedge, flat");
-    }
+    if (n["primitive"]) poi.primitive = r.primitive(n["primitive"], p + ".primitive");
     if (n["size"]) {
       poi.size = r.number(n["size"], p + ".size");
       if (poi.size < 0) r.fail(n["size"], p + ".size", "must not be negative");

@@ -119,6 +119,22 @@ std::string YamlReader::text(const YAML::Node& node, const std::string& path) co
   return node.Scalar();
 }
 
+bool YamlReader::boolean(const YAML::Node& node, const std::string& path) const {
+  if (!node.IsScalar()) fail(node, path, "must be true or false");
+  const std::string v = node.Scalar();
+  if (v == "true") return true;
+  if (v == "false") return false;
+  fail(node, path, "'" + v + "' is not true or false");
+}
+
+ContactPrimitive YamlReader::primitive(const YAML::Node& node, const std::string& path) const {
+  const std::string v = text(node, path);
+  for (ContactPrimitive c : {ContactPrimitive::Any, ContactPrimitive::Sphere, ContactPrimitive::Edge,
+                             ContactPrimitive::Wedge, ContactPrimitive::Flat})
+    if (v == toString(c)) return c;
+  fail(node, path, "'" + v + "' is not one of: any, sphere, edge, wedge, flat");
+}
+
 Vec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {
   if (!node.IsSequence() || node.size() != 3) fail(node, path, "must be a list of 3 numbers");
   return {number(node[0], path + "[0]"), number(node[1], path + "[1]"), number(node[2], path + "[2]")};

@@ -27,6 +27,10 @@ class YamlReader {
   /// A number: a literal, .inf, or a simple expression of pi such as -pi/2 or 0.5*pi.
   double number(const YAML::Node& node, const std::string& path, bool allow_inf = false) const;
   std::string text(const YAML::Node& node, const std::string& path) const;
+  /// true or false, nothing else.
+  bool boolean(const YAML::Node& node, const std::string& path) const;
+  /// any, sphere, edge, wedge or flat.
+  ContactPrimitive primitive(const YAML::Node& node, const std::string& path) const;
   Vec3 vec3(const YAML::Node& node, const std::string& path) const;
   /// {mass, com [3], inertia [ixx, ixy, ixz, iyy, iyz, izz]}, validated.
   Inertia inertial(const YAML::Node& node, const std::string& path) const;

@@ -137,15 +137,8 @@ Status SafeMotionUnit::evaluate(const SafetyRequest& req, SafetyResponse& res) n
     r.active = was_active_[i] ? d < on + cfg_.hysteresis : d < on;
     was_active_[i] = r.active;
     if (r.row == SmuRow::VehiclePoiArmMoves) continue;  // no SMU: the point does not move
-    // The linear rows of the POI's Jacobian (eq. 2.23), column by supporting joint.
-    J_.topRows<3>().setZero();
-    r.velocity.setZero();
-    for (const int j : model_.support[p.body]) {
-      const Vec3& z = data_.axis[j];
-      const Vec3 col = model_.joint_type[j] == JointType::Revolute ? Vec3(z.cross(r.position - data_.oMi[j].p)) : z;
-      J_.col(j).head<3>() = col;
-      r.velocity += col * qd_[j];
-    }
+    if (Status s = pointJacobian(model_, data_, p.body, p.point, J_); s != Status::Ok) return fail(s);
+    r.velocity = J_.topRows<3>() * qd_;
     const double speed = r.velocity.norm();
     r.direction = p.along_motion ? (speed > 1e-12 ? Vec3(r.velocity / speed) : Vec3(data_.oMi[p.body].R.col(0)))
                                  : Vec3(data_.oMi[p.body].R * p.direction);

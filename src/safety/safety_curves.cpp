@@ -166,16 +166,11 @@ SafetyCurveSet loadSafetyCurvesYaml(const std::string& text, const std::string& 
     curve.region = r.text(r.require(c, "region", p), p + ".region");
     if (!isBodyRegion(curve.region))
       r.fail(c["region"], p + ".region", "unknown body region '" + curve.region + "' (" + bodyRegionNames() + ")");
-    const std::string prim = c["primitive"] ? r.text(c["primitive"], p + ".primitive") : "any";
-    bool ok = false;
-    for (ContactPrimitive cp : {ContactPrimitive::Any, ContactPrimitive::Sphere, ContactPrimitive::Edge,
-                                ContactPrimitive::Wedge, ContactPrimitive::Flat})
-      if (prim == toString(cp)) curve.primitive = cp, ok = true;
-    if (!ok) r.fail(c["primitive"], p + ".primitive", "'" + prim + "' is not one of: any, sphere, edge, wedge, flat");
+    curve.primitive = c["primitive"] ? r.primitive(c["primitive"], p + ".primitive") : ContactPrimitive::Any;
     if (c["source"]) curve.source = r.text(c["source"], p + ".source");
     set.add(std::move(curve));
   }
-  const bool iso = root["iso_default"] && r.text(root["iso_default"], "iso_default") == "true";
+  const bool iso = root["iso_default"] && r.boolean(root["iso_default"], "iso_default");
   const double factor = root["transient_factor"] ? r.number(root["transient_factor"], "transient_factor") : 1.0;
   if (factor < 1.0 || factor > 2.0) r.fail(root["transient_factor"], "transient_factor", "must be in [1, 2]");
   if (iso) {

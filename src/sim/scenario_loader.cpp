@@ -77,13 +77,7 @@ class ScenarioReader {
   }
 
  private:
-  bool flag(const YAML::Node& n, const std::string& path) const {
-    if (!n.IsScalar()) r_.fail(n, path, "must be true or false");
-    const std::string v = n.Scalar();
-    if (v == "true") return true;
-    if (v == "false") return false;
-    r_.fail(n, path, "'" + v + "' is not true or false");
-  }
+  bool flag(const YAML::Node& n, const std::string& path) const { return r_.boolean(n, path); }
   double positive(const YAML::Node& n, const std::string& path) const {
     const double v = r_.number(n, path);
     if (!(v > 0)) r_.fail(n, path, "must be positive");

@@ -58,11 +58,13 @@ Simulator::Simulator(const Model& model, const Scenario& scenario)
 void Simulator::externalTorques(double t) {
   tau_ext_.setZero();
   wrench_task_.setZero();
+  wrench_total_.setZero();
   const Frame& task = model_.frames[controller_.config().frame];
   const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
   for (const WrenchProfile& w : scenario_.disturbances) {
     const Vec6 F = w.at(t);
     if (F.isZero(0.0)) continue;
+    wrench_total_ += F;
     wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_);
     tau_ext_ += tau_one_;
     if (w.body == task.body) {  // what a wrist force/torque sensor would read, moved to the task point
@@ -140,9 +142,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   poseError(X, twist, desired, e);
   put(log_.error, e.x);
   put(log_.error_rate, e.xd);
-  Vec6 w_total = Vec6::Zero();
-  for (const WrenchProfile& w : scenario_.disturbances) w_total += w.at(t);
-  put(log_.wrench, w_total);
+  put(log_.wrench, wrench_total_);  // summed by externalTorques for this instant
   row[log_.limits.at] = static_cast<double>(out.limits);
   row[log_.safe.at] = out.safe_output ? 1.0 : 0.0;
   if (smu_) recordSafety(row, t);

@@ -68,6 +68,7 @@ class Controller {
   void limitArmTorques() noexcept;
   void postureChanged() noexcept;
   void baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept;
+  void planarBaseReference(const DesiredPose& desired, Vec3& p_V, double& yaw, Eigen::Vector3d& rate) const noexcept;
 
   const Model& model_;
   ControllerConfig cfg_;

@@ -62,6 +62,7 @@ class Simulator {
   Matrix6X J_;
   Eigen::Vector3d base_cmd_hold_ = Eigen::Vector3d::Zero();
   Vec6 wrench_task_ = Vec6::Zero();  // the disturbance wrench at the task point, S
+  Vec6 wrench_total_ = Vec6::Zero(); // the sum of the disturbances at this instant, S
   // The Safe Motion Unit and the time-law relaxation it drives.
   std::unique_ptr<SafeMotionUnit> smu_;
   SafetyRequest smu_request_;
