@@ -46,7 +46,9 @@ add_library(omniwbc
   src/description/yaml_robot_loader.cpp
   src/description/poi_reader.cpp
   src/description/urdf_robot_loader.cpp
+  src/description/mjcf_writer.cpp
   src/description/export_mjcf.cpp
+  src/description/export_mjcf_mecanum.cpp
   src/description/export_urdf.cpp
   src/identification/com_from_wheel_loads.cpp
   src/identification/wheel_load_file.cpp
@@ -92,6 +94,19 @@ function(omniwbc_enable_ipo target)
 endfunction()
 omniwbc_enable_ipo(omniwbc)
 
+# The MuJoCo engine (docs/mujoco.md): its own library, so the core needs no MuJoCo.
+find_package(mujoco REQUIRED)
+find_package(PNG REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS EGL)
+add_library(omniwbc_mujoco
+  src/mujoco/mujoco_messages.cpp
+  src/mujoco/mujoco_engine.cpp
+  src/mujoco/offscreen_renderer.cpp
+  src/mujoco/png_file.cpp)
+add_library(omniwbc::omniwbc_mujoco ALIAS omniwbc_mujoco)
+target_link_libraries(omniwbc_mujoco PUBLIC omniwbc mujoco::mujoco PRIVATE fmt::fmt PNG::PNG OpenGL::EGL)
+target_compile_options(omniwbc_mujoco PRIVATE -Wall -Wextra -Wpedantic)
+
 # The report's replay script is embedded in the tool.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/apps/omniwbc/report/viewer.js OMNIWBC_VIEWER_JS)
 configure_file(cmake/report_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp @ONLY)
@@ -105,7 +120,7 @@ add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp app
 target_compile_definitions(omniwbc_cli PRIVATE
   OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(omniwbc_cli PRIVATE omniwbc nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
+target_link_libraries(omniwbc_cli PRIVATE omniwbc omniwbc_mujoco nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)
 omniwbc_enable_ipo(omniwbc_cli)
 

@@ -46,3 +46,7 @@ add_test(NAME report.browser_headless_chromium
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:omniwbc_cli> ${PROJECT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/browser_check)
 set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)
+
+# The MuJoCo engine (issue 8).
+omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
+target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)

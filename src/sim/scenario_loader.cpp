@@ -35,7 +35,7 @@ class ScenarioReader {
 
   Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) {
     r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
-                            "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "variants"});
+                            "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "mujoco", "variants"});
     Scenario s;
     s.name = name;
     s.variant = variant;
@@ -68,6 +68,7 @@ class ScenarioReader {
     if (root["sensors"]) readSensors(root["sensors"], s);
     if (root["safety"]) readSafety(root["safety"], model, s);
     if (root["outputs"]) readOutputs(root["outputs"], s);
+    if (root["mujoco"]) readMujoco(root["mujoco"], s);
     try {
       s.controller = completeConfig(model, s.controller);
     } catch (const Error& e) {
@@ -206,6 +207,7 @@ class ScenarioReader {
         if (std::abs(k - std::round(k)) > 1e-6 || std::round(k) < 1)
           r_.fail(b["rate_hz"], "controller.base.rate_hz", "must divide controller.rate_hz into whole cycles");
         c.base_decimation = static_cast<int>(std::round(k));
+        s.base_rate_given = true;
       }
     }
     if (n["arm_interface"])
@@ -389,6 +391,56 @@ class ScenarioReader {
     if (n["animation_fps"]) s.outputs.animation_fps = positive(n["animation_fps"], "outputs.animation_fps");
   }
 
+  void readMujoco(const YAML::Node& n, Scenario& s) const {
+    r_.allowOnly(n, "mujoco", {"rollers_per_wheel", "roller_radius_fraction", "roller_mass_fraction", "friction",
+                               "wheel_time_constant", "wheel_torque_max", "link_radius", "substeps", "base_pose",
+                               "base_rate_hz", "settle_time", "frames", "frames_fps", "video", "image_size"});
+    ScenarioMujoco& m = s.mujoco;
+    auto whole = [&](const char* key, int lo, int hi) {
+      const double v = r_.number(n[key], std::string("mujoco.") + key);
+      if (v != std::round(v) || v < lo || v > hi)
+        r_.fail(n[key], std::string("mujoco.") + key, fmt::format("must be a whole number in {}..{}", lo, hi));
+      return static_cast<int>(v);
+    };
+    if (n["rollers_per_wheel"]) m.model.rollers_per_wheel = whole("rollers_per_wheel", 6, 64);
+    if (n["roller_radius_fraction"]) {
+      m.model.roller_radius_fraction = positive(n["roller_radius_fraction"], "mujoco.roller_radius_fraction");
+      if (m.model.roller_radius_fraction >= 0.5)
+        r_.fail(n["roller_radius_fraction"], "mujoco.roller_radius_fraction", "must be below 0.5");
+    }
+    if (n["roller_mass_fraction"]) {
+      m.model.roller_mass_fraction = positive(n["roller_mass_fraction"], "mujoco.roller_mass_fraction");
+      if (m.model.roller_mass_fraction >= 1)
+        r_.fail(n["roller_mass_fraction"], "mujoco.roller_mass_fraction", "must be below 1");
+    }
+    if (n["friction"]) m.model.friction = positive(n["friction"], "mujoco.friction");
+    if (n["wheel_time_constant"]) m.model.wheel_time_constant = positive(n["wheel_time_constant"], "mujoco.wheel_time_constant");
+    if (n["wheel_torque_max"]) m.model.wheel_torque_max = nonNegative(n["wheel_torque_max"], "mujoco.wheel_torque_max");
+    if (n["link_radius"]) m.model.link_radius = positive(n["link_radius"], "mujoco.link_radius");
+    if (n["substeps"]) m.substeps = whole("substeps", 1, 100);
+    if (n["base_pose"])
+      m.base_pose = choice<ScenarioMujoco::BasePose>(n["base_pose"], "mujoco.base_pose",
+                                                     {{"ground_truth", ScenarioMujoco::BasePose::GroundTruth},
+                                                      {"odometry", ScenarioMujoco::BasePose::Odometry}});
+    if (n["base_rate_hz"]) {
+      m.base_rate_hz = positive(n["base_rate_hz"], "mujoco.base_rate_hz");
+      const double k = s.controller_rate_hz / m.base_rate_hz;
+      if (std::abs(k - std::round(k)) > 1e-6 || std::round(k) < 1)
+        r_.fail(n["base_rate_hz"], "mujoco.base_rate_hz", "must divide controller.rate_hz into whole cycles");
+    }
+    if (n["settle_time"]) m.settle_time = nonNegative(n["settle_time"], "mujoco.settle_time");
+    if (n["frames"]) m.frames = flag(n["frames"], "mujoco.frames");
+    if (n["frames_fps"]) m.frames_fps = positive(n["frames_fps"], "mujoco.frames_fps");
+    if (n["video"]) m.video = flag(n["video"], "mujoco.video");
+    if (n["image_size"]) {
+      const Eigen::VectorXd v = vector(n["image_size"], "mujoco.image_size", 2);
+      if (v[0] < 64 || v[1] < 64 || v[0] > 4096 || v[1] > 4096 || v != v.array().round().matrix())
+        r_.fail(n["image_size"], "mujoco.image_size", "must be [width, height], whole pixels in 64..4096");
+      m.model.image_width = static_cast<int>(v[0]);
+      m.model.image_height = static_cast<int>(v[1]);
+    }
+  }
+
   const YamlReader& r_;
   std::string base_dir_;
 };
@@ -402,6 +454,18 @@ void decoupleBase(Model& model) {
   chassis.I_com = Mat3(chassis.I_com.diagonal().asDiagonal());
   for (int b = Model::kChassisBody + 1; b < model.nv; ++b)
     if (model.parent[b] == Model::kChassisBody) model.joint_placement[b].p.head<2>().setZero();
+}
+
+const char* toString(EngineKind engine) noexcept { return engine == EngineKind::Mujoco ? "mujoco" : "builtin"; }
+
+Scenario forEngine(Scenario s, EngineKind engine) {
+  s.engine = engine;
+  if (engine == EngineKind::Mujoco) {
+    s.mujoco.model.timestep = s.plant.dt / s.mujoco.substeps;
+    if (!s.base_rate_given)
+      s.controller.base_decimation = std::max(1, static_cast<int>(std::lround(s.controller_rate_hz / s.mujoco.base_rate_hz)));
+  }
+  return s;
 }
 
 Model scenarioModel(const Scenario& scenario) {

@@ -10,6 +10,7 @@
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "omniwbc/sim/builtin_engine.hpp"
 
 namespace omniwbc {
 namespace {
@@ -29,12 +30,15 @@ std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 
 }  // namespace
 
-Simulator::Simulator(const Model& model, const Scenario& scenario)
-    : model_(model), scenario_(scenario), controller_(model, scenario.controller), plant_(model, plantOf(scenario)),
+Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineFactory& engine)
+    : model_(model), scenario_(scenario), controller_(model, scenario.controller),
+      engine_(engine ? engine(model, scenario) : std::make_unique<BuiltinEngine>(model, plantOf(scenario))),
+      wrenches_(scenario.disturbances.size()),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {
   if (scenario.q0.size() != model.nv || scenario.qd0.size() != model.nv)
     throw Error(scenario.source, "start state does not have nv entries");
+  wheel_cmd_hold_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
   for (const WrenchProfile& w : scenario.disturbances)
     if (w.body < 0 || w.body >= model.nv) throw Error(scenario.source, "disturbance on unknown link '" + w.link + "'");
   const int frame = controller_.config().frame;
@@ -61,9 +65,11 @@ void Simulator::externalTorques(double t) {
   wrench_total_.setZero();
   const Frame& task = model_.frames[controller_.config().frame];
   const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
+  n_wrenches_ = 0;
   for (const WrenchProfile& w : scenario_.disturbances) {
     const Vec6 F = w.at(t);
     if (F.isZero(0.0)) continue;
+    wrenches_[n_wrenches_++] = AppliedWrench{w.body, w.point, F};
     wrench_total_ += F;
     wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_);
     tau_ext_ += tau_one_;
@@ -102,7 +108,7 @@ void Simulator::recordSafety(double* row, double t) {
     const PointOfInterest& p = smu_->pois()[i];
     double* c = row + log_.poi.at + SimLog::kPoiColumns * static_cast<int>(i);
     pointJacobian(model_, truth_, p.body, p.point, J_);
-    const Vec3 v_actual = J_.topRows<3>() * plant_.qd();
+    const Vec3 v_actual = J_.topRows<3>() * engine_->qd();
     c[0] = r.reflected_mass;
     c[1] = std::isfinite(r.v_safe) ? r.v_safe : 0.0;
     c[2] = r.v_u;                  // along u at the nominal time law
@@ -121,8 +127,8 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
     for (int i = 0; i < b.size; ++i) row[b.at + i] = v[i];
   };
   row[log_.t.at] = t;
-  put(log_.q, plant_.q());
-  put(log_.qd, plant_.qd());
+  put(log_.q, engine_->q());
+  put(log_.qd, engine_->qd());
   put(log_.tau, tau_hold_);  // the command held from this instant (arm rows are what the plant applies)
   put(log_.base_cmd, out.base_velocity);
   put(log_.base_twist_cmd, out.base_twist);
@@ -137,7 +143,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   const double dv[4] = {desired.q.w(), desired.q.x(), desired.q.y(), desired.q.z()};
   put(log_.desired_q, dv);
   frameJacobian(model_, truth_, frame, J_);
-  const Vec6 twist = J_ * plant_.qd();
+  const Vec6 twist = J_ * engine_->qd();
   PoseError e;
   poseError(X, twist, desired, e);
   put(log_.error, e.x);
@@ -159,18 +165,24 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   const bool shaping = scenario_.controller.shaping.enabled;
   log_.values.clear();
   if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
-  plant_.reset(scenario_.q0, scenario_.qd0);
+  if (const Status s0 = engine_->reset(scenario_.q0, scenario_.qd0); s0 != Status::Ok) {
+    res.end = SimResult::End::Diverged;
+    res.message = fmt::format("the {} engine refused the start state ({}): {}", engine_->name(), toString(s0),
+                              engine_->faultMessage());
+    return res;
+  }
   sensor_.reset(scenario_.q0, scenario_.qd0);
   controller_.reset(scenario_.q0, scenario_.qd0);
   clock_.reset(0.0, 1.0);
   if (smu_) smu_->reset();
   tau_hold_.setZero();
   base_cmd_hold_.setZero();
+  wheel_cmd_hold_.setZero();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    forwardKinematics(model_, truth_, plant_.q());
+    forwardKinematics(model_, truth_, engine_->q());
     externalTorques(t);
-    sensor_.measure(plant_.q(), plant_.qd());
+    sensor_.measure(engine_->sensedQ(), engine_->sensedQd());
     DesiredPose desired;
     if (smu_) {
       // The set point runs on the relaxed clock: same path, bounded deceleration.
@@ -189,27 +201,34 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       if (out.safe_output) ++res.safe_output_cycles;
       tau_hold_ = out.tau;
       base_cmd_hold_ = out.base_velocity;
+      wheel_cmd_hold_ = out.wheel_speeds;
       if (s != Status::Ok && res.safe_output_cycles == 1)
         res.message = fmt::format("controller safe output at t = {:.3f} s: {}", t, toString(s));
     }
-    if (record) recordRow(t, desired);
+    if (record) {
+      recordRow(t, desired);
+      if (on_row) on_row(t);
+    }
     res.end_time = t;
     if (k == steps) break;
     if (smu_) {
       clock_.step(dt, smu_response_.scaling);
       clampWithinThreshold();
     }
-    const Status ps = plant_.step(tau_hold_, base_cmd_hold_, tau_ext_);
+    const EngineInput in{tau_hold_, base_cmd_hold_, wheel_cmd_hold_, tau_ext_,
+                         std::span<const AppliedWrench>(wrenches_.data(), n_wrenches_)};
+    const Status ps = engine_->step(in);
     if (ps != Status::Ok) {
       res.end = SimResult::End::Diverged;
-      res.message = fmt::format("diverged at t = {:.3f} s ({}): {}", t + dt, toString(ps),
-                                stateText(plant_.q(), plant_.qd()));
+      const std::string why = engine_->faultMessage();
+      res.message = fmt::format("diverged at t = {:.3f} s ({}{}{}): {}", t + dt, toString(ps), why.empty() ? "" : ", ",
+                                why, stateText(engine_->q(), engine_->qd()));
       break;
     }
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
   }
   if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
-  res.velocity_clips = plant_.velocityClips();
+  res.velocity_clips = engine_->velocityClips();
   if (progress) progress(1.0);
   res.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;

@@ -11,6 +11,7 @@
 
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/control/trajectory.hpp"
+#include "omniwbc/description/robot_export.hpp"
 #include "omniwbc/safety/safety_setup.hpp"
 #include "omniwbc/sim/plant.hpp"
 
@@ -73,6 +74,20 @@ struct ScenarioOutputs {
   double animation_fps = 30.0;
 };
 
+/// The MuJoCo engine's settings (docs/mujoco.md); used with --engine mujoco.
+struct ScenarioMujoco {
+  MecanumMjcfOptions model;              ///< rollers, friction, wheel servos (timestep = plant.dt / substeps)
+  int substeps = 1;                      ///< mj_step calls per plant step
+  enum class BasePose { GroundTruth, Odometry } base_pose = BasePose::GroundTruth;
+  double base_rate_hz = 100.0;           ///< base commands, unless controller.base.rate_hz is given
+  double settle_time = 0.3;              ///< s on the floor, arm held, before t = 0
+  bool frames = true;                    ///< render PNG frames of the scene for the report
+  double frames_fps = 10.0;
+  bool video = true;                     ///< and an MP4 if ffmpeg is installed
+};
+
+enum class EngineKind { Builtin, Mujoco };
+
 struct Scenario {
   std::string name;                      ///< scenario name (the file's)
   std::string variant;                   ///< variant name ("" when there are none)
@@ -91,9 +106,17 @@ struct Scenario {
   SensorModel sensors;
   ScenarioSafety safety;
   ScenarioOutputs outputs;
+  ScenarioMujoco mujoco;
+  EngineKind engine = EngineKind::Builtin;  ///< set by `omniwbc sim --engine`
+  bool base_rate_given = false;          ///< controller.base.rate_hz was in the file
   /// "variant" or "name" when there is one variant.
   std::string label() const { return variant.empty() ? name : variant; }
 };
+
+/// The scenario as it runs on an engine: with MuJoCo the base commands go out
+/// at mujoco.base_rate_hz unless the file set controller.base.rate_hz.
+Scenario forEngine(Scenario scenario, EngineKind engine);
+const char* toString(EngineKind engine) noexcept;
 
 /// Reads a scenario file: one Scenario per variant (one if it lists none).
 /// Throws omniwbc::Error "file:line:col: field 'a.b': problem" on anything

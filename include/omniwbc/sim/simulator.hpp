@@ -11,6 +11,7 @@
 #include "omniwbc/control/controller.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/safety/safe_motion_unit.hpp"
+#include "omniwbc/sim/engine.hpp"
 #include "omniwbc/sim/plant.hpp"
 #include "omniwbc/sim/scenario.hpp"
 #include "omniwbc/sim/scenario_trajectory.hpp"
@@ -30,11 +31,15 @@ struct SimResult {
   bool completed() const { return end == End::Completed; }
 };
 
+/// Makes the physics for a scenario (omniwbc_mujoco provides makeMujocoEngine).
+using EngineFactory = std::function<std::unique_ptr<Engine>(const Model&, const Scenario&)>;
+
 class Simulator {
  public:
-  /// Builds the plant, the controller and the trajectory; throws omniwbc::Error
-  /// if the scenario does not fit the model.
-  Simulator(const Model& model, const Scenario& scenario);
+  /// Builds the engine (the built-in Plant unless a factory is given), the
+  /// controller and the trajectory; throws omniwbc::Error if the scenario does
+  /// not fit the model or the engine cannot be built.
+  Simulator(const Model& model, const Scenario& scenario, const EngineFactory& engine = {});
 
   /// Runs the whole scenario. progress(fraction) is called about every 1 %.
   /// record = false skips the log (for benchmarks).
@@ -45,6 +50,10 @@ class Simulator {
   const Model& model() const { return model_; }
   int taskFrame() const { return controller_.config().frame; }
   const ScenarioTrajectory& trajectory() const { return *trajectory_; }
+  Engine& engine() { return *engine_; }
+  const Engine& engine() const { return *engine_; }
+  /// Called after every recorded row with the time (the MuJoCo engine renders frames from it).
+  std::function<void(double)> on_row;
 
  private:
   void externalTorques(double t);
@@ -53,7 +62,9 @@ class Simulator {
   const Model& model_;
   Scenario scenario_;
   Controller controller_;
-  Plant plant_;
+  std::unique_ptr<Engine> engine_;
+  std::vector<AppliedWrench> wrenches_;  // this instant's disturbances
+  std::size_t n_wrenches_ = 0;
   Sensor sensor_;
   std::unique_ptr<ScenarioTrajectory> trajectory_;
   Data truth_;  // kinematics of the true state (poses, wrench Jacobians)
@@ -61,6 +72,7 @@ class Simulator {
   Eigen::VectorXd tau_ext_, tau_one_, tau_hold_;
   Matrix6X J_;
   Eigen::Vector3d base_cmd_hold_ = Eigen::Vector3d::Zero();
+  Eigen::VectorXd wheel_cmd_hold_;
   Vec6 wrench_task_ = Vec6::Zero();  // the disturbance wrench at the task point, S
   Vec6 wrench_total_ = Vec6::Zero(); // the sum of the disturbances at this instant, S
   // The Safe Motion Unit and the time-law relaxation it drives.

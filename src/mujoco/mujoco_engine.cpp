@@ -1,0 +1,244 @@
+#include "omniwbc/mujoco/mujoco_engine.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
+#include "omniwbc/mujoco/mujoco_messages.hpp"
+
+namespace omniwbc {
+namespace {
+
+double yawOf(const mjtNum* q) {  // (w, x, y, z)
+  return std::atan2(2 * (q[0] * q[3] + q[1] * q[2]), 1 - 2 * (q[2] * q[2] + q[3] * q[3]));
+}
+
+/// The angle nearest to `previous` that equals `angle` modulo 2 pi (a continuous yaw).
+double unwrap(double previous, double angle) {
+  return previous + std::remainder(angle - previous, 2 * std::numbers::pi);
+}
+
+int need(const mjModel* m, mjtObj type, const std::string& name, const char* what) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw Error("mecanum MJCF", fmt::format("no {} '{}'", what, name));
+  return id;
+}
+
+}  // namespace
+
+mjModel* loadMjcfText(const std::string& xml, const std::string& name) {
+  mujoco::installHandlers();
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  const std::string file = name + ".xml";
+  if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), static_cast<int>(xml.size())) != 0)
+    throw Error(name, "MuJoCo's virtual file system refused the model");
+  std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file.c_str())], xml.data(), xml.size());
+  char err[1024] = "";
+  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), err, sizeof err);
+  mj_deleteVFS(vfs.get());
+  if (!m) throw Error(name, std::string("MuJoCo could not load the generated MJCF: ") + err);
+  return m;
+}
+
+MujocoEngine::MujocoEngine(const Model& model, const Scenario& scenario)
+    : model_(model), cfg_(scenario.mujoco), dt_(scenario.plant.dt),
+      divergence_speed_(scenario.plant.divergence_speed),
+      odometry_(scenario.mujoco.base_pose == ScenarioMujoco::BasePose::Odometry) {
+  if (model.n_base != Model::kBaseDofs) throw Error(scenario.source, "the MuJoCo engine needs a mobile base");
+  MecanumMjcfOptions mo = cfg_.model;
+  mo.timestep = dt_ / cfg_.substeps;
+  try {
+    xml_ = exportMjcfMecanum(model, mo);
+  } catch (const Error& e) {
+    throw Error(scenario.source + ": mujoco", e.what());
+  }
+  m_ = loadMjcfText(xml_, model.name);
+  bool made = mujoco::guarded([&] { d_ = mj_makeData(m_); });
+  if (!made || !d_) {
+    mj_deleteModel(m_);
+    throw Error(scenario.source + ": mujoco", std::string("mj_makeData failed: ") + mujoco::threadGuard().error);
+  }
+  const int fj = need(m_, mjOBJ_JOINT, MecanumMjcfNames::kFreeJoint, "joint");
+  free_qpos_ = m_->jnt_qposadr[fj];
+  free_dof_ = m_->jnt_dofadr[fj];
+  for (int i = model.n_base; i < model.nv; ++i) {
+    const int j = need(m_, mjOBJ_JOINT, model.joint_names[i], "joint");
+    arm_qpos_.push_back(m_->jnt_qposadr[j]);
+    arm_dof_.push_back(m_->jnt_dofadr[j]);
+    arm_act_.push_back(need(m_, mjOBJ_ACTUATOR, model.joint_names[i], "actuator"));
+  }
+  for (const MecanumWheel& w : model.wheels) {
+    wheel_dof_.push_back(m_->jnt_dofadr[need(m_, mjOBJ_JOINT, w.name, "joint")]);
+    wheel_act_.push_back(need(m_, mjOBJ_ACTUATOR, w.name, "actuator"));
+  }
+  const int chassis = need(m_, mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
+  for (int i = 0; i < model.nv; ++i)
+    body_of_.push_back(i <= Model::kChassisBody ? chassis : need(m_, mjOBJ_BODY, model.body_names[i], "body"));
+  q_ = qd_ = q_odo_ = qd_odo_ = q_hold_ = Eigen::VectorXd::Zero(model.nv);
+  wheel_speed_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
+}
+
+MujocoEngine::~MujocoEngine() {
+  if (d_) mj_deleteData(d_);
+  if (m_) mj_deleteModel(m_);
+}
+
+Eigen::Vector2d MujocoEngine::chassisTilt() const noexcept {
+  const mjtNum* q = d_->qpos + free_qpos_ + 3;
+  const double roll = std::atan2(2 * (q[0] * q[1] + q[2] * q[3]), 1 - 2 * (q[1] * q[1] + q[2] * q[2]));
+  const double s = std::clamp(2 * (q[0] * q[2] - q[3] * q[1]), -1.0, 1.0);
+  return {roll, std::asin(s)};
+}
+
+void MujocoEngine::placeBase(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double z,
+                             const double* tilt) noexcept {
+  mjtNum* p = d_->qpos + free_qpos_;
+  p[0] = q[0];
+  p[1] = q[1];
+  p[2] = z;
+  const mjtNum yaw[4] = {std::cos(q[2] / 2), 0, 0, std::sin(q[2] / 2)};
+  mju_mulQuat(p + 3, yaw, tilt);
+  mjtNum* v = d_->qvel + free_dof_;
+  v[0] = qd[0];
+  v[1] = qd[1];
+  v[2] = v[3] = v[4] = 0;
+  v[5] = qd[2];  // the body z axis is the world's while the chassis is level
+  for (int j = 0; j < model_.armDofs(); ++j) {
+    d_->qpos[arm_qpos_[j]] = q[model_.n_base + j];
+    d_->qvel[arm_dof_[j]] = qd[model_.n_base + j];
+  }
+}
+
+bool MujocoEngine::stepPhysics(int steps) noexcept {
+  for (int k = 0; k < steps; ++k) {
+    if (!mujoco::guarded([&] { mj_step(m_, d_); })) {
+      fault_ = fmt::format("MuJoCo error: {}", mujoco::threadGuard().error);
+      return false;
+    }
+    const long bad = d_->warning[mjWARN_BADQACC].number + d_->warning[mjWARN_BADQVEL].number +
+                     d_->warning[mjWARN_BADQPOS].number;
+    if (bad > bad_qacc_) {
+      bad_qacc_ = bad;
+      fault_ = fmt::format("MuJoCo found a bad state and reset it: {}", mujoco::threadGuard().warning);
+      return false;
+    }
+  }
+  return true;
+}
+
+Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) noexcept {
+  if (q.size() != model_.nv || qd.size() != model_.nv) return Status::InvalidSize;
+  if (!q.allFinite() || !qd.allFinite()) return Status::NonFinite;
+  fault_.clear();
+  mj_resetData(m_, d_);
+  bad_qacc_ = 0;
+  const mjtNum level[4] = {1, 0, 0, 0};
+  const Eigen::VectorXd still = Eigen::VectorXd::Zero(model_.nv);
+  placeBase(q, still, model_.base_height, level);
+  // Settle on the floor with the arm held and the wheels braked.
+  const int settle = static_cast<int>(std::lround(cfg_.settle_time / m_->opt.timestep));
+  for (int k = 0; k < settle; ++k) {
+    if (!stepPhysics(1)) return Status::NonFinite;
+    for (int j = 0; j < model_.armDofs(); ++j) {
+      d_->qpos[arm_qpos_[j]] = q[model_.n_base + j];
+      d_->qvel[arm_dof_[j]] = 0;
+    }
+  }
+  // Keep the settled height and tilt; put the base where the scenario starts.
+  const mjtNum* p = d_->qpos + free_qpos_;
+  const double z = p[2];
+  const mjtNum unyaw[4] = {std::cos(-yawOf(p + 3) / 2), 0, 0, std::sin(-yawOf(p + 3) / 2)};
+  mjtNum tilt[4];
+  mju_mulQuat(tilt, unyaw, p + 3);
+  mju_zero(d_->qvel, m_->nv);
+  mju_zero(d_->act, m_->na);
+  placeBase(q, qd, z, tilt);
+  d_->time = 0;
+  t_ = 0;
+  if (!mujoco::guarded([&] { mj_forward(m_, d_); })) {
+    fault_ = fmt::format("MuJoCo error: {}", mujoco::threadGuard().error);
+    return Status::NonFinite;
+  }
+  q_[2] = q[2];
+  readState();
+  q_odo_ = q_;
+  qd_odo_ = qd_;
+  return Status::Ok;
+}
+
+void MujocoEngine::readState() noexcept {
+  const mjtNum* p = d_->qpos + free_qpos_;
+  const mjtNum* v = d_->qvel + free_dof_;
+  q_[0] = p[0];
+  q_[1] = p[1];
+  q_[2] = unwrap(q_[2], yawOf(p + 3));
+  mjtNum w[3];
+  mju_rotVecQuat(w, v + 3, p + 3);  // angular velocity: body axes -> S
+  qd_[0] = v[0];
+  qd_[1] = v[1];
+  qd_[2] = w[2];
+  for (int j = 0; j < model_.armDofs(); ++j) {
+    q_[model_.n_base + j] = d_->qpos[arm_qpos_[j]];
+    qd_[model_.n_base + j] = d_->qvel[arm_dof_[j]];
+  }
+  for (std::size_t i = 0; i < wheel_dof_.size(); ++i) wheel_speed_[static_cast<Eigen::Index>(i)] = d_->qvel[wheel_dof_[i]];
+}
+
+Status MujocoEngine::step(const EngineInput& in) noexcept {
+  const int nb = model_.n_base;
+  if (in.tau.size() != model_.nv) return Status::InvalidSize;
+  if (!in.tau.allFinite() || !in.wheel_speeds.allFinite()) return Status::NonFinite;
+  const bool wheels = in.wheel_speeds.size() == static_cast<Eigen::Index>(wheel_act_.size());
+  for (std::size_t i = 0; i < wheel_act_.size(); ++i)
+    d_->ctrl[wheel_act_[i]] = wheels ? in.wheel_speeds[static_cast<Eigen::Index>(i)] : 0.0;
+  for (int j = 0; j < model_.armDofs(); ++j) d_->ctrl[arm_act_[j]] = in.tau[nb + j];  // ctrlrange clips
+  mju_zero(d_->xfrc_applied, 6 * m_->nbody);
+  for (const AppliedWrench& w : in.wrenches) {
+    const int b = body_of_[static_cast<std::size_t>(w.body)];
+    // The point in S from MuJoCo's own body pose; the moment about the body's COM.
+    mjtNum p[3];
+    mju_rotVecMat(p, w.point.data(), d_->xmat + 9 * b);
+    for (int k = 0; k < 3; ++k) p[k] += d_->xpos[3 * b + k];
+    const Vec3 arm(p[0] - d_->xipos[3 * b], p[1] - d_->xipos[3 * b + 1], p[2] - d_->xipos[3 * b + 2]);
+    const Vec3 f = w.wrench.head<3>();
+    const Vec3 moment = w.wrench.tail<3>() + arm.cross(f);
+    for (int k = 0; k < 3; ++k) {
+      d_->xfrc_applied[6 * b + k] += f[k];
+      d_->xfrc_applied[6 * b + 3 + k] += moment[k];
+    }
+  }
+  if (!stepPhysics(cfg_.substeps)) return Status::NonFinite;
+  for (int k = 0; k < m_->nv; ++k)
+    if (!std::isfinite(d_->qvel[k]) || !std::isfinite(d_->qacc[k])) {
+      fault_ = "MuJoCo's velocity or acceleration is not finite";
+      return Status::NonFinite;
+    }
+  readState();
+  t_ += dt_;
+  if (qd_.cwiseAbs().maxCoeff() > divergence_speed_) {
+    fault_ = fmt::format("a joint speed exceeds plant.divergence_speed = {} in MuJoCo", divergence_speed_);
+    return Status::NonFinite;
+  }
+  if (odometry_) {
+    // Dead reckoning from the wheel speeds (eq. 2.30's least-squares inverse).
+    Eigen::Vector3d twist;
+    bodyTwistFromWheelSpeeds(model_, wheel_speed_, twist);
+    qd_odo_.head<3>() = baseRatesFromBodyTwist(q_odo_[2], twist);
+    q_odo_.head<3>() += dt_ * qd_odo_.head<3>();
+    q_odo_.tail(model_.armDofs()) = q_.tail(model_.armDofs());
+    qd_odo_.tail(model_.armDofs()) = qd_.tail(model_.armDofs());
+  }
+  return Status::Ok;
+}
+
+std::unique_ptr<Engine> makeMujocoEngine(const Model& model, const Scenario& scenario) {
+  return std::make_unique<MujocoEngine>(model, scenario);
+}
+
+}  // namespace omniwbc
