@@ -116,6 +116,7 @@ add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp app
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
   apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_safety.cpp
   apps/omniwbc/report/run_files.cpp apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
+  apps/omniwbc/report/scene_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE
   OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")

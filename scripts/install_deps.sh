@@ -21,6 +21,9 @@ PKGS=(
   gnuplot-nox            # the simulator's report plots (omniwbc sim)
   fonts-dejavu-core      # the plots' font
   chromium               # the report's headless browser test
+  libegl-dev libegl-mesa0 libgl1-mesa-dri  # MuJoCo's offscreen rendering (EGL, Mesa's software renderer)
+  libpng-dev             # the MuJoCo frames as PNG
+  ffmpeg                 # the MuJoCo frames as a video in the report
 )
 missing=()
 for p in "${PKGS[@]}"; do

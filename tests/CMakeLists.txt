@@ -31,7 +31,7 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
-omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp)
+omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
 omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
 target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
 omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)

@@ -13,9 +13,11 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "report/plots.hpp"
 #include "report/report_html.hpp"
 #include "report/run_files.hpp"
+#include "report/scene_frames.hpp"
 
 namespace omniwbc::cli {
 namespace {
@@ -24,9 +26,18 @@ struct SimOptions {
   std::string scenario;
   std::string out = "omniwbc-out";
   std::vector<std::string> variants;  // empty = all
+  std::string engine = "builtin";  // builtin, mujoco or both
   bool quiet = false;
   bool plots = true;
+  bool frames = true;  // MuJoCo's offscreen pictures
 };
+
+std::vector<EngineKind> enginesOf(const std::string& name) {
+  if (name == "builtin") return {EngineKind::Builtin};
+  if (name == "mujoco") return {EngineKind::Mujoco};
+  if (name == "both") return {EngineKind::Builtin, EngineKind::Mujoco};
+  throw UsageError("--engine must be builtin, mujoco or both, got '" + name + "'");
+}
 
 class Progress {
  public:
@@ -50,6 +61,7 @@ class Progress {
 
 /// Runs a scenario file; returns the process exit status (0 ok, 3 a run diverged).
 int runScenarioFile(const SimOptions& opt, bool print_summary) {
+  const std::vector<EngineKind> engines = enginesOf(opt.engine);
   std::vector<Scenario> scenarios;
   try {
     scenarios = loadScenarios(opt.scenario);
@@ -85,21 +97,40 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
   std::vector<std::unique_ptr<Simulator>> sims;
   std::vector<report::RunRecord> runs;
   int status = 0;
-  for (const Scenario& s : scenarios) {
+  for (const Scenario& file_scenario : scenarios)
+  for (const EngineKind kind : engines) {
+    Scenario s = forEngine(file_scenario, kind);
+    if (!opt.frames) s.mujoco.frames = false;
+    const bool mujoco = kind == EngineKind::Mujoco;
+    report::RunRecord run;
+    run.engine = toString(kind);
+    run.label = engines.size() > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
+    run.file_stem = report::fileStem(s.label()) + (mujoco && engines.size() > 1 ? "_mujoco" : "");
     try {
       models.push_back(std::make_unique<Model>(scenarioModel(s)));
-      sims.push_back(std::make_unique<Simulator>(*models.back(), s));
+      sims.push_back(std::make_unique<Simulator>(*models.back(), s, mujoco ? EngineFactory(makeMujocoEngine)
+                                                                           : EngineFactory()));
     } catch (const Error& e) {
-      throw UsageError(fmt::format("{} [{}]: {}", s.source, s.label(), e.what()));
+      throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
     }
-    Progress progress(show_progress, s.label());
-    report::RunRecord run;
+    Progress progress(show_progress, run.label);
+    std::unique_ptr<report::SceneFrames> scene;
+    if (mujoco) {
+      scene = std::make_unique<report::SceneFrames>(*sims.back(), opt.out, run.file_stem);
+      if (!scene->warning().empty() && !opt.quiet) std::cerr << "omniwbc sim: no MuJoCo frames: " << scene->warning() << "\n";
+    }
     run.sim = sims.back().get();
     run.result = sims.back()->run([&](double f) { progress(f); });
+    if (scene) {
+      scene->finish();
+      run.frames = scene->frames();
+      run.video = scene->video();
+      if (run.video.empty() && !run.frames.empty() && !scene->warning().empty() && !opt.quiet)
+        std::cerr << "omniwbc sim: " << scene->warning() << "\n";
+    }
     run.metrics = computeMetrics(*sims.back(), run.result);
-    run.file_stem = report::fileStem(s.label());
     if (!run.result.completed()) {
-      std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", s.label(), run.result.message);
+      std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
       status = 3;
     }
     report::writeFileAtomically((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(),
@@ -113,12 +144,12 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
   report::writeFileAtomically((std::filesystem::path(opt.out) / "report.html").string(),
                               report::reportHtml(runs, plots));
   if (print_summary || !opt.quiet) {
-    std::cout << fmt::format("{:<22} {:>7} {:>12} {:>12} {:>10} {:>10} {:>9} {:>8}\n", "variant", "stable",
+    std::cout << fmt::format("{:<30} {:>7} {:>12} {:>12} {:>10} {:>10} {:>9} {:>8}\n", "variant", "stable",
                              "final e [m]", "max e [m]", "overshoot", "settle [s]", "max tau", "RTF");
     for (const report::RunRecord& r : runs) {
       const SimMetrics& m = r.metrics;
-      std::cout << fmt::format("{:<22} {:>7} {:>12.3e} {:>12.3e} {:>10.4f} {:>10} {:>9.1f} {:>8.0f}\n",
-                               r.sim->scenario().label(), m.stable ? "yes" : "NO", m.final_position_error_m,
+      std::cout << fmt::format("{:<30} {:>7} {:>12.3e} {:>12.3e} {:>10.4f} {:>10} {:>9.1f} {:>8.0f}\n",
+                               r.label, m.stable ? "yes" : "NO", m.final_position_error_m,
                                m.max_position_error_m, m.overshoot_ratio,
                                m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
                                m.max_abs_joint_torque_nm, m.real_time_factor);
@@ -136,8 +167,11 @@ void addSimCommand(CLI::App& app) {
   sim->add_option("scenario", opt->scenario, "scenario file (YAML, docs/scenario-format.md)")->required();
   sim->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
   sim->add_option("--variant", opt->variants, "run only these variants (repeatable)");
+  sim->add_option("--engine", opt->engine, "builtin, mujoco (rollers on a floor, docs/mujoco.md) or both (side by side)")
+      ->capture_default_str();
   sim->add_flag("--quiet", opt->quiet, "no progress and no table");
   sim->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
+  sim->add_flag("--no-frames", [opt](std::int64_t) { opt->frames = false; }, "skip MuJoCo's rendered frames and video");
   sim->callback([opt] {
     const int status = runScenarioFile(*opt, false);
     if (status != 0) throw CLI::RuntimeError(status);
@@ -152,6 +186,7 @@ void addDemoCommand(CLI::App& app) {
       "demo", "the main job: whole-body control with a 100 N push (scenarios/thesis/whole_body_push.yaml), report");
   demo->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
   demo->add_option("--scenario", opt->scenario, "another scenario file")->capture_default_str();
+  demo->add_option("--engine", opt->engine, "builtin, mujoco or both")->capture_default_str();
   demo->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
   demo->callback([opt] {
     const int status = runScenarioFile(*opt, true);

@@ -158,8 +158,18 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
     zw = w.position.z();
     rw = std::max(rw, w.radius);
   }
+  // From the wheel axles up to the arm mount, like the report's replay.
+  const double top = m.arm_base_frame >= 0 && m.frames[m.arm_base_frame].body == C
+                         ? std::max(zw + 0.2, m.frames[m.arm_base_frame].placement.p.z())
+                         : zw + 2 * rw;
   out << fmt::format("      <geom class=\"shell\" type=\"box\" size=\"{:.4f} {:.4f} {:.4f}\" pos=\"0 0 {:.4f}\"/>\n",
-                     xw + rw, std::max(0.05, yw - 0.35 * rw), rw * 0.9, zw + rw * 1.2);
+                     xw + rw, std::max(0.05, yw - 0.35 * rw), (top - zw) / 2, (top + zw) / 2);
+  // The arm's pedestal: from the arm base frame A to the first arm joint.
+  if (m.arm_base_frame >= 0 && m.frames[m.arm_base_frame].body == C)
+    for (int c = 0; c < m.nv; ++c)
+      if (m.parent[c] == C)
+        out << fmt::format("      <geom class=\"link\" type=\"capsule\" size=\"{}\" fromto=\"{} {}\"/>\n",
+                           o.link_radius * 1.3, v3(m.frames[m.arm_base_frame].placement.p), v3(m.joint_placement[c].p));
   for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
     const MecanumWheel& w = m.wheels[wi];
     const RollerSet rs = rollers(w, o, wheel_in[wi].mass);

@@ -51,6 +51,7 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model)
   EGLint major = 0, minor = 0;
   if (gl_->display == EGL_NO_DISPLAY || !eglInitialize(gl_->display, &major, &minor)) fail(eglError("eglInitialize"));
   const EGLint attributes[] = {EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_DEPTH_SIZE, 24,
+                               EGL_SURFACE_TYPE, EGL_PBUFFER_BIT,
                                EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT, EGL_NONE};
   EGLConfig config;
   EGLint n = 0;

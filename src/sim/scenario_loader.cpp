@@ -337,7 +337,10 @@ class ScenarioReader {
   }
 
   void readSensors(const YAML::Node& n, Scenario& s) const {
-    r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed"});
+    r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed", "velocity"});
+    if (n["velocity"])
+      s.sensors.differentiate_qd = choice<bool>(n["velocity"], "sensors.velocity",
+                                                {{"measured", false}, {"differentiated", true}});
     if (const YAML::Node z = n["noise"]) {
       r_.allowOnly(z, "sensors.noise", {"q", "qd"});
       if (z["q"]) s.sensors.noise_q = nonNegative(z["q"], "sensors.noise.q");

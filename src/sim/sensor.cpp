@@ -7,7 +7,8 @@ namespace omniwbc {
 Sensor::Sensor(const SensorModel& model, int nv, double dt)
     : cfg_(model), delay_steps_(static_cast<int>(std::lround(model.delay / dt))),
       q_line_(delay_steps_ + 1, Eigen::VectorXd::Zero(nv)), qd_line_(delay_steps_ + 1, Eigen::VectorXd::Zero(nv)),
-      q_meas_(Eigen::VectorXd::Zero(nv)), qd_meas_(Eigen::VectorXd::Zero(nv)), rng_(model.seed) {}
+      q_meas_(Eigen::VectorXd::Zero(nv)), qd_meas_(Eigen::VectorXd::Zero(nv)), q_prev_(Eigen::VectorXd::Zero(nv)),
+      dt_(dt), rng_(model.seed) {}
 
 void Sensor::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   for (auto& v : q_line_) v = q;
@@ -15,6 +16,7 @@ void Sensor::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   head_ = 0;
   q_meas_ = q;
   qd_meas_ = qd;
+  q_prev_ = q;
 }
 
 double Sensor::quantise(double x, double quantum) { return quantum > 0 ? quantum * std::round(x / quantum) : x; }
@@ -31,7 +33,8 @@ void Sensor::measure(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
     if (cfg_.noise_q > 0) a += cfg_.noise_q * normal_(rng_);
     if (cfg_.noise_qd > 0) b += cfg_.noise_qd * normal_(rng_);
     q_meas_[i] = quantise(a, cfg_.quantum_q);
-    qd_meas_[i] = quantise(b, cfg_.quantum_qd);
+    qd_meas_[i] = cfg_.differentiate_qd ? (q_meas_[i] - q_prev_[i]) / dt_ : quantise(b, cfg_.quantum_qd);
+    q_prev_[i] = q_meas_[i];
   }
 }
 

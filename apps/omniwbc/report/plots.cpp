@@ -31,7 +31,7 @@ std::string timeLines(const std::vector<RunRecord>& runs, int col, const std::st
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (i) s += ", ";
     s += fmt::format("{} skip 1 using 1:{} with lines lw 1.5 lc {} {} title {}", quoted(runs[i].file_stem + ".csv"),
-                     col, i + 1, dash, quoted(runs[i].sim->scenario().label()));
+                     col, i + 1, dash, quoted(runs[i].label));
   }
   return s;
 }
@@ -78,7 +78,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
   g.text += "set title 'paths from above: base (thick), task frame (thin), set point (dashed)'\n"
             "set xlabel 'x [m]'\nset ylabel 'y [m]'\nset size ratio -1\nplot ";
   for (std::size_t i = 0; i < runs.size(); ++i) {
-    const std::string f = quoted(runs[i].file_stem + ".csv"), t = quoted(runs[i].sim->scenario().label());
+    const std::string f = quoted(runs[i].file_stem + ".csv"), t = quoted(runs[i].label);
     if (i) g.text += ", ";
     if (model.n_base > 0)
       g.text += fmt::format("{} skip 1 using {}:{} with lines lw 3 lc {} title {}, ", f, log.q.at + 1, log.q.at + 2,
@@ -93,7 +93,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
   for (const RunRecord& r : runs) {
     g.figure("joint_torques_" + r.file_stem + ".png", 900, 420);
     g.text += fmt::format("set title 'applied arm joint torques: {}'\nset ylabel 'tau [Nm]'\nplot ",
-                          r.sim->scenario().label());
+                          r.label);
     for (int j = model.n_base; j < model.nv; ++j)
       g.text += fmt::format("{}{} skip 1 using 1:{} with lines title {}", j > model.n_base ? ", " : "",
                             quoted(r.file_stem + ".csv"), log.tau.at + j + 1, quoted(model.joint_names[j]));
@@ -117,7 +117,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
       g.figure("safety_speed_" + r.file_stem + ".png", 900, 260 + 170 * n_poi);
       g.text += fmt::format("set multiplot layout {},1 title 'Safe Motion Unit: {} (solid: achieved, dashed: "
                             "commanded, dotted: desired, black: safe speed)'\n",
-                            n_poi + 1, r.sim->scenario().label());
+                            n_poi + 1, r.label);
       g.text += fmt::format("set ylabel 's, rate'\nset yrange [0:1.05]\nplot {} skip 1 using 1:{} with lines lw 1.5 "
                             "title 's requested', {} skip 1 using 1:{} with lines lw 1.5 title 'time rate'\n"
                             "set autoscale y\n",
@@ -138,7 +138,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
     g.figure("reflected_mass.png", 900, 420);
     g.text += fmt::format("set title 'reflected mass along u per POI (eq. 2.83): {}'\nset ylabel 'm_u [kg]'\n"
                           "set logscale y\nplot ",
-                          runs.front().sim->scenario().label());
+                          runs.front().label);
     for (int i = 0; i < n_poi; ++i)
       g.text += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 title {}", i ? ", " : "",
                             quoted(runs.front().file_stem + ".csv"), log.poi.at + SimLog::kPoiColumns * i + 1,

@@ -1,5 +1,6 @@
 #include "report_html.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -52,6 +53,53 @@ nlohmann::json geometry(const Model& m) {
   return g;
 }
 
+/// The same variant on the built-in and the MuJoCo engine, metric by metric.
+std::string sideBySide(const std::vector<RunRecord>& runs) {
+  std::string h = "<h2>Built-in and MuJoCo side by side</h2>\n<table>\n<tr><th>variant</th><th>engine</th>"
+                  "<th>stable</th><th>max position error [m]</th><th>rms position error [m]</th>"
+                  "<th>max orientation error [rad]</th><th>deflection [m]</th><th>base velocity tracking rms</th>"
+                  "<th>max |tau| [Nm]</th><th>real-time factor</th></tr>\n";
+  std::vector<std::string> done;
+  for (const RunRecord& a : runs) {
+    const std::string v = a.sim->scenario().label();
+    if (std::find(done.begin(), done.end(), v) != done.end()) continue;
+    done.push_back(v);
+    for (const RunRecord& r : runs) {
+      if (r.sim->scenario().label() != v) continue;
+      const SimMetrics& m = r.metrics;
+      h += fmt::format("<tr><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.3e}</td>"
+                       "<td>{}</td><td>{:.3e}</td><td>{:.1f}</td><td>{:.1f}</td></tr>\n",
+                       escape(v), r.engine, m.stable ? "good" : "bad", m.stable ? "yes" : "no", m.max_position_error_m,
+                       m.rms_position_error_m, m.max_orientation_error_rad,
+                       m.disturbance_deflection_m ? fmt::format("{:.4f}", *m.disturbance_deflection_m) : "-",
+                       m.base_velocity_tracking_rms, m.max_abs_joint_torque_nm, m.real_time_factor);
+    }
+  }
+  return h + "</table>\n";
+}
+
+/// MuJoCo's own pictures of the run: the video and a strip of frames.
+std::string sceneSection(const std::vector<RunRecord>& runs) {
+  std::string h;
+  for (const RunRecord& r : runs) {
+    if (r.frames.empty()) continue;
+    if (h.empty()) h = "<h2>MuJoCo scene (offscreen rendering)</h2>\n";
+    h += fmt::format("<h3>{}</h3>\n", escape(r.label));
+    if (!r.video.empty())
+      h += fmt::format("<p><video src=\"{}\" controls muted loop preload=\"metadata\" style=\"max-width:100%\">"
+                       "</video></p>\n", r.video);
+    h += "<p class=\"strip\">";
+    const std::size_t n = r.frames.size(), shown = std::min<std::size_t>(n, 6);
+    for (std::size_t i = 0; i < shown; ++i) {
+      const std::string& f = r.frames[shown == 1 ? 0 : i * (n - 1) / (shown - 1)];
+      h += fmt::format("<a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\" style=\"width:32%\"></a> ", f);
+    }
+    h += fmt::format("</p>\n<p>{} frames in <code>{}</code>.</p>\n", n,
+                     escape(r.frames.front().substr(0, r.frames.front().find('/'))));
+  }
+  return h;
+}
+
 }  // namespace
 
 nlohmann::json animationJson(const RunRecord& run) {
@@ -102,7 +150,7 @@ nlohmann::json animationJson(const RunRecord& run) {
     frames.push_back(std::move(f));
   }
   nlohmann::json j;
-  j["label"] = sim.scenario().label();
+  j["label"] = run.label;
   j["frames"] = std::move(frames);
   j["bounds"] = {xmin, xmax, ymin, ymax};
   if (!run.result.completed()) j["end_message"] = run.result.message;
@@ -138,11 +186,18 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
 </head>
 <body>
 )css";
-  html += fmt::format("<h1>{}</h1>\n<p>{}</p>\n<p>Scenario file: <code>{}</code>; engine: built-in simulator.</p>\n",
-                      escape(s0.name), escape(s0.description), escape(s0.source));
+  std::vector<std::string> engines;
+  for (const RunRecord& r : runs)
+    if (std::find(engines.begin(), engines.end(), r.engine) == engines.end()) engines.push_back(r.engine);
+  std::string engine_text;
+  for (const std::string& e : engines)
+    engine_text += (engine_text.empty() ? "" : " and ") +
+                   std::string(e == "mujoco" ? "MuJoCo with mecanum rollers (docs/mujoco.md)" : "the built-in simulator");
+  html += fmt::format("<h1>{}</h1>\n<p>{}</p>\n<p>Scenario file: <code>{}</code>; engine: {}.</p>\n",
+                      escape(s0.name), escape(s0.description), escape(s0.source), engine_text);
   for (const RunRecord& r : runs)
     if (!r.result.completed())
-      html += fmt::format("<p class=\"banner\">Variant '{}' did not complete: {}</p>\n", escape(r.sim->scenario().label()),
+      html += fmt::format("<p class=\"banner\">Variant '{}' did not complete: {}</p>\n", escape(r.label),
                           escape(r.result.message));
   html += "<h2>Metrics</h2>\n<table>\n<tr><th>variant</th><th>stable</th><th>final position error [m]</th>"
           "<th>final orientation error [rad]</th><th>max position error [m]</th><th>rms position error [m]</th>"
@@ -152,13 +207,15 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
     html += fmt::format(
         "<tr><td><a href=\"{}.csv\">{}</a></td><td class=\"{}\">{}</td><td>{:.3e}</td><td>{:.3e}</td><td>{:.3e}</td>"
         "<td>{:.3e}</td><td>{:.4f}</td><td>{}</td><td>{:.1f}</td><td>{}</td><td>{:.0f}</td></tr>\n",
-        r.file_stem, escape(r.sim->scenario().label()), m.stable ? "good" : "bad", m.stable ? "yes" : "no",
+        r.file_stem, escape(r.label), m.stable ? "good" : "bad", m.stable ? "yes" : "no",
         m.final_position_error_m, m.final_orientation_error_rad, m.max_position_error_m, m.rms_position_error_m,
         m.overshoot_ratio, m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
         m.max_abs_joint_torque_nm, m.disturbance_deflection_m ? fmt::format("{:.4f}", *m.disturbance_deflection_m) : "-",
         m.real_time_factor);
   }
   html += "</table>\n<p>All metrics, per variant: <a href=\"metrics.json\">metrics.json</a>.</p>\n";
+  if (engines.size() > 1) html += sideBySide(runs);
+  html += sceneSection(runs);
   html += R"html(<h2>Replay</h2>
 <div class="controls"><button id="play">pause</button> <select id="variant"></select>
 <input id="time" type="range" min="0" max="0" value="0"> <span id="clock"></span>

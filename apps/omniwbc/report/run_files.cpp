@@ -1,5 +1,6 @@
 #include "run_files.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -85,6 +86,10 @@ nlohmann::json metricsJson(const RunRecord& run) {
     j["max_poi_actual_ratio"] = m.max_poi_actual_ratio;
   }
   j["log"] = run.file_stem + ".csv";
+  j["engine"] = run.engine;
+  j["variant"] = run.sim->scenario().label();
+  if (!run.frames.empty()) j["frames"] = run.frames;
+  if (!run.video.empty()) j["video"] = run.video;
   return j;
 }
 
@@ -94,9 +99,12 @@ nlohmann::json scenarioJson(const std::vector<RunRecord>& runs) {
   j["scenario"] = s.name;
   j["source"] = s.source;
   j["description"] = s.description;
-  j["engine"] = "builtin";
+  std::vector<std::string> engines;
+  for (const RunRecord& r : runs)
+    if (std::find(engines.begin(), engines.end(), r.engine) == engines.end()) engines.push_back(r.engine);
+  j["engine"] = engines.size() == 1 ? nlohmann::json(engines.front()) : nlohmann::json(engines);
   j["variants"] = nlohmann::json::object();
-  for (const RunRecord& r : runs) j["variants"][r.sim->scenario().label()] = metricsJson(r);
+  for (const RunRecord& r : runs) j["variants"][r.label] = metricsJson(r);
   return j;
 }
 

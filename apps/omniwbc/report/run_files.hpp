@@ -17,6 +17,10 @@ struct RunRecord {
   SimResult result;
   SimMetrics metrics;
   std::string file_stem;  ///< label made safe for file names
+  std::string label;      ///< the variant, and the engine when a report has two: "K=500 [mujoco]"
+  std::string engine;     ///< "builtin" or "mujoco"
+  std::vector<std::string> frames;  ///< MuJoCo scene pictures, relative to the report folder
+  std::string video;      ///< the same as a video ("" if none)
 };
 
 /// Writes `text` to `path` through `path.tmp` + rename; throws omniwbc::Error.
@@ -26,7 +30,7 @@ std::string fileStem(const std::string& label);
 /// The CSV log, decimated to log_rate_hz (every row of the log when it is higher).
 std::string csvLog(const Simulator& sim, double log_rate_hz);
 nlohmann::json metricsJson(const RunRecord& run);
-/// {scenario, description, variants: {label: metrics}}.
+/// {scenario, description, engine, variants: {label: metrics}}; each variant names its engine.
 nlohmann::json scenarioJson(const std::vector<RunRecord>& runs);
 
 }  // namespace omniwbc::report

@@ -49,6 +49,7 @@ struct SensorModel {
   double noise_q = 0.0, noise_qd = 0.0;  ///< standard deviation of white noise (m or rad, per s)
   double quantum_q = 0.0, quantum_qd = 0.0;  ///< resolution; 0 = none
   double delay = 0.0;                    ///< s, a whole number of plant steps
+  bool differentiate_qd = false;         ///< qd from the backward difference of the measured q (as in Gazebo)
   unsigned seed = 1;
 };
 

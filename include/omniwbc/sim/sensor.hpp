@@ -26,7 +26,8 @@ class Sensor {
   SensorModel cfg_;
   int delay_steps_ = 0, head_ = 0;
   std::vector<Eigen::VectorXd> q_line_, qd_line_;
-  Eigen::VectorXd q_meas_, qd_meas_;
+  Eigen::VectorXd q_meas_, qd_meas_, q_prev_;
+  double dt_;
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };

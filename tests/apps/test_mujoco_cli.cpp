@@ -1,0 +1,132 @@
+// omniwbc sim --engine mujoco as a user runs it (issue 8): the thesis'
+// whole-body push is stable on the MuJoCo model with rollers, the two engines
+// side by side in one report with MuJoCo's pictures, the Gazebo-instability
+// study shows each cause, and a diverging MuJoCo run ends with status 3.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "apps/cli_runner.hpp"
+#include "support/test_robots.hpp"
+
+namespace omniwbc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string freshDir(const std::string& name) {
+  const fs::path d = fs::path(::testing::TempDir()) / ("omniwbc_mujoco_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  return d.string();
+}
+
+nlohmann::json metrics(const std::string& dir) { return nlohmann::json::parse(test::readFile(dir + "/metrics.json")); }
+
+// Issue 8's acceptance run: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
+// path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers.
+TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
+  const std::string out = freshDir("push");
+  const CliResult r = run("sim " + test::sourcePath("scenarios/thesis/whole_body_push.yaml") +
+                          " --engine mujoco --variant K=500 --variant K=5000 --no-plots --no-frames --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto m = metrics(out);
+  EXPECT_EQ(m.at("engine"), "mujoco");
+  for (const auto& [label, k] : {std::pair{"K=500", 500.0}, std::pair{"K=5000", 5000.0}}) {
+    const auto& v = m.at("variants").at(label);
+    EXPECT_TRUE(v.at("stable").get<bool>()) << label;
+    EXPECT_TRUE(v.at("completed").get<bool>()) << label;
+    // The push deflects the tool by F/K (10 % for the rollers' ripple), and it comes back.
+    EXPECT_NEAR(v.at("disturbance_deflection_m").get<double>(), 100.0 / k, 0.1 * 100.0 / k) << label;
+    EXPECT_LT(v.at("final_position_error_m").get<double>(), 2e-3) << label;
+    EXPECT_LT(v.at("final_orientation_error_rad").get<double>(), 5e-3) << label;
+    EXPECT_GT(v.at("base_travel_m").get<double>(), 3.0) << label;
+    // The wheels deliver what the admittance commands.
+    EXPECT_LT(v.at("base_velocity_tracking_rms").get<double>(), 0.05) << label;
+  }
+}
+
+// A short run on both engines: one report, side by side, with MuJoCo's frames.
+TEST(CliMujoco, BothEnginesSideBySideWithFrames) {
+  const std::string out = freshDir("both");
+  fs::create_directories(out);
+  std::string text = test::readFile(test::sourcePath("scenarios/thesis/whole_body.yaml"));
+  text = text.substr(0, text.find("variants:"));
+  text.replace(text.find("duration: 14"), 12, "duration: 2");
+  text += "mujoco: {frames_fps: 4, image_size: [320, 240]}\n";
+  std::ofstream(out + "/short.yaml") << text;
+  const CliResult r = run("sim " + out + "/short.yaml --engine both --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto m = metrics(out);
+  ASSERT_TRUE(m.at("engine").is_array());
+  const auto& b = m.at("variants").at("short [builtin]");
+  const auto& j = m.at("variants").at("short [mujoco]");
+  EXPECT_EQ(b.at("engine"), "builtin");
+  EXPECT_EQ(j.at("engine"), "mujoco");
+  ASSERT_TRUE(j.contains("frames"));
+  EXPECT_GE(j.at("frames").size(), 8u);
+  for (const auto& f : j.at("frames")) {
+    const fs::path p = fs::path(out) / f.get<std::string>();
+    ASSERT_TRUE(fs::exists(p)) << p;
+    EXPECT_EQ(test::readFile(p.string()).substr(1, 3), "PNG");
+    EXPECT_GT(fs::file_size(p), 5000u) << "a blank frame compresses to almost nothing: " << p;
+  }
+  const std::string html = test::readFile(out + "/report.html");
+  EXPECT_NE(html.find("side by side"), std::string::npos);
+  EXPECT_NE(html.find("short_mujoco_frames/frame_0000.png"), std::string::npos);
+  if (std::system("ffmpeg -version > /dev/null 2>&1") == 0) {
+    ASSERT_TRUE(j.contains("video"));
+    EXPECT_GT(fs::file_size(fs::path(out) / j.at("video").get<std::string>()), 1000u);
+    EXPECT_NE(html.find("<video"), std::string::npos);
+  }
+  // The two engines agree while nothing disturbs them: the same path to a few mm.
+  EXPECT_NEAR(b.at("base_travel_m").get<double>(), j.at("base_travel_m").get<double>(), 0.01);
+  EXPECT_LT(j.at("max_position_error_m").get<double>(), 0.01);
+}
+
+// docs/mujoco.md's study: each cause of the thesis' instability shows, each fix works.
+TEST(CliMujoco, GazeboInstabilityStudyShowsEachCause) {
+  const std::string out = freshDir("study");
+  const std::string file = out + "/study.yaml";
+  fs::create_directories(out);
+  std::string text = test::readFile(test::sourcePath("scenarios/mujoco/gazebo_instability.yaml"));
+  text.replace(text.find("  frames_fps: 5"), 15, "  frames: false");
+  std::ofstream(file) << text;
+  const CliResult r = run("sim " + file + " --engine mujoco --no-plots --quiet --out " + out);
+  EXPECT_EQ(r.status, 3) << "two variants diverge";
+  const auto v = metrics(out).at("variants");
+  auto speed = [&](const char* k) { return v.at(k).at("final_speed").get<double>(); };
+  EXPECT_TRUE(v.at("omniwbc design").at("stable").get<bool>());
+  EXPECT_LT(speed("omniwbc design"), 1e-3);
+  EXPECT_GT(speed("base commands at 5 Hz"), 0.03);
+  EXPECT_GT(speed("slow wheel loop, undamped admittance"), 0.05);
+  EXPECT_LT(speed("slow wheel loop, virtual damping"), 5e-3);
+  EXPECT_GT(speed("differentiated joint velocities"), 0.05);
+  EXPECT_FALSE(v.at("10 ms loop latency").at("stable").get<bool>());
+  EXPECT_GT(v.at("10 ms loop latency").at("max_position_error_m").get<double>(), 0.5);
+  EXPECT_FALSE(v.at("thesis secondary gains").at("completed").get<bool>());
+  EXPECT_NE(v.at("thesis secondary gains").at("message").get<std::string>().find("diverged at t = "),
+            std::string::npos);
+  EXPECT_NE(r.err.find("q = ["), std::string::npos) << "the state at divergence is reported";
+}
+
+TEST(CliMujoco, BadEngineAndBadMujocoSectionAreRefused) {
+  const CliResult a = run("sim " + test::sourcePath("scenarios/thesis/base_only.yaml") + " --engine gazebo --out " +
+                          freshDir("bad"));
+  EXPECT_EQ(a.status, 2);
+  EXPECT_NE(a.err.find("--engine must be builtin, mujoco or both"), std::string::npos) << a.err;
+  const std::string out = freshDir("bad2");
+  fs::create_directories(out);
+  std::string text = test::readFile(test::sourcePath("scenarios/thesis/base_only.yaml"));
+  text += "mujoco: {rollers_per_wheel: 3}\n";
+  std::ofstream(out + "/bad.yaml") << text;
+  const CliResult b = run("sim " + out + "/bad.yaml --engine mujoco --out " + out);
+  EXPECT_EQ(b.status, 2);
+  EXPECT_NE(b.err.find("mujoco.rollers_per_wheel"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(out + "/metrics.json"));
+}
+
+}  // namespace
+}  // namespace omniwbc
