@@ -13,6 +13,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "bench_models.hpp"
+#include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "omniwbc/control/controller.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/dynamics/task_space.hpp"
@@ -211,6 +212,23 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
 // The whole-body scenario (scenarios/thesis/whole_body.yaml, the default
 // variant) with the controller in the loop at 1 kHz: simulated seconds per
 // wall second (counter real_time_factor), without and with the log.
+// The same scenario closed around MuJoCo with mecanum rollers (issue 8): one
+// controller cycle and one mj_step of the 65-dof roller model per millisecond,
+// base commands at 100 Hz. No frames are rendered.
+void mujocoSimWholeBody(benchmark::State& st) {
+  const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
+  const Scenario s = forEngine(all.front(), EngineKind::Mujoco);
+  const Model m = scenarioModel(s);
+  Simulator sim(m, s, makeMujocoEngine);
+  double simulated = 0;
+  for (auto _ : st) {
+    const SimResult r = sim.run({}, false);
+    if (!r.completed()) st.SkipWithError(r.message.c_str());
+    simulated += r.end_time;
+  }
+  st.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
+}
+
 void omniwbcSimWholeBody(benchmark::State& st, bool record) {
   const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
   const Scenario& s = all.front();
@@ -406,6 +424,8 @@ void registerAll() {
       benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", omniwbcSimWholeBody, false)
           ->Unit(benchmark::kMillisecond);
       benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", omniwbcSimWholeBody, true)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers/rbkairos10", mujocoSimWholeBody)
           ->Unit(benchmark::kMillisecond);
     }
     if (rn != "rbkairos10")

@@ -64,4 +64,7 @@ for name, (p50, p99) in sorted(percentiles.items()):
           f"(medians over the repetitions)")
 
 for name, f in sorted(rtf.items()):
-    print(f"\n{name}: {f:,.0f}x real time ({median[name] / 1e6:.1f} ms per run of the 14 s scenario)")
+    print(f"\n{name}: {f:,.1f}x real time ({median[name] / 1e6:.1f} ms per run of the 14 s scenario)")
+b, r = rtf.get("omniwbc/sim_whole_body/rbkairos10"), rtf.get("mujoco/sim_whole_body_rollers/rbkairos10")
+if b and r:
+    print(f"\nbuilt-in / MuJoCo with rollers, same scenario and controller: {b / r:.1f}x")

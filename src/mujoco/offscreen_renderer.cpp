@@ -71,9 +71,9 @@ OffscreenRenderer::OffscreenRenderer(const mjModel* model)
       }))
     fail(std::string("MuJoCo's renderer: ") + mujoco::threadGuard().error);
   if (context_.currentBuffer != mjFB_OFFSCREEN) fail("MuJoCo has no offscreen buffer");
-  camera_.type = mjCAMERA_TRACKING;
-  camera_.distance = 4.2;
-  camera_.elevation = -22;
+  camera_.type = mjCAMERA_FREE;
+  camera_.distance = 2.7;
+  camera_.elevation = -20;
   camera_.azimuth = 135;
   rgb_.resize(static_cast<std::size_t>(width_) * height_ * 3);
   flipped_.resize(rgb_.size());
@@ -92,7 +92,9 @@ OffscreenRenderer::~OffscreenRenderer() {
 
 const std::vector<unsigned char>& OffscreenRenderer::render(const mjData* d, int track) {
   eglMakeCurrent(gl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, gl_->context);
-  camera_.trackbodyid = track;
+  // Look at a point above the tracked body (the chassis), so the arm is in view.
+  for (int k = 0; k < 3; ++k) camera_.lookat[k] = d->xpos[3 * track + k];
+  camera_.lookat[2] += 0.35;
   mjv_updateScene(m_, const_cast<mjData*>(d), &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
   const mjrRect viewport{0, 0, width_, height_};
   mjr_render(viewport, &scene_, &context_);

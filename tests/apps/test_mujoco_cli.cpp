@@ -48,6 +48,38 @@ TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
   }
 }
 
+// From 50 to 1000 Nm/rad: stable, the push deflects by F/K and the tool comes back.
+TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
+  const std::string out = freshDir("rotational");
+  const CliResult r = run("sim " + test::sourcePath("scenarios/mujoco/rotational_stiffness.yaml") +
+                          " --engine mujoco --no-plots --no-frames --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto v = metrics(out).at("variants");
+  for (const auto& [label, k] : {std::pair{"K=500, 50 Nm/rad", 500.0}, std::pair{"K=5000, 50 Nm/rad", 5000.0},
+                                 std::pair{"K=5000, 1000 Nm/rad", 5000.0}}) {
+    EXPECT_TRUE(v.at(label).at("stable").get<bool>()) << label;
+    EXPECT_NEAR(v.at(label).at("disturbance_deflection_m").get<double>(), 100.0 / k, 0.1 * 100.0 / k) << label;
+    EXPECT_LT(v.at(label).at("final_position_error_m").get<double>(), 2e-3) << label;
+  }
+}
+
+// The base commanded at 50 Hz and localised by wheel odometry, as on the real
+// robot: still stable; the tool ends off by the odometry's drift only.
+TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {
+  const std::string out = freshDir("odometry");
+  fs::create_directories(out);
+  std::string text = test::readFile(test::sourcePath("scenarios/thesis/whole_body_push.yaml"));
+  text += "mujoco: {base_rate_hz: 50, base_pose: odometry}\n";
+  std::ofstream(out + "/odometry.yaml") << text;
+  const CliResult r = run("sim " + out + "/odometry.yaml --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto& v = metrics(out).at("variants").at("K=5000");
+  EXPECT_TRUE(v.at("stable").get<bool>());
+  // The error is measured on the true pose; the controller sees the odometry's.
+  EXPECT_LT(v.at("final_position_error_m").get<double>(), 0.02 * v.at("base_travel_m").get<double>());
+  EXPECT_LT(v.at("max_position_error_m").get<double>(), 0.06);
+}
+
 // A short run on both engines: one report, side by side, with MuJoCo's frames.
 TEST(CliMujoco, BothEnginesSideBySideWithFrames) {
   const std::string out = freshDir("both");
