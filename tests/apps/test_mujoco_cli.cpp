@@ -73,7 +73,7 @@ TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {
   std::ofstream(out + "/odometry.yaml") << text;
   const CliResult r = run("sim " + out + "/odometry.yaml --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
-  const auto& v = metrics(out).at("variants").at("K=5000");
+  const auto v = metrics(out).at("variants").at("K=5000");
   EXPECT_TRUE(v.at("stable").get<bool>());
   // The error is measured on the true pose; the controller sees the odometry's.
   EXPECT_LT(v.at("final_position_error_m").get<double>(), 0.02 * v.at("base_travel_m").get<double>());

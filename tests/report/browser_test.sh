@@ -36,5 +36,24 @@ else
   [ "$size" -gt 40000 ] || { echo "FAIL: the screenshot is $size bytes (blank?)"; fail=1; }
   echo "screenshot: $work/shot.png ($size bytes)"
 fi
+# The two-engine report (issue 8): MuJoCo's frames and video beside the replay.
+sed -e 's/^duration: 14/duration: 2/' -e '/^variants:/,$d' "$src/scenarios/thesis/whole_body.yaml" > "$work/short.yaml"
+echo "mujoco: {frames_fps: 5, image_size: [320, 240]}" >> "$work/short.yaml"
+"$cli" sim "$work/short.yaml" --engine both --out "$work/both" --quiet --no-plots
+page2="file://$work/both/report.html"
+timeout 120 "$browser" "${flags[@]}" --enable-logging=stderr --v=0 --dump-dom "$page2" > "$work/dom2.html" 2> "$work/console2.log" || true
+status2="$(grep -o '<div id="status"[^>]*>[^<]*' "$work/dom2.html" || true)"
+echo "two engines: $status2"
+[ "$(sed -n 's/.*data-errors="\([0-9]*\)".*/\1/p' <<< "$status2")" = "0" ] || { echo "FAIL: script errors in the two-engine report"; fail=1; }
+if grep -E "Uncaught|CONSOLE\(.*ERROR" "$work/console2.log" > /dev/null; then
+  echo "FAIL: console errors in the two-engine report"; fail=1
+fi
+grep -q "side by side" "$work/dom2.html" || { echo "FAIL: no side-by-side table"; fail=1; }
+n_img=$(grep -o 'short_mujoco_frames/frame_[0-9]*.png' "$work/dom2.html" | sort -u | wc -l)
+[ "$n_img" -ge 2 ] || { echo "FAIL: the MuJoCo frames are not shown ($n_img)"; fail=1; }
+if command -v ffmpeg > /dev/null; then
+  videos="$(sed -n 's/.*data-videos="\([0-9]*\)".*/\1/p' <<< "$status2")"
+  [ "${videos:-0}" -ge 1 ] || { echo "FAIL: the browser did not load the MuJoCo video"; fail=1; }
+fi
 [ "$fail" = 0 ] && echo "PASS: report.html runs in $("$browser" --version 2>/dev/null | head -1)"
 exit "$fail"

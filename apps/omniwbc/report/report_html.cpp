@@ -86,8 +86,11 @@ std::string sceneSection(const std::vector<RunRecord>& runs) {
     if (h.empty()) h = "<h2>MuJoCo scene (offscreen rendering)</h2>\n";
     h += fmt::format("<h3>{}</h3>\n", escape(r.label));
     if (!r.video.empty())
-      h += fmt::format("<p><video src=\"{}\" controls muted loop preload=\"metadata\" style=\"max-width:100%\">"
-                       "</video></p>\n", r.video);
+      // Counts the videos the browser could decode (read by the browser test).
+      h += fmt::format("<p><video src=\"{}\" controls muted loop preload=\"auto\" style=\"max-width:100%\" "
+                       "onloadeddata=\"var s=document.getElementById('status');"
+                       "s.dataset.videos=String((+s.dataset.videos||0)+1)\"></video></p>\n",
+                       r.video);
     h += "<p class=\"strip\">";
     const std::size_t n = r.frames.size(), shown = std::min<std::size_t>(n, 6);
     for (std::size_t i = 0; i < shown; ++i) {
