@@ -211,29 +211,15 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
 
 // The whole-body scenario (scenarios/thesis/whole_body.yaml, the default
 // variant) with the controller in the loop at 1 kHz: simulated seconds per
-// wall second (counter real_time_factor), without and with the log.
-// The same scenario closed around MuJoCo with mecanum rollers (issue 8): one
-// controller cycle and one mj_step of the 65-dof roller model per millisecond,
-// base commands at 100 Hz. No frames are rendered.
-void mujocoSimWholeBody(benchmark::State& st) {
+// wall second (counter real_time_factor), without and with the log; and the
+// same closed around MuJoCo with mecanum rollers (issue 8): one controller
+// cycle and one mj_step of the 65-dof roller model per millisecond, base
+// commands at 100 Hz, no frames rendered.
+void simWholeBody(benchmark::State& st, bool record, EngineKind engine) {
   const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
-  const Scenario s = forEngine(all.front(), EngineKind::Mujoco);
+  const Scenario s = forEngine(all.front(), engine);
   const Model m = scenarioModel(s);
-  Simulator sim(m, s, makeMujocoEngine);
-  double simulated = 0;
-  for (auto _ : st) {
-    const SimResult r = sim.run({}, false);
-    if (!r.completed()) st.SkipWithError(r.message.c_str());
-    simulated += r.end_time;
-  }
-  st.counters["real_time_factor"] = benchmark::Counter(simulated, benchmark::Counter::kIsRate);
-}
-
-void omniwbcSimWholeBody(benchmark::State& st, bool record) {
-  const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
-  const Scenario& s = all.front();
-  const Model m = scenarioModel(s);
-  Simulator sim(m, s);
+  Simulator sim(m, s, engine == EngineKind::Mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory());
   double simulated = 0;
   for (auto _ : st) {
     const SimResult r = sim.run({}, record);
@@ -421,11 +407,11 @@ void registerAll() {
       benchmark::RegisterBenchmark("omniwbc/plant_step/rbkairos10", omniwbcPlantStep, rn);
       benchmark::RegisterBenchmark("omniwbc/safety_8poi/rbkairos10", omniwbcSafety8Poi, rn);
       benchmark::RegisterBenchmark("mujoco/plant_step/rbkairos10", mujocoPlantStep, rn);
-      benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", omniwbcSimWholeBody, false)
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", simWholeBody, false, EngineKind::Builtin)
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", omniwbcSimWholeBody, true)
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", simWholeBody, true, EngineKind::Builtin)
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers/rbkairos10", mujocoSimWholeBody)
+      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers/rbkairos10", simWholeBody, false, EngineKind::Mujoco)
           ->Unit(benchmark::kMillisecond);
     }
     if (rn != "rbkairos10")

@@ -2,6 +2,7 @@
 // Runs the omniwbc tool like a user, capturing stdout, stderr and the exit status.
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 
@@ -16,6 +17,14 @@ struct CliResult {
   int status;
   std::string out, err;
 };
+
+/// An empty folder under the test temp dir, unique to this process.
+inline std::string freshDir(const std::string& name) {
+  const std::filesystem::path d =
+      std::filesystem::path(::testing::TempDir()) / ("omniwbc_" + name + "_" + std::to_string(getpid()));
+  std::filesystem::remove_all(d);
+  return d.string();
+}
 
 inline CliResult run(const std::string& args) {
   static int calls = 0;

@@ -17,10 +17,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string freshDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("omniwbc_mujoco_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d.string();
+/// DIR/NAME.yaml: a shipped scenario with `extra` appended (top-level keys); returns its path.
+std::string scenarioWith(const std::string& dir, const std::string& name, const std::string& shipped,
+                         const std::string& extra) {
+  fs::create_directories(dir);
+  const std::string path = dir + "/" + name + ".yaml";
+  std::ofstream(path) << test::readFile(test::sourcePath(shipped)) + extra;
+  return path;
 }
 
 nlohmann::json metrics(const std::string& dir) { return nlohmann::json::parse(test::readFile(dir + "/metrics.json")); }
@@ -28,7 +31,7 @@ nlohmann::json metrics(const std::string& dir) { return nlohmann::json::parse(te
 // Issue 8's acceptance run: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
 // path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers.
 TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
-  const std::string out = freshDir("push");
+  const std::string out = freshDir("mujoco_push");
   const CliResult r = run("sim " + test::sourcePath("scenarios/thesis/whole_body_push.yaml") +
                           " --engine mujoco --variant K=500 --variant K=5000 --no-plots --no-frames --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -50,7 +53,7 @@ TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
 
 // From 50 to 1000 Nm/rad: stable, the push deflects by F/K and the tool comes back.
 TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
-  const std::string out = freshDir("rotational");
+  const std::string out = freshDir("mujoco_rotational");
   const CliResult r = run("sim " + test::sourcePath("scenarios/mujoco/rotational_stiffness.yaml") +
                           " --engine mujoco --no-plots --no-frames --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
@@ -66,12 +69,10 @@ TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
 // The base commanded at 50 Hz and localised by wheel odometry, as on the real
 // robot: still stable; the tool ends off by the odometry's drift only.
 TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {
-  const std::string out = freshDir("odometry");
-  fs::create_directories(out);
-  std::string text = test::readFile(test::sourcePath("scenarios/thesis/whole_body_push.yaml"));
-  text += "mujoco: {base_rate_hz: 50, base_pose: odometry}\n";
-  std::ofstream(out + "/odometry.yaml") << text;
-  const CliResult r = run("sim " + out + "/odometry.yaml --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
+  const std::string out = freshDir("mujoco_odometry");
+  const std::string file = scenarioWith(out, "odometry", "scenarios/thesis/whole_body_push.yaml",
+                                       "mujoco: {base_rate_hz: 50, base_pose: odometry}\n");
+  const CliResult r = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   const auto v = metrics(out).at("variants").at("K=5000");
   EXPECT_TRUE(v.at("stable").get<bool>());
@@ -82,7 +83,7 @@ TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {
 
 // A short run on both engines: one report, side by side, with MuJoCo's frames.
 TEST(CliMujoco, BothEnginesSideBySideWithFrames) {
-  const std::string out = freshDir("both");
+  const std::string out = freshDir("mujoco_both");
   fs::create_directories(out);
   std::string text = test::readFile(test::sourcePath("scenarios/thesis/whole_body.yaml"));
   text = text.substr(0, text.find("variants:"));
@@ -120,7 +121,7 @@ TEST(CliMujoco, BothEnginesSideBySideWithFrames) {
 
 // docs/mujoco.md's study: each cause of the thesis' instability shows, each fix works.
 TEST(CliMujoco, GazeboInstabilityStudyShowsEachCause) {
-  const std::string out = freshDir("study");
+  const std::string out = freshDir("mujoco_study");
   const std::string file = out + "/study.yaml";
   fs::create_directories(out);
   std::string text = test::readFile(test::sourcePath("scenarios/mujoco/gazebo_instability.yaml"));
@@ -146,15 +147,13 @@ TEST(CliMujoco, GazeboInstabilityStudyShowsEachCause) {
 
 TEST(CliMujoco, BadEngineAndBadMujocoSectionAreRefused) {
   const CliResult a = run("sim " + test::sourcePath("scenarios/thesis/base_only.yaml") + " --engine gazebo --out " +
-                          freshDir("bad"));
+                          freshDir("mujoco_bad"));
   EXPECT_EQ(a.status, 2);
   EXPECT_NE(a.err.find("--engine must be builtin, mujoco or both"), std::string::npos) << a.err;
-  const std::string out = freshDir("bad2");
-  fs::create_directories(out);
-  std::string text = test::readFile(test::sourcePath("scenarios/thesis/base_only.yaml"));
-  text += "mujoco: {rollers_per_wheel: 3}\n";
-  std::ofstream(out + "/bad.yaml") << text;
-  const CliResult b = run("sim " + out + "/bad.yaml --engine mujoco --out " + out);
+  const std::string out = freshDir("mujoco_bad2");
+  const std::string file =
+      scenarioWith(out, "bad", "scenarios/thesis/base_only.yaml", "mujoco: {rollers_per_wheel: 3}\n");
+  const CliResult b = run("sim " + file + " --engine mujoco --out " + out);
   EXPECT_EQ(b.status, 2);
   EXPECT_NE(b.err.find("mujoco.rollers_per_wheel"), std::string::npos) << b.err;
   EXPECT_FALSE(fs::exists(out + "/metrics.json"));

@@ -14,12 +14,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string freshDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("omniwbc_sim_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(d);
-  return d.string();
-}
-
 std::string scenario(const std::string& name) { return test::sourcePath("scenarios/thesis/" + name); }
 
 void expectNoTemporaryFiles(const std::string& dir) {
@@ -28,7 +22,7 @@ void expectNoTemporaryFiles(const std::string& dir) {
 }
 
 TEST(CliSim, WritesTheLogMetricsPlotsAndReport) {
-  const std::string out = freshDir("base");
+  const std::string out = freshDir("sim_base");
   const CliResult r = run("sim " + scenario("base_only.yaml") + " --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("report: "), std::string::npos);
@@ -61,7 +55,7 @@ TEST(CliSim, WritesTheLogMetricsPlotsAndReport) {
 }
 
 TEST(CliSim, ADivergingRunIsReportedWritesWhatItHasAndExitsNonZero) {
-  const std::string out = freshDir("k50");
+  const std::string out = freshDir("sim_k50");
   const CliResult r = run("sim " + scenario("whole_body_push_k50.yaml") + " --out " + out + " --no-plots");
   EXPECT_EQ(r.status, 3) << r.err;
   EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
@@ -76,7 +70,7 @@ TEST(CliSim, ADivergingRunIsReportedWritesWhatItHasAndExitsNonZero) {
 }
 
 TEST(CliSim, BadScenarioFilesGiveAClearMessageAndStatus2) {
-  const std::string dir = freshDir("bad");
+  const std::string dir = freshDir("sim_bad");
   fs::create_directories(dir);
   auto write = [&](const std::string& name, const std::string& text) {
     const std::string p = dir + "/" + name;
@@ -113,7 +107,7 @@ TEST(CliSim, BadScenarioFilesGiveAClearMessageAndStatus2) {
 }
 
 TEST(CliDemo, RunsTheWholeBodyPushAndPrintsTheSummary) {
-  const std::string out = freshDir("demo");
+  const std::string out = freshDir("sim_demo");
   const CliResult r = run("demo --out " + out);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("K=5000"), std::string::npos) << r.out;
