@@ -215,9 +215,10 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
 // same closed around MuJoCo with mecanum rollers (issue 8): one controller
 // cycle and one mj_step of the 65-dof roller model per millisecond, base
 // commands at 100 Hz, no frames rendered.
-void simWholeBody(benchmark::State& st, bool record, EngineKind engine) {
+void simWholeBody(benchmark::State& st, bool record, EngineKind engine, bool euler) {
   const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
-  const Scenario s = forEngine(all.front(), engine);
+  Scenario s = forEngine(all.front(), engine);
+  if (euler) s.mujoco.model.integrator = MecanumMjcfOptions::Integrator::Euler;
   const Model m = scenarioModel(s);
   Simulator sim(m, s, engine == EngineKind::Mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory());
   double simulated = 0;
@@ -407,11 +408,15 @@ void registerAll() {
       benchmark::RegisterBenchmark("omniwbc/plant_step/rbkairos10", omniwbcPlantStep, rn);
       benchmark::RegisterBenchmark("omniwbc/safety_8poi/rbkairos10", omniwbcSafety8Poi, rn);
       benchmark::RegisterBenchmark("mujoco/plant_step/rbkairos10", mujocoPlantStep, rn);
-      benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", simWholeBody, false, EngineKind::Builtin)
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body/rbkairos10", simWholeBody, false, EngineKind::Builtin, false)
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", simWholeBody, true, EngineKind::Builtin)
+      benchmark::RegisterBenchmark("omniwbc/sim_whole_body_logged/rbkairos10", simWholeBody, true, EngineKind::Builtin, false)
           ->Unit(benchmark::kMillisecond);
-      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers/rbkairos10", simWholeBody, false, EngineKind::Mujoco)
+      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers/rbkairos10", simWholeBody, false, EngineKind::Mujoco,
+                                   false)
+          ->Unit(benchmark::kMillisecond);
+      benchmark::RegisterBenchmark("mujoco/sim_whole_body_rollers_euler/rbkairos10", simWholeBody, false,
+                                   EngineKind::Mujoco, true)
           ->Unit(benchmark::kMillisecond);
     }
     if (rn != "rbkairos10")

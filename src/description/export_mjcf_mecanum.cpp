@@ -98,6 +98,8 @@ void checkOptions(const Model& m, const MecanumMjcfOptions& o) {
   if (!(o.friction > 0)) throw Error(w, "friction must be positive");
   if (!(o.wheel_time_constant > 0)) throw Error(w, "wheel_time_constant must be positive");
   if (!(o.wheel_torque_max >= 0)) throw Error(w, "wheel_torque_max must be >= 0");
+  if (o.wheel_torque_max > 0 && o.integrator == MecanumMjcfOptions::Integrator::Euler)
+    throw Error(w, "a torque-limited wheel servo needs the implicit integrator");
 }
 
 }  // namespace
@@ -123,8 +125,8 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
   std::ostringstream out;
   out << fmt::format("<mujoco model=\"{}_mecanum\">\n", m.name);
   out << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n";
-  out << fmt::format("  <option timestep=\"{}\" gravity=\"{}\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\"/>\n",
-                     o.timestep, v3(m.gravity));
+  out << fmt::format("  <option timestep=\"{}\" gravity=\"{}\" integrator=\"{}\" cone=\"elliptic\" impratio=\"10\"/>\n",
+                     o.timestep, v3(m.gravity), o.integrator == MecanumMjcfOptions::Integrator::Euler ? "Euler" : "implicit");
   out << fmt::format("  <visual><global offwidth=\"{}\" offheight=\"{}\"/><quality shadowsize=\"2048\"/></visual>\n",
                      o.image_width, o.image_height);
   out << "  <asset>\n"
@@ -170,6 +172,17 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
       if (m.parent[c] == C)
         out << fmt::format("      <geom class=\"link\" type=\"capsule\" size=\"{}\" fromto=\"{} {}\"/>\n",
                            o.link_radius * 1.3, v3(m.frames[m.arm_base_frame].placement.p), v3(m.joint_placement[c].p));
+  // The wheel servos: tau = kv (w_cmd - w), kv = J / T with J the wheel's share
+  // of the robot's translational inertia seen at the axle plus its own. Without
+  // a torque limit it is written as joint damping kv (which both integrators
+  // treat implicitly) plus a motor whose control is kv w_cmd; with one, as a
+  // velocity actuator with that force range.
+  std::vector<double> kv;
+  for (std::size_t wi = 0; wi < m.wheels.size(); ++wi)
+    kv.push_back((total_mass * m.wheels[wi].radius * m.wheels[wi].radius / static_cast<double>(m.wheels.size()) +
+                  wheel_in[wi].I_com(1, 1)) /
+                 o.wheel_time_constant);
+  const bool servo_as_damping = o.wheel_torque_max == 0;
   for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
     const MecanumWheel& w = m.wheels[wi];
     const RollerSet rs = rollers(w, o, wheel_in[wi].mass);
@@ -181,7 +194,8 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
     Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'");
     hub.com.setZero();  // the rollers sit symmetrically: only rounding is removed
     out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", w.name, v3(w.position));
-    out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"0\"/>\n", w.name);
+    out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", w.name,
+                       servo_as_damping ? kv[wi] : 0.0);
     mjcf::inertial(out, "        ", hub);
     out << fmt::format("        <geom type=\"cylinder\" size=\"{:.4f} {:.4f}\" quat=\"0.70710678 0.70710678 0 0\" "
                        "rgba=\".55 .56 .6 1\"/>\n",
@@ -206,14 +220,11 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
   out << "  <actuator>\n";
   for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
     const MecanumWheel& w = m.wheels[wi];
-    // The wheel's share of the robot's translational inertia, seen at the axle.
-    const double J = total_mass * w.radius * w.radius / static_cast<double>(m.wheels.size()) +
-                     wheel_in[wi].I_com(1, 1);
-    const double kv = J / o.wheel_time_constant;
-    out << fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{:.17g}\"{}/>\n", w.name, w.name, kv,
-                       o.wheel_torque_max > 0 ? fmt::format(" forcerange=\"{0} {1}\"", -o.wheel_torque_max,
-                                                            o.wheel_torque_max)
-                                              : std::string());
+    if (servo_as_damping)
+      out << fmt::format("    <motor name=\"{}\" joint=\"{}\"/>\n", w.name, w.name);
+    else
+      out << fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{:.17g}\" forcerange=\"{} {}\"/>\n", w.name,
+                         w.name, kv[wi], -o.wheel_torque_max, o.wheel_torque_max);
   }
   for (int i = m.n_base; i < m.nv; ++i) {
     const double t = m.limits[i].tau_max;

@@ -76,6 +76,9 @@ MujocoEngine::MujocoEngine(const Model& model, const Scenario& scenario)
   for (const MecanumWheel& w : model.wheels) {
     wheel_dof_.push_back(m_->jnt_dofadr[need(m_, mjOBJ_JOINT, w.name, "joint")]);
     wheel_act_.push_back(need(m_, mjOBJ_ACTUATOR, w.name, "actuator"));
+    // A motor behind joint damping kv takes kv w_cmd; a velocity actuator takes w_cmd.
+    wheel_gain_.push_back(m_->actuator_biastype[wheel_act_.back()] == mjBIAS_NONE ? m_->dof_damping[wheel_dof_.back()]
+                                                                                   : 1.0);
   }
   const int chassis = need(m_, mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
   for (int i = 0; i < model.nv; ++i)
@@ -196,7 +199,7 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
   if (!in.tau.allFinite() || !in.wheel_speeds.allFinite()) return Status::NonFinite;
   const bool wheels = in.wheel_speeds.size() == static_cast<Eigen::Index>(wheel_act_.size());
   for (std::size_t i = 0; i < wheel_act_.size(); ++i)
-    d_->ctrl[wheel_act_[i]] = wheels ? in.wheel_speeds[static_cast<Eigen::Index>(i)] : 0.0;
+    d_->ctrl[wheel_act_[i]] = wheels ? wheel_gain_[i] * in.wheel_speeds[static_cast<Eigen::Index>(i)] : 0.0;
   for (int j = 0; j < model_.armDofs(); ++j) d_->ctrl[arm_act_[j]] = in.tau[nb + j];  // ctrlrange clips
   mju_zero(d_->xfrc_applied, 6 * m_->nbody);
   for (const AppliedWrench& w : in.wrenches) {

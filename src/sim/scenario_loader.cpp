@@ -397,7 +397,11 @@ class ScenarioReader {
   void readMujoco(const YAML::Node& n, Scenario& s) const {
     r_.allowOnly(n, "mujoco", {"rollers_per_wheel", "roller_radius_fraction", "roller_mass_fraction", "friction",
                                "wheel_time_constant", "wheel_torque_max", "link_radius", "substeps", "base_pose",
-                               "base_rate_hz", "settle_time", "frames", "frames_fps", "video", "image_size"});
+                               "base_rate_hz", "settle_time", "frames", "frames_fps", "video", "image_size", "integrator"});
+    if (n["integrator"])
+      s.mujoco.model.integrator = choice<MecanumMjcfOptions::Integrator>(
+          n["integrator"], "mujoco.integrator",
+          {{"implicit", MecanumMjcfOptions::Integrator::Implicit}, {"euler", MecanumMjcfOptions::Integrator::Euler}});
     ScenarioMujoco& m = s.mujoco;
     auto whole = [&](const char* key, int lo, int hi) {
       const double v = r_.number(n[key], std::string("mujoco.") + key);

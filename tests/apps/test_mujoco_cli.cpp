@@ -66,6 +66,25 @@ TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
   }
 }
 
+// The wheel servos are joint damping plus a motor, so semi-implicit Euler
+// (which treats joint damping implicitly) is stable too and gives the same run.
+TEST(CliMujoco, EulerIntegratorGivesTheSameRunAsImplicit) {
+  const std::string out = freshDir("mujoco_euler");
+  const std::string file = scenarioWith(out, "euler", "scenarios/thesis/whole_body_push.yaml",
+                                        "mujoco: {integrator: euler}\n");
+  const CliResult r = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto e = metrics(out).at("variants").at("K=5000");
+  const std::string out2 = freshDir("mujoco_implicit");
+  const CliResult r2 = run("sim " + test::sourcePath("scenarios/thesis/whole_body_push.yaml") +
+                           " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out2);
+  ASSERT_EQ(r2.status, 0) << r2.err;
+  const auto i = metrics(out2).at("variants").at("K=5000");
+  EXPECT_TRUE(e.at("stable").get<bool>());
+  for (const char* k : {"disturbance_deflection_m", "max_position_error_m", "base_travel_m"})
+    EXPECT_NEAR(e.at(k).get<double>(), i.at(k).get<double>(), 0.01 * i.at(k).get<double>()) << k;
+}
+
 // The base commanded at 50 Hz and localised by wheel odometry, as on the real
 // robot: still stable; the tool ends off by the odometry's drift only.
 TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {

@@ -29,6 +29,10 @@ struct MecanumMjcfOptions {
   double friction = 1.0;                 ///< roller-floor sliding friction coefficient
   double wheel_time_constant = 0.01;     ///< s: sets the servo gain kv = J_wheel / T
   double wheel_torque_max = 0.0;         ///< N m per wheel, 0 = unlimited
+  /// MuJoCo's implicit integrator (default), or semi-implicit Euler (about 3x
+  /// faster; stable here because the wheel servos are then joint damping,
+  /// which Euler treats implicitly, plus a motor: needs wheel_torque_max = 0).
+  enum class Integrator { Implicit, Euler } integrator = Integrator::Implicit;
   double link_radius = 0.05;             ///< m, the arm's capsules
   int image_width = 960, image_height = 540;  ///< offscreen buffer for rendering
   bool joint_limits = true;

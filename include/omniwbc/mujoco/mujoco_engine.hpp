@@ -62,6 +62,7 @@ class MujocoEngine final : public Engine {
   int free_qpos_ = 0, free_dof_ = 0;
   std::vector<int> arm_qpos_, arm_dof_, arm_act_;  // per arm joint
   std::vector<int> wheel_dof_, wheel_act_;         // per wheel
+  std::vector<double> wheel_gain_;                 // servo set point -> actuator control
   std::vector<int> body_of_;                       // MuJoCo body of each omniwbc body
   Eigen::VectorXd q_, qd_, q_odo_, qd_odo_, wheel_speed_, q_hold_;
   long bad_qacc_ = 0;
