@@ -128,7 +128,10 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
     posture_from_state_ = false;
     postureChanged();
   }
-  if (Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame); s != Status::Ok) return s;
+  // The law needs no bias (C enters only through coriolisProduct); a velocity
+  // or position arm's admittance does.
+  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque;
+  if (Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame, need_bias); s != Status::Ok) return s;
   q_valid_ = q;
   have_valid_ = true;
   // mu enters only as mu v (the feed-forward), and C only as C y: both come from
@@ -167,7 +170,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
                          ? impedanceTorqueShaped(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, Lambda_d_inv_,
                                                  *wrench_ext, tau_sel_, &mu_v)
                          : impedanceTorque(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, cfg_.feed_forward,
-                                           tau_sel_, &mu_v);
+                                           tau_sel_, &mu_v, &Lambda_design);
   if (law != Status::Ok) return law;
   // Secondary task (eqs. 3.11-3.12), not for the base alone (3 DOF, no redundancy).
   if (cfg_.posture.enabled && cfg_.mode != Bodies::Base) {

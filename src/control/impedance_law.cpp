@@ -34,13 +34,13 @@ void applyTaskForce(const Data& data, const TaskSpace& ts, const Mat3& R, const 
 
 Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
                        const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau,
-                       const Vec6* mu_v_t) noexcept {
+                       const Vec6* mu_v_t, const Mat6* Lambda_D) noexcept {
   (void)model;
   if (tau.size() != ts.n) return Status::InvalidSize;
   if (!K.allFinite() || !D.allFinite() || !e.x.allFinite()) return Status::NonFinite;
   Vec6 F = -K * e.x - D * e.xd;
   if (feed_forward) {
-    F += taskMatrixInD(e.R_SD, ts.Lambda) * e.vd_t;
+    F += (Lambda_D ? *Lambda_D : taskMatrixInD(e.R_SD, ts.Lambda)) * e.vd_t;
     F += mu_v_t ? toD(e.R_SD, *mu_v_t) : Vec6(taskMatrixInD(e.R_SD, ts.mu) * e.v_t);
   }
   applyTaskForce(data, ts, e.R_SD, F, tau);

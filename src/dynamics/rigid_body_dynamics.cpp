@@ -73,7 +73,8 @@ Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point
   return Status::Ok;
 }
 
-Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept {
+Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame,
+                       bool with_bias) noexcept {
   if (const Status s = bodyPlacements(model, data, q); s != Status::Ok) return s;
   if (const Status s = checkState(model, qd); s != Status::Ok) return s;
   if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
@@ -82,11 +83,18 @@ Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const Ve
   detail::spatialPositions(model, data);
   detail::spatialVelocities(model, data, qd);
   detail::crbaPasses(model, data);
-  detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
-  // g from the composite inertias: with qd = qdd = 0 every body accelerates at
-  // a_g = [-g; 0], so g_i = S_i . (Ic_i a_g).
   Vec6 a_g = Vec6::Zero();
   a_g.head<3>() = -model.gravity;
+  if (with_bias) {
+    detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
+  } else {  // only the accelerations at qdd = 0, for J-dot qd below
+    for (int i = 0; i < model.nv; ++i) {
+      const int p = model.parent[i];
+      data.a[i] = (p >= 0 ? data.a[p] : a_g) + data.Sdot[i] * qd[i];
+    }
+  }
+  // g from the composite inertias: with qd = qdd = 0 every body accelerates at
+  // a_g = [-g; 0], so g_i = S_i . (Ic_i a_g).
   for (int i = 0; i < model.nv; ++i) data.gravity[i] = data.S[i].dot(data.Ic[i] * a_g);
   // J-dot qd of the frame origin from the spatial acceleration at qdd = 0:
   // a_p = alpha_lin + alpha_ang x r + w x v_p, r = p - ref.

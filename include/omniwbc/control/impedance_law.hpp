@@ -15,9 +15,10 @@ namespace omniwbc {
 /// tau has ts.n entries. Needs computeAllTerms, computeTaskSpace (mu only if with_mu).
 /// mu_v_t: if given, the product mu v_t in S axes (taskCoriolisProduct of the
 /// S-axes v_t), used instead of ts.mu, so that mu need not be formed.
+/// Lambda_D: if given, ts.Lambda already in D axes (taskMatrixInD), not recomputed.
 Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts, const PoseError& e,
                        const Mat6& K, const Mat6& D, bool feed_forward, Eigen::Ref<Eigen::VectorXd> tau,
-                       const Vec6* mu_v_t = nullptr) noexcept;
+                       const Vec6* mu_v_t = nullptr, const Mat6* Lambda_D = nullptr) noexcept;
 
 /// Inertia shaping (eq. 2.61, in D axes, with the measured external wrench F_ext
 /// at the task point, [force; moment] in S): F = Lambda v_t-dot + mu (J_x qd)

@@ -43,8 +43,10 @@ Status wrenchTorques(const Model& model, Data& data, int body, const Vec3& point
 
 /// One pass for the controller: body placements, the frame's placement
 /// (data.oMf[frame] only), its Jacobian (data.J, in S) and J-dot q-dot
-/// (data.jdot_qd, in S), M, bias = C qd + g and g.
-Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame) noexcept;
+/// (data.jdot_qd, in S), M, bias = C qd + g and g. with_bias = false skips the
+/// bias (RNEA's force passes; data.bias is then not updated).
+Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const VecRef& qd, int frame,
+                       bool with_bias = true) noexcept;
 
 /// Kinetic energy, summed link by link from COM velocities (needs forwardKinematics with qd).
 double kineticEnergy(const Model& model, const Data& data) noexcept;

@@ -19,11 +19,15 @@ class WarmSymmetricEigen6 {
   /// V diag(sqrt(max(e, 0))) V^T of the last decomposition.
   Mat6 sqrtMatrix() const noexcept;
   /// Forget the warm start (the next call starts from the identity).
-  void reset() noexcept { V_.setIdentity(); }
+  void reset() noexcept {
+    V_.setIdentity();
+    calls_ = 0;
+  }
 
  private:
   Mat6 V_ = Mat6::Identity();
   Vec6 e_ = Vec6::Zero();
+  unsigned calls_ = 0;
 };
 
 }  // namespace omniwbc

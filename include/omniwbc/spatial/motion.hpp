@@ -50,7 +50,7 @@ struct SpatialInertia {
   Vec3 h = Vec3::Zero();
   Mat3 I = Mat3::Zero();
 
-  Vec6 operator*(const Vec6& v) const {
+  [[gnu::always_inline]] Vec6 operator*(const Vec6& v) const {
     Vec6 f;
     f.head<3>() = m * v.head<3>() - h.cross(v.tail<3>());
     f.tail<3>() = h.cross(v.head<3>()) + I * v.tail<3>();
