@@ -6,8 +6,10 @@
 # The base scenario is omniwbc's design: whole-body control on the thesis' 3 m
 # path with K_t = 500 N/m and 50 Nm/rad (25 times the thesis' 2 Nm/rad), arm
 # torques at 1 kHz, base commands at 100 Hz, measured joint velocities, wheel
-# velocity loops of 10 ms. Each variant changes one thing. The last two
-# diverge, so the command exits with status 3 after writing every report.
+# velocity loops of 10 ms. Each variant changes one thing. The last two are
+# unstable and chaotic: the arm flails with errors of a metre, and whether a
+# joint speed crosses plant.divergence_speed (which ends that variant and makes
+# the command exit with status 3) depends on rounding.
 description: "Causes of the thesis' Gazebo instability, one per variant (MuJoCo engine)"
 robot: default
 duration: 12
@@ -51,10 +53,10 @@ variants:
   # encoders are noise that the joint damping feeds back: the robot jitters.
   - name: differentiated joint velocities
     set: {sensors: {velocity: differentiated, quantisation: {q: 1.0e-4}}}
-  # 10 ms between measurement and command (a ROS loop in a container): diverges.
+  # 10 ms between measurement and command (a ROS loop in a container): unstable.
   - name: 10 ms loop latency
     set: {sensors: {delay: 0.01}}
-  # The thesis' secondary-task gains (5.2.2): the self-motion winds up, diverges.
+  # The thesis' secondary-task gains (5.2.2): the self-motion winds up, unstable.
   - name: thesis secondary gains
     set:
       controller:
