@@ -61,7 +61,10 @@ Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::R
     const SpatialInertia& I = data.Iw[i];
     const Vec6& v = data.v[i];
     const Vec6& w = data.w[i];
-    data.f[i] = I * data.wd[i] + 0.5 * (crossForce(v, I * w) - I * crossMotion(v, w) + crossForce(w, I * v));
+    // I wd + (v x* I w - I (v x w) + w x* I v) / 2, with the two I-products of
+    // wd and v x w merged into one.
+    const Vec6 a = data.wd[i] - 0.5 * crossMotion(v, w);
+    data.f[i] = I * a + 0.5 * (crossForce(v, I * w) + crossForce(w, I * v));
   }
   for (int i = model.nv - 1; i >= 0; --i) {
     out[i] = data.S[i].dot(data.f[i]);

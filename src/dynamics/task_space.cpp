@@ -26,31 +26,37 @@ bool choleskyInPlace(Eigen::MatrixXd& A) {
     double d = A(j, j);
     for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
     if (!(d > 0)) return false;
-    const double l = std::sqrt(d);
+    const double l = std::sqrt(d), inv = 1.0 / l;
     A(j, j) = l;
     for (int i = j + 1; i < n; ++i) {
       double s = A(i, j);
       for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
-      A(i, j) = s / l;
+      A(i, j) = s * inv;
     }
   }
   return true;
 }
 
 /// B <- (L L^T)^-1 B, column by column.
+/// The reciprocals of the diagonal are taken once (divisions are slow), up to
+/// kMaxInline entries on the stack; beyond that it divides.
 template <typename Mat>
 void choleskySolveInPlace(const Eigen::MatrixXd& L, Mat& B) {
+  constexpr int kMaxInline = 64;
   const int n = static_cast<int>(L.rows());
+  double inv[kMaxInline];
+  const bool cached = n <= kMaxInline;
+  for (int i = 0; i < n && cached; ++i) inv[i] = 1.0 / L(i, i);
   for (int c = 0; c < B.cols(); ++c) {
     for (int i = 0; i < n; ++i) {  // L y = b
       double s = B(i, c);
       for (int k = 0; k < i; ++k) s -= L(i, k) * B(k, c);
-      B(i, c) = s / L(i, i);
+      B(i, c) = cached ? s * inv[i] : s / L(i, i);
     }
     for (int i = n - 1; i >= 0; --i) {  // L^T x = y
       double s = B(i, c);
       for (int k = i + 1; k < n; ++k) s -= L(k, i) * B(k, c);
-      B(i, c) = s / L(i, i);
+      B(i, c) = cached ? s * inv[i] : s / L(i, i);
     }
   }
 }
