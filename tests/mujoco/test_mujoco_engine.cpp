@@ -11,6 +11,7 @@
 #include "omniwbc/kinematics/mecanum.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "omniwbc/mujoco/mujoco_messages.hpp"
+#include "support/alloc_counter.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc {
@@ -84,6 +85,27 @@ TEST(MujocoModel, RollersRealiseTheMecanumKinematics) {
         << "commanded " << twist.transpose() << ", achieved " << achieved.transpose();
     EXPECT_LT(engine.chassisTilt().cwiseAbs().maxCoeff(), 0.02);
   }
+}
+
+// The engine's own step (controls, wrenches, state read-back, odometry) makes
+// no heap allocation; MuJoCo's mj_step works in the mjData arena it was given.
+TEST(MujocoEngine, StepIsAllocationFree) {
+  const Model model = loadDefaultRobot();
+  Scenario s = wholeBody();
+  s.mujoco.base_pose = ScenarioMujoco::BasePose::Odometry;
+  MujocoEngine engine(model, s);
+  ASSERT_EQ(engine.reset(s.q0, s.qd0), Status::Ok);
+  Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv), zero = tau;
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(model.wheels.size()), 1.0);
+  const Eigen::Vector3d none = Eigen::Vector3d::Zero();
+  const AppliedWrench push[1] = {AppliedWrench{model.nv - 1, Vec3::Zero(), (Vec6() << 0, 20, 0, 0, 0, 0).finished()}};
+  const test::AllocationScope scope;
+  for (int k = 0; k < 200; ++k) {
+    tau.tail(model.armDofs()) = 100.0 * (s.q0 - engine.q()).tail(model.armDofs());
+    const EngineInput in{tau, none, w, zero, push};
+    ASSERT_EQ(engine.step(in), Status::Ok);
+  }
+  EXPECT_EQ(scope.count(), 0u);
 }
 
 TEST(MujocoMessages, AnErrorInsideMujocoReturnsInsteadOfExiting) {
