@@ -31,15 +31,17 @@ bool positiveDefinite(const Mat3& I) {
   return Eigen::SelfAdjointEigenSolver<Mat3>(I, Eigen::EigenvaluesOnly).eigenvalues().minCoeff() > 0;
 }
 
-/// a - b, both expressed in the same frame (the inverse of Inertia::operator+).
-Inertia minus(const Inertia& a, const Inertia& b, const std::string& where) {
+/// a - b, both expressed in the same frame (the inverse of Inertia::operator+);
+/// `rest` names what remains, `parts` what is taken out, for the messages.
+Inertia minus(const Inertia& a, const Inertia& b, const std::string& where, const char* rest, const char* parts) {
   Inertia r;
   r.mass = a.mass - b.mass;
-  if (!(r.mass > 0)) throw Error(where, "the wheels weigh as much as the chassis they are lumped into");
+  if (!(r.mass > 0)) throw Error(where, fmt::format("the {} weigh as much as the {} they are part of", parts, rest));
   r.com = (a.mass * a.com - b.mass * b.com) / r.mass;
   Inertia shell{r.mass, r.com, Mat3::Zero()};
   r.I_com = a.aboutOrigin() - b.aboutOrigin() - shell.aboutOrigin();
-  if (!positiveDefinite(r.I_com)) throw Error(where, "the chassis inertia without the wheels is not positive definite");
+  if (!positiveDefinite(r.I_com))
+    throw Error(where, fmt::format("the {} inertia without the {} is not positive definite", rest, parts));
   return r;
 }
 
@@ -55,7 +57,6 @@ Inertia disc(double m, double r, double w) {
 struct RollerSet {
   double r_r, r_c, half_length;
   std::vector<Vec3> centre, axis;  // in the hub frame (axes of V)
-  Inertia each;                    // about its own centre, axes of the hub: filled per roller
   double mass;
 };
 
@@ -117,7 +118,7 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
     wheel_in.push_back(wi);
     wheels_total = wheels_total + wi.expressedIn(SE3(Mat3::Identity(), w.position));
   }
-  const Inertia chassis = minus(m.body_inertia[C], wheels_total, where);
+  const Inertia chassis = minus(m.body_inertia[C], wheels_total, where, "chassis", "wheels");
   // Wheels of unknown mass were taken out of the chassis, so the total is the model's.
   double total_mass = 0;
   for (int i = 0; i < m.nv; ++i) total_mass += m.body_inertia[i].mass;
@@ -191,7 +192,7 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
     wheel.com.setZero();
     for (int k = 0; k < o.rollers_per_wheel; ++k)
       all_rollers = all_rollers + Inertia{rs.mass, rs.centre[k], rollerInertia(rs, rs.axis[k])};
-    Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'");
+    Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'", "wheel", "rollers");
     hub.com.setZero();  // the rollers sit symmetrically: only rounding is removed
     out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", w.name, v3(w.position));
     out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", w.name,

@@ -83,7 +83,7 @@ MujocoEngine::MujocoEngine(const Model& model, const Scenario& scenario)
   const int chassis = need(m_, mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
   for (int i = 0; i < model.nv; ++i)
     body_of_.push_back(i <= Model::kChassisBody ? chassis : need(m_, mjOBJ_BODY, model.body_names[i], "body"));
-  q_ = qd_ = q_odo_ = qd_odo_ = q_hold_ = Eigen::VectorXd::Zero(model.nv);
+  q_ = qd_ = q_odo_ = qd_odo_ = Eigen::VectorXd::Zero(model.nv);
   wheel_speed_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
 }
 
@@ -155,15 +155,14 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   }
   // Keep the settled height and tilt; put the base where the scenario starts.
   const mjtNum* p = d_->qpos + free_qpos_;
-  const double z = p[2];
-  const mjtNum unyaw[4] = {std::cos(-yawOf(p + 3) / 2), 0, 0, std::sin(-yawOf(p + 3) / 2)};
+  const double z = p[2], settled_yaw = yawOf(p + 3);
+  const mjtNum unyaw[4] = {std::cos(-settled_yaw / 2), 0, 0, std::sin(-settled_yaw / 2)};
   mjtNum tilt[4];
   mju_mulQuat(tilt, unyaw, p + 3);
   mju_zero(d_->qvel, m_->nv);
   mju_zero(d_->act, m_->na);
   placeBase(q, qd, z, tilt);
   d_->time = 0;
-  t_ = 0;
   if (!mujoco::guarded([&] { mj_forward(m_, d_); })) {
     fault_ = fmt::format("MuJoCo error: {}", mujoco::threadGuard().error);
     return Status::NonFinite;
@@ -223,7 +222,6 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
       return Status::NonFinite;
     }
   readState();
-  t_ += dt_;
   if (qd_.cwiseAbs().maxCoeff() > divergence_speed_) {
     fault_ = fmt::format("a joint speed exceeds plant.divergence_speed = {} in MuJoCo", divergence_speed_);
     return Status::NonFinite;

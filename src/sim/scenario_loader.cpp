@@ -468,7 +468,6 @@ const char* toString(EngineKind engine) noexcept { return engine == EngineKind::
 Scenario forEngine(Scenario s, EngineKind engine) {
   s.engine = engine;
   if (engine == EngineKind::Mujoco) {
-    s.mujoco.model.timestep = s.plant.dt / s.mujoco.substeps;
     if (!s.base_rate_given)
       s.controller.base_decimation = std::max(1, static_cast<int>(std::lround(s.controller_rate_hz / s.mujoco.base_rate_hz)));
   }

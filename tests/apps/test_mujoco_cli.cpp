@@ -29,7 +29,8 @@ std::string scenarioWith(const std::string& dir, const std::string& name, const 
 nlohmann::json metrics(const std::string& dir) { return nlohmann::json::parse(test::readFile(dir + "/metrics.json")); }
 
 // Issue 8's acceptance run: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
-// path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers.
+// path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers;
+// then the same K = 5000 run with the Euler integrator against it.
 TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
   const std::string out = freshDir("mujoco_push");
   const CliResult r = run("sim " + test::sourcePath("scenarios/thesis/whole_body_push.yaml") +
@@ -49,6 +50,19 @@ TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
     // The wheels deliver what the admittance commands.
     EXPECT_LT(v.at("base_velocity_tracking_rms").get<double>(), 0.05) << label;
   }
+  // The wheel servos are joint damping plus a motor, so semi-implicit Euler
+  // (which treats joint damping implicitly) is stable too and gives the same
+  // run as the implicit integrator above.
+  const std::string out_euler = freshDir("mujoco_euler");
+  const std::string file = scenarioWith(out_euler, "euler", "scenarios/thesis/whole_body_push.yaml",
+                                        "mujoco: {integrator: euler}\n");
+  const CliResult e = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out_euler);
+  ASSERT_EQ(e.status, 0) << e.err;
+  const auto euler = metrics(out_euler).at("variants").at("K=5000");
+  const auto& implicit = m.at("variants").at("K=5000");
+  EXPECT_TRUE(euler.at("stable").get<bool>());
+  for (const char* k : {"disturbance_deflection_m", "max_position_error_m", "base_travel_m"})
+    EXPECT_NEAR(euler.at(k).get<double>(), implicit.at(k).get<double>(), 0.01 * implicit.at(k).get<double>()) << k;
 }
 
 // From 50 to 1000 Nm/rad: stable, the push deflects by F/K and the tool comes back.
@@ -64,25 +78,6 @@ TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
     EXPECT_NEAR(v.at(label).at("disturbance_deflection_m").get<double>(), 100.0 / k, 0.1 * 100.0 / k) << label;
     EXPECT_LT(v.at(label).at("final_position_error_m").get<double>(), 2e-3) << label;
   }
-}
-
-// The wheel servos are joint damping plus a motor, so semi-implicit Euler
-// (which treats joint damping implicitly) is stable too and gives the same run.
-TEST(CliMujoco, EulerIntegratorGivesTheSameRunAsImplicit) {
-  const std::string out = freshDir("mujoco_euler");
-  const std::string file = scenarioWith(out, "euler", "scenarios/thesis/whole_body_push.yaml",
-                                        "mujoco: {integrator: euler}\n");
-  const CliResult r = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
-  ASSERT_EQ(r.status, 0) << r.err;
-  const auto e = metrics(out).at("variants").at("K=5000");
-  const std::string out2 = freshDir("mujoco_implicit");
-  const CliResult r2 = run("sim " + test::sourcePath("scenarios/thesis/whole_body_push.yaml") +
-                           " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out2);
-  ASSERT_EQ(r2.status, 0) << r2.err;
-  const auto i = metrics(out2).at("variants").at("K=5000");
-  EXPECT_TRUE(e.at("stable").get<bool>());
-  for (const char* k : {"disturbance_deflection_m", "max_position_error_m", "base_travel_m"})
-    EXPECT_NEAR(e.at(k).get<double>(), i.at(k).get<double>(), 0.01 * i.at(k).get<double>()) << k;
 }
 
 // The base commanded at 50 Hz and localised by wheel odometry, as on the real

@@ -6,7 +6,6 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/mujoco/mujoco_engine.hpp"
 
 namespace omniwbc::report {
 
@@ -14,15 +13,15 @@ namespace fs = std::filesystem;
 
 SceneFrames::SceneFrames(Simulator& sim, const std::string& dir, const std::string& stem)
     : sim_(sim), dir_(dir), stem_(stem), period_(1.0 / sim.scenario().mujoco.frames_fps) {
-  auto* engine = dynamic_cast<MujocoEngine*>(&sim.engine());
-  if (!engine || !sim.scenario().mujoco.frames) return;
+  engine_ = dynamic_cast<const MujocoEngine*>(&sim.engine());
+  if (!engine_ || !sim.scenario().mujoco.frames) return;
   try {
-    renderer_ = std::make_unique<OffscreenRenderer>(engine->mjModelPtr());
+    renderer_ = std::make_unique<OffscreenRenderer>(engine_->mjModelPtr());
   } catch (const Error& e) {
     warning_ = e.what();
     return;
   }
-  track_ = mj_name2id(engine->mjModelPtr(), mjOBJ_BODY, sim.model().body_names[Model::kChassisBody].c_str());
+  track_ = mj_name2id(engine_->mjModelPtr(), mjOBJ_BODY, sim.model().body_names[Model::kChassisBody].c_str());
   fs::remove_all(fs::path(dir_) / (stem_ + "_frames"));
   fs::create_directories(fs::path(dir_) / (stem_ + "_frames"));
   sim.on_row = [this](double t) { onRow(t); };
@@ -31,8 +30,7 @@ SceneFrames::SceneFrames(Simulator& sim, const std::string& dir, const std::stri
 void SceneFrames::onRow(double t) {
   if (t + 1e-9 < next_) return;
   next_ += period_;
-  const auto* engine = static_cast<const MujocoEngine*>(&sim_.engine());
-  const std::vector<unsigned char>& rgb = renderer_->render(engine->mjDataPtr(), track_);
+  const std::vector<unsigned char>& rgb = renderer_->render(engine_->mjDataPtr(), track_);
   const std::string rel = fmt::format("{}_frames/frame_{:04d}.png", stem_, frames_.size());
   writePng((fs::path(dir_) / rel).string(), rgb.data(), renderer_->width(), renderer_->height());
   frames_.push_back(rel);

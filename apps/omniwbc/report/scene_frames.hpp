@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "omniwbc/mujoco/offscreen_renderer.hpp"
 #include "omniwbc/sim/simulator.hpp"
 
@@ -25,6 +26,7 @@ class SceneFrames {
  private:
   void onRow(double t);
   Simulator& sim_;
+  const MujocoEngine* engine_ = nullptr;  // sim_'s engine when it is MuJoCo
   std::string dir_, stem_, warning_, video_;
   std::unique_ptr<OffscreenRenderer> renderer_;
   std::vector<std::string> frames_;

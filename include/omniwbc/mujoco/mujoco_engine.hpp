@@ -45,7 +45,6 @@ class MujocoEngine final : public Engine {
   const Eigen::VectorXd& wheelSpeeds() const noexcept { return wheel_speed_; }
   /// Roll and pitch of the chassis, rad (the omniwbc model has neither).
   Eigen::Vector2d chassisTilt() const noexcept;
-  double time() const noexcept { return t_; }
 
  private:
   void readState() noexcept;
@@ -64,9 +63,8 @@ class MujocoEngine final : public Engine {
   std::vector<int> wheel_dof_, wheel_act_;         // per wheel
   std::vector<double> wheel_gain_;                 // servo set point -> actuator control
   std::vector<int> body_of_;                       // MuJoCo body of each omniwbc body
-  Eigen::VectorXd q_, qd_, q_odo_, qd_odo_, wheel_speed_, q_hold_;
+  Eigen::VectorXd q_, qd_, q_odo_, qd_odo_, wheel_speed_;
   long bad_qacc_ = 0;
-  double t_ = 0;
 };
 
 /// The factory for Simulator: a MujocoEngine for the scenario.
