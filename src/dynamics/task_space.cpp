@@ -11,7 +11,8 @@ namespace omniwbc {
 
 TaskSpace::TaskSpace(const Model& model, Bodies b)
     : bodies(b), offset(selectionOffset(model, b)), n(selectionSize(model, b)), J(Matrix6X::Zero(6, n)),
-      Jdot(Matrix6X::Zero(6, n)), Msel(Eigen::MatrixXd::Zero(n, n)), MinvJt(Eigen::MatrixXd::Zero(n, 6)),
+      Jdot(Matrix6X::Zero(6, n)), Msel(Eigen::MatrixXd::Zero(n, n)), inv_diag(Eigen::VectorXd::Zero(n)),
+      JMinv(Matrix6X::Zero(6, n)),
       Jbar(Eigen::MatrixXd::Zero(n, 6)), N(Eigen::MatrixXd::Zero(n, n)), CJbar(Eigen::MatrixXd::Zero(n, 6)),
       x(Eigen::VectorXd::Zero(n)), y(Eigen::VectorXd::Zero(n)), y_full(Eigen::VectorXd::Zero(model.nv)),
       Cy_full(Eigen::VectorXd::Zero(model.nv)) {}
@@ -67,6 +68,71 @@ Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
   return choleskyInPlace(ts.Msel) ? Status::Ok : Status::Singular;
 }
 
+/// The n-dependent part of computeTaskSpace with the size known at compile
+/// time (N = Eigen::Dynamic for any other size): at n = 10 the fixed-size loops
+/// unroll and vectorise, about twice as fast as the dynamic ones (measured).
+///   M_sel = L L^T (Cholesky, lower triangle of ts.Msel),
+///   ts.JMinv = J M^-1: J L^-T by forward substitution over its columns, then
+///   (J L^-T) L^-1 backward (each column a contiguous 6-vector),
+///   Lambda^-1 = (J M^-1) J^T.
+template <int N>
+Status factorAndProject(const Model& model, const Data& data, TaskSpace& ts) {
+  if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
+  const int n = N == Eigen::Dynamic ? ts.n : N;
+  Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), n, n);
+  A = data.M.block(ts.offset, ts.offset, n, n);
+  double* inv = ts.inv_diag.data();
+  for (int j = 0; j < n; ++j) {  // left-looking Cholesky
+    double d = A(j, j);
+    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0)) return Status::Singular;
+    const double l = std::sqrt(d);
+    inv[j] = 1.0 / l;
+    A(j, j) = l;
+    for (int i = j + 1; i < n; ++i) {
+      double s = A(i, j);
+      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
+      A(i, j) = s * inv[j];
+    }
+  }
+  Eigen::Map<const Eigen::Matrix<double, 6, N>> J(ts.J.data(), 6, n);
+  Eigen::Map<Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
+  W = J;
+  for (int i = 0; i < n; ++i) {  // W <- W L^-T
+    W.col(i) *= inv[i];
+    for (int k = i + 1; k < n; ++k) W.col(k) -= A(k, i) * W.col(i);
+  }
+  for (int i = n - 1; i >= 0; --i) {  // W <- W L^-1
+    W.col(i) *= inv[i];
+    for (int k = 0; k < i; ++k) W.col(k) -= A(i, k) * W.col(i);
+  }
+  ts.Lambda_inv.noalias() = W.lazyProduct(J.transpose());
+  return Status::Ok;
+}
+
+/// J-bar = M^-1 J^T Lambda = (J M^-1)^T Lambda (eq. 2.53b), at compile-time size N.
+template <int N>
+void dynamicallyConsistentInverse(TaskSpace& ts) {
+  const int n = N == Eigen::Dynamic ? ts.n : N;
+  Eigen::Map<const Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
+  Eigen::Map<Eigen::Matrix<double, N, 6>> Jbar(ts.Jbar.data(), n, 6);
+  Jbar.noalias() = W.transpose().lazyProduct(ts.Lambda);
+}
+
+/// Calls f.template operator()<N>() with N = n for the common selection sizes
+/// (the base 3, arms of 6 and 7, and those plus the base), else Eigen::Dynamic.
+template <typename F>
+auto withSelectionSize(int n, F&& f) {
+  switch (n) {
+    case 3: return f.template operator()<3>();
+    case 6: return f.template operator()<6>();
+    case 7: return f.template operator()<7>();
+    case 9: return f.template operator()<9>();
+    case 10: return f.template operator()<10>();
+    default: return f.template operator()<Eigen::Dynamic>();
+  }
+}
+
 /// J-dot of the selected columns for a point (in S) on a body, from the spatial
 /// velocities of computeAllTerms: column j = [Sd_lin + Sd_ang x r + S_ang x v_p; Sd_ang].
 void selectedJacobianDerivative(const Model& model, const Data& data, int body, const Vec3& p, TaskSpace& ts) {
@@ -98,15 +164,17 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   if (!opt.jacobian_ready)
     if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
   ts.has_N = false;
-  if (const Status s = factorSelection(model, data, ts); s != Status::Ok) {
+  if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) {
     zeroOutputs(ts);
-    return s;
+    return Status::InvalidSize;
   }
   ts.J = data.J.middleCols(ts.offset, ts.n);
-  ts.MinvJt = ts.J.transpose();
-  choleskySolveInPlace(ts.Msel, ts.MinvJt);
-  // Small products: coefficient-based (lazyProduct) beats the blocked GEMM path here.
-  ts.Lambda_inv.noalias() = ts.J.lazyProduct(ts.MinvJt);
+  const Status factored =
+      withSelectionSize(ts.n, [&]<int N>() { return factorAndProject<N>(model, data, ts); });
+  if (factored != Status::Ok) {
+    zeroOutputs(ts);
+    return factored;
+  }
   ts.regularised = false;
   // Fast path: a Cholesky factor of Lambda^-1. In robust mode it is taken only
   // when Lambda^-1 - threshold I is positive definite (every eigenvalue above
@@ -158,7 +226,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
     }
     ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
   }
-  ts.Jbar.noalias() = ts.MinvJt.lazyProduct(ts.Lambda);  // eq. 2.53b
+  withSelectionSize(ts.n, [&]<int N>() { dynamicallyConsistentInverse<N>(ts); });  // eq. 2.53b
   if (opt.with_nullspace) {
     ts.N.setIdentity();
     ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81

@@ -1,5 +1,6 @@
 #include "omniwbc/spatial/jacobi_eigen.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace omniwbc {
@@ -18,12 +19,60 @@ void orthonormalize(Mat6& V) {
     }
   }
 }
+constexpr int kRounds[5][3][2] = {{{0, 1}, {2, 3}, {4, 5}},
+                                  {{0, 2}, {1, 4}, {3, 5}},
+                                  {{0, 3}, {1, 5}, {2, 4}},
+                                  {{0, 4}, {1, 3}, {2, 5}},
+                                  {{0, 5}, {1, 2}, {3, 4}}};
+
+struct Rotation {
+  double c = 1, s = 0, t = 0, bpq = 0;
+  bool active = false;
+};
+
+/// The rotation that zeroes B(p, q): t = tan of its angle, the smaller root of
+/// t^2 + 2 theta t - 1 = 0 with theta = (B_qq - B_pp) / (2 B_pq), written
+/// without theta so that a tiny B_pq cannot overflow it. Inactive when B_pq is
+/// negligible beside its diagonal, B_pq^2 <= tol2 |B_pp B_qq| (the relative
+/// criterion that keeps the small eigenvalues accurate too), or below `floor`.
+Rotation rotationFor(const Mat6& B, int p, int q, double tol2, double floor) {
+  Rotation r;
+  r.bpq = B(p, q);
+  if (r.bpq * r.bpq <= std::max(tol2 * std::abs(B(p, p) * B(q, q)), floor)) return r;
+  const double a = B(q, q) - B(p, p), b = 2.0 * r.bpq;
+  r.t = (a >= 0 ? b : -b) / (std::abs(a) + std::sqrt(a * a + b * b));
+  r.c = 1.0 / std::sqrt(r.t * r.t + 1.0);
+  r.s = r.t * r.c;
+  r.active = true;
+  return r;
+}
+
+/// B <- G^T B G on the symmetric B: rows and columns p, q of the other entries,
+/// then the 2 x 2 block in closed form (B(p, q) becomes 0); V <- V G.
+void rotate(Mat6& B, Mat6& V, int p, int q, const Rotation& r) {
+  const double c = r.c, s = r.s;
+  for (int k = 0; k < 6; ++k) {
+    if (k == p || k == q) continue;
+    const double bkp = B(k, p), bkq = B(k, q);
+    B(k, p) = B(p, k) = c * bkp - s * bkq;
+    B(k, q) = B(q, k) = s * bkp + c * bkq;
+  }
+  B(p, p) -= r.t * r.bpq;
+  B(q, q) += r.t * r.bpq;
+  B(p, q) = B(q, p) = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    const double vkp = V(k, p), vkq = V(k, q);
+    V(k, p) = c * vkp - s * vkq;
+    V(k, q) = s * vkp + c * vkq;
+  }
+}
 }  // namespace
 
-int WarmSymmetricEigen6::compute(const Mat6& A) noexcept {
+int WarmSymmetricEigen6::compute(const Mat6& A, double tolerance) noexcept {
   if (!A.allFinite()) {
     V_.setIdentity();
     e_.setZero();
+    R_.setZero();
     return 0;
   }
   // The rotations keep V orthonormal to rounding; re-orthonormalise now and
@@ -32,48 +81,55 @@ int WarmSymmetricEigen6::compute(const Mat6& A) noexcept {
   Mat6 B = V_.transpose() * A * V_;
   B = 0.5 * (B + B.transpose());
   const double scale = B.squaredNorm();
+  const double stop = std::max(tolerance * tolerance, 2.5e-25) * scale;
   int sweep = 0;
+  const double tol2 = std::max(tolerance * tolerance, 2.5e-25);
   for (; sweep < kMaxSweeps; ++sweep) {
+    bool active = false;
     double off = 0;
     for (int p = 0; p < 6; ++p)
       for (int q = p + 1; q < 6; ++q) off += B(p, q) * B(p, q);
     // Converged when the off-diagonal part is 7e-13 of the whole (relative):
     // the eigenvalues are then exact to about 1e-24, far below what the
     // damping design needs, and a warm start gets there in one or two sweeps.
-    if (off <= 2.5e-25 * scale || scale == 0.0) break;
-    for (int p = 0; p < 5; ++p) {
-      for (int q = p + 1; q < 6; ++q) {
-        const double bpq = B(p, q);
-        if (bpq * bpq <= 1e-34 * scale) continue;  // already negligible: skip the rotation
-        // The rotation that zeroes B(p, q): tan of its angle t, the smaller root.
-        const double theta = (B(q, q) - B(p, p)) / (2.0 * bpq);
-        const double t = (theta >= 0 ? 1.0 : -1.0) / (std::abs(theta) + std::sqrt(theta * theta + 1.0));
-        const double c = 1.0 / std::sqrt(t * t + 1.0), s = t * c;
-        // B <- G^T B G on the symmetric B: rows and columns p, q of the other
-        // entries, then the 2 x 2 block in closed form (B(p, q) becomes 0).
-        for (int k = 0; k < 6; ++k) {
-          if (k == p || k == q) continue;
-          const double bkp = B(k, p), bkq = B(k, q);
-          B(k, p) = B(p, k) = c * bkp - s * bkq;
-          B(k, q) = B(q, k) = s * bkp + c * bkq;
+    if (off <= stop || scale == 0.0) break;
+    // One sweep: the 15 pairs in 5 rounds of 3 disjoint pairs (a round-robin
+    // ordering). Rotations on disjoint pairs commute and none changes another's
+    // 2 x 2 block, so the three angles of a round are computed together (their
+    // square roots and divisions overlap) and then applied one after another.
+    for (const auto& round : kRounds) {
+      Rotation r[3];
+      for (int m = 0; m < 3; ++m) r[m] = rotationFor(B, round[m][0], round[m][1], tol2, 1e-34 * scale);
+      for (int m = 0; m < 3; ++m)
+        if (r[m].active) {
+          rotate(B, V_, round[m][0], round[m][1], r[m]);
+          active = true;
         }
-        B(p, p) -= t * bpq;
-        B(q, q) += t * bpq;
-        B(p, q) = B(q, p) = 0.0;
-        for (int k = 0; k < 6; ++k) {  // V <- V G
-          const double vkp = V_(k, p), vkq = V_(k, q);
-          V_(k, p) = c * vkp - s * vkq;
-          V_(k, q) = s * vkp + c * vkq;
-        }
-      }
     }
+    if (!active) break;
   }
   e_ = B.diagonal();
+  R_ = B;
+  R_.diagonal().setZero();
   return sweep;
 }
 
 Mat6 WarmSymmetricEigen6::sqrtMatrix() const noexcept {
-  return V_ * e_.cwiseMax(0.0).cwiseSqrt().asDiagonal() * V_.transpose();
+  // In the eigenbasis, A = diag(e) + R with the small off-diagonal residual R
+  // the sweeps left. sqrt(diag(e) + R) = diag(s) + X + O(|R|^2), s = sqrt(e),
+  // where X solves diag(s) X + X diag(s) = R (the derivative of the square
+  // root): X_pq = R_pq / (s_p + s_q). So the root is exact to second order in
+  // the residual, and a loose tolerance in compute() costs no accuracy here.
+  const Vec6 s = e_.cwiseMax(0.0).cwiseSqrt();
+  Mat6 S = Mat6::Zero();
+  for (int p = 0; p < 6; ++p) {
+    S(p, p) = s[p];
+    for (int q = p + 1; q < 6; ++q) {
+      const double den = s[p] + s[q];
+      S(p, q) = S(q, p) = den > 0 ? R_(p, q) / den : 0.0;
+    }
+  }
+  return V_ * S * V_.transpose();
 }
 
 }  // namespace omniwbc

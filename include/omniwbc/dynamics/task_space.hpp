@@ -30,7 +30,8 @@ struct TaskSpace {
   Matrix6X J;                       ///< 6 x n Jacobian of the selection, in S
   Matrix6X Jdot;                    ///< 6 x n
   Eigen::MatrixXd Msel;             ///< n x n; after computeTaskSpace its lower triangle holds L, M = L L^T
-  Eigen::MatrixXd MinvJt;           ///< n x 6
+  Eigen::VectorXd inv_diag;         ///< n: 1 / diag(L)
+  Matrix6X JMinv;                   ///< 6 x n: J M^-1 = (M^-1 J^T)^T
   Mat6 Lambda_inv = Mat6::Zero();
   Mat6 Lambda = Mat6::Zero();       ///< eq. 2.53a
   Mat6 mu = Mat6::Zero();           ///< eq. 2.53c
