@@ -13,10 +13,12 @@ namespace omniwbc {
 
 namespace {
 /// Relative off-diagonal residual at which the Jacobi sweeps on Lambda stop
-/// (per pair, beside the diagonal). sqrtMatrix() corrects for the residual to
-/// first order, so Lambda^1/2 is exact to about its square (measured 5e-14 of
-/// each entry on a 1 kHz trajectory, cond(Lambda) ~ 1600).
-constexpr double kLambdaRootTolerance = 1e-9;
+/// (per pair, beside the diagonal): from the last cycle's eigenvectors one sweep
+/// usually gets there. sqrtMatrix() corrects for the residual to first order,
+/// so Lambda^1/2 is exact to about 1e-9 of each entry (measured 1.5e-9 on the
+/// benchmark's 1 kHz trajectory, cond(Lambda) ~ 1600; 5e-14 at 1e-9, for one
+/// more sweep a cycle).
+constexpr double kLambdaRootTolerance = 1e-6;
 }  // namespace
 
 Controller::Controller(const Model& model, ControllerConfig config)
@@ -30,6 +32,8 @@ Controller::Controller(const Model& model, ControllerConfig config)
   tau_sel_ = Eigen::VectorXd::Zero(ts_.n);
   tau_n_ = Eigen::VectorXd::Zero(ts_.n);
   work_ = Eigen::VectorXd::Zero(ts_.n);
+  y_base_ = Eigen::VectorXd::Zero(nv);
+  c_base_ = Eigen::VectorXd::Zero(nv);
   tau_prev_ = Eigen::VectorXd::Zero(nv);
   q_valid_ = Eigen::VectorXd::Zero(nv);
   posture_from_state_ = cfg_.posture.q_desired.size() == 0;
@@ -156,20 +160,32 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   const Vec6 twist = data_.J * qd;  // the whole task-frame twist (the held bodies may still move)
   if (Status s = poseError(data_.oMf[cfg_.frame], twist, desired, out_.error); s != Status::Ok) return s;
   const Mat3& R = out_.error.R_SD;
+  // The admittance runs this cycle (at its own rate): it needs C_v qd_v, the base
+  // rows of C(q, qd) [qd_v; 0] (eq. 3.13), computed with mu v when both are due.
+  const bool admittance_now = has_base && cycle_ % cfg_.base_decimation == 0;
+  bool have_cv = false;
+  if (admittance_now) {
+    y_base_.setZero();
+    y_base_.head<3>() = qd.head<3>();
+  }
   Vec6 mu_v = Vec6::Zero();
   if (need_mu) {
     // Feed-forward: mu v_t; inertia shaping: mu (J_x qd) = mu (x-tilde-dot + v_t). In S axes.
     const Vec6 v_D = cfg_.shaping.enabled ? Vec6(out_.error.xd + out_.error.v_t) : out_.error.v_t;
     Vec6 v_S;
     v_S << R * v_D.head<3>(), R * v_D.tail<3>();
-    if (!v_S.isZero(0.0))
-      if (Status s = taskCoriolisProduct(model_, data_, ts_, v_S, mu_v); s != Status::Ok) return s;
+    if (!v_S.isZero(0.0)) {
+      const Status s = admittance_now ? taskCoriolisProduct(model_, data_, ts_, v_S, mu_v, y_base_, c_base_)
+                                      : taskCoriolisProduct(model_, data_, ts_, v_S, mu_v);
+      if (s != Status::Ok) return s;
+      have_cv = admittance_now;
+    }
   }
 
   // Primary task (control law under 3.9, or 2.61 with inertia shaping).
   const Mat6 Lambda_design = cfg_.shaping.enabled ? cfg_.shaping.Lambda_d : taskMatrixInD(R, ts_.Lambda);
   if (cfg_.impedance.design == DampingDesign::Factorization) {
-    // Warm-started: one or two Jacobi sweeps a cycle; the root is exact to ~1e-13.
+    // Warm-started: about one Jacobi sweep a cycle (see kLambdaRootTolerance).
     lambda_eigen_.compute(Lambda_design, kLambdaRootTolerance);
     D_ = factorizationDampingFromRoots(lambda_eigen_.sqrtMatrix(), K_sqrt_, cfg_.impedance.xi);
   } else {
@@ -200,14 +216,12 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
 
   // Admittance interface of the base (eq. 3.13), at its own rate.
   if (has_base) {
-    if (cycle_ % cfg_.base_decimation == 0) {
+    if (admittance_now) {
       const double phi = q[2];
       const Eigen::Vector3d damping_force = base_.dampingForce(phi, cfg_.base_virtual_damping);
-      // C_v qd_v: the base rows of C(q, qd) [qd_v; 0] (eq. 3.13).
-      ts_.y_full.setZero();
-      ts_.y_full.head<3>() = qd.head<3>();
-      if (Status st = coriolisProduct(model_, data_, ts_.y_full, ts_.Cy_full); st != Status::Ok) return st;
-      if (Status st = admittanceAccelerationFrom(data_, ts_.Cy_full.head<3>(), out_.tau.head<3>(),
+      if (!have_cv)
+        if (Status st = coriolisProduct(model_, data_, y_base_, c_base_); st != Status::Ok) return st;
+      if (Status st = admittanceAccelerationFrom(data_, c_base_.head<3>(), out_.tau.head<3>(),
                                                  out_.base_acceleration, damping_force);
           st != Status::Ok)
         return st;

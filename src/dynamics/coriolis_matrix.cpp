@@ -45,31 +45,65 @@ Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const Vec
   return Status::Ok;
 }
 
-Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::Ref<Eigen::VectorXd> out) noexcept {
-  if (y.size() != model.nv || out.size() != model.nv) return Status::InvalidSize;
-  if (!y.allFinite()) return Status::NonFinite;
+namespace {
+/// C(q, qd) y_k for K right-hand sides in one pass: the per-body velocity
+/// quantities (I_i v_i) are shared. Scratch: data.w, wd, f (and w2, wd2, f2).
+template <int K>
+void coriolisProducts(const Model& model, Data& data, const VecRef* const (&y)[K],
+                      Eigen::Ref<Eigen::VectorXd>* const (&out)[K]) {
+  std::vector<Vec6>* const W[2] = {&data.w, &data.w2};
+  std::vector<Vec6>* const Wd[2] = {&data.wd, &data.wd2};
+  std::vector<Vec6>* const F[2] = {&data.f, &data.f2};
   for (int i = 0; i < model.nv; ++i) {  // w_i = J_i y, wd_i = J-dot_i y
     const int p = model.parent[i];
-    data.w[i] = data.S[i] * y[i];
-    data.wd[i] = data.Sdot[i] * y[i];
-    if (p >= 0) {
-      data.w[i] += data.w[p];
-      data.wd[i] += data.wd[p];
+    for (int k = 0; k < K; ++k) {
+      const double yi = (*y[k])[i];
+      Vec6& w = (*W[k])[i];
+      Vec6& wd = (*Wd[k])[i];
+      w = data.S[i] * yi;
+      wd = data.Sdot[i] * yi;
+      if (p >= 0) {
+        w += (*W[k])[p];
+        wd += (*Wd[k])[p];
+      }
     }
   }
   for (int i = model.nv - 1; i >= 0; --i) {  // f_i = I_i wd_i + B_i w_i, summed over subtrees
     const SpatialInertia& I = data.Iw[i];
     const Vec6& v = data.v[i];
-    const Vec6& w = data.w[i];
-    // I wd + (v x* I w - I (v x w) + w x* I v) / 2, with the two I-products of
-    // wd and v x w merged into one.
-    const Vec6 a = data.wd[i] - 0.5 * crossMotion(v, w);
-    data.f[i] = I * a + 0.5 * (crossForce(v, I * w) + crossForce(w, I * v));
+    const Vec6 Iv = I * v;
+    for (int k = 0; k < K; ++k) {
+      const Vec6& w = (*W[k])[i];
+      // I wd + (v x* I w - I (v x w) + w x* I v) / 2, with the two I-products of
+      // wd and v x w merged into one.
+      const Vec6 a = (*Wd[k])[i] - 0.5 * crossMotion(v, w);
+      (*F[k])[i] = I * a + 0.5 * (crossForce(v, I * w) + crossForce(w, Iv));
+    }
   }
   for (int i = model.nv - 1; i >= 0; --i) {
-    out[i] = data.S[i].dot(data.f[i]);
-    if (const int p = model.parent[i]; p >= 0) data.f[p] += data.f[i];
+    const int p = model.parent[i];
+    for (int k = 0; k < K; ++k) {
+      std::vector<Vec6>& f = *F[k];
+      (*out[k])[i] = data.S[i].dot(f[i]);
+      if (p >= 0) f[p] += f[i];
+    }
   }
+}
+}  // namespace
+
+Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::Ref<Eigen::VectorXd> out) noexcept {
+  if (y.size() != model.nv || out.size() != model.nv) return Status::InvalidSize;
+  if (!y.allFinite()) return Status::NonFinite;
+  coriolisProducts<1>(model, data, {&y}, {&out});
+  return Status::Ok;
+}
+
+Status coriolisProduct2(const Model& model, Data& data, const VecRef& y1, const VecRef& y2,
+                        Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2) noexcept {
+  if (y1.size() != model.nv || out1.size() != model.nv || y2.size() != model.nv || out2.size() != model.nv)
+    return Status::InvalidSize;
+  if (!y1.allFinite() || !y2.allFinite()) return Status::NonFinite;
+  coriolisProducts<2>(model, data, {&y1, &y2}, {&out1, &out2});
   return Status::Ok;
 }
 

@@ -246,18 +246,32 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   return Status::Ok;
 }
 
-Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept {
+namespace {
+Status taskCoriolis(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out, const VecRef* y2,
+                    Eigen::Ref<Eigen::VectorXd>* out2) {
   out.setZero();
   if (!v.allFinite()) return Status::NonFinite;
   if (ts.y_full.size() != model.nv) return Status::InvalidSize;
   ts.x.noalias() = ts.Jbar * v;  // J-bar v
   ts.y_full.setZero();
   ts.y_full.segment(ts.offset, ts.n) = ts.x;
-  if (const Status s = coriolisProduct(model, data, ts.y_full, ts.Cy_full); s != Status::Ok) return s;
+  const Status s = y2 ? coriolisProduct2(model, data, ts.y_full, *y2, ts.Cy_full, *out2)
+                      : coriolisProduct(model, data, ts.y_full, ts.Cy_full);
+  if (s != Status::Ok) return s;
   out.noalias() = ts.Jbar.transpose() * ts.Cy_full.segment(ts.offset, ts.n);
   const Vec6 jd = ts.Jdot * ts.x;
   out.noalias() -= ts.Lambda * jd;
   return Status::Ok;
+}
+}  // namespace
+
+Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept {
+  return taskCoriolis(model, data, ts, v, out, nullptr, nullptr);
+}
+
+Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out,
+                           const VecRef& y2, Eigen::Ref<Eigen::VectorXd> out2) noexcept {
+  return taskCoriolis(model, data, ts, v, out, &y2, &out2);
 }
 
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,

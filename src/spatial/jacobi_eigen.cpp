@@ -39,10 +39,16 @@ Rotation rotationFor(const Mat6& B, int p, int q, double tol2, double floor) {
   Rotation r;
   r.bpq = B(p, q);
   if (r.bpq * r.bpq <= std::max(tol2 * std::abs(B(p, p) * B(q, q)), floor)) return r;
-  const double a = B(q, q) - B(p, p), b = 2.0 * r.bpq;
-  r.t = (a >= 0 ? b : -b) / (std::abs(a) + std::sqrt(a * a + b * b));
-  r.c = 1.0 / std::sqrt(r.t * r.t + 1.0);
-  r.s = r.t * r.c;
+  // With a = B_qq - B_pp, b = 2 B_pq, rho = sqrt(a^2 + b^2) and u = |a| + rho:
+  // t = sgn(a) b / u, and since u^2 + b^2 = 2 rho u, c = 1 / sqrt(1 + t^2) =
+  // u / sqrt(2 rho u), s = t c = sgn(a) b / sqrt(2 rho u): one division and two
+  // square roots on the critical path.
+  const double a = B(q, q) - B(p, p), b = a >= 0 ? 2.0 * r.bpq : -2.0 * r.bpq;
+  const double rho = std::sqrt(a * a + b * b), u = std::abs(a) + rho;
+  const double k = 1.0 / std::sqrt(2.0 * rho * u);
+  r.c = u * k;
+  r.s = b * k;
+  r.t = b / u;
   r.active = true;
   return r;
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <cmath>
 #include <random>
 
 #include "omniwbc/control/damping_design.hpp"
@@ -95,6 +96,33 @@ TEST(WarmSymmetricEigen6, MatchesEigensDecompositionColdAndWarmWithBoundedSweeps
   EXPECT_TRUE(jacobi.eigenvectors().isIdentity());
   jacobi.compute(2.0 * Mat6::Identity());
   EXPECT_NEAR(jacobi.eigenvalues().sum(), 12.0, 1e-12);
+}
+
+// A loose tolerance (the controller's) stops after about one sweep; the root is
+// still exact to second order in the residual, which V diag(sqrt e) V^T alone
+// is not.
+TEST(WarmSymmetricEigen6, LooseToleranceRootIsCorrectedToSecondOrder) {
+  std::mt19937 rng(6);
+  WarmSymmetricEigen6 jacobi;
+  const Mat6 A0 = randomSpd(rng, 5.0), dA = randomSpd(rng, 1.0);
+  double worst = 0, worst_uncorrected = 0;
+  int sweeps = 0;
+  for (int k = 0; k < 200; ++k) {
+    // A smooth path, like Lambda over 1 ms cycles, with eigenvalues 1e3 apart.
+    Mat6 A = A0 + 0.05 * std::sin(1e-2 * k) * dA;
+    A.diagonal().head<3>() *= 1e3;
+    const int used = jacobi.compute(A, 1e-6);
+    if (k < 5) continue;  // the cold start
+    sweeps += used;
+    const Mat6 exact = symmetricSqrt(A);
+    const Mat6& V = jacobi.eigenvectors();
+    const Mat6 plain = V * jacobi.eigenvalues().cwiseSqrt().asDiagonal() * V.transpose();
+    worst = std::max(worst, (jacobi.sqrtMatrix() - exact).norm() / exact.norm());
+    worst_uncorrected = std::max(worst_uncorrected, (plain - exact).norm() / exact.norm());
+  }
+  EXPECT_LE(sweeps, 195 * 2);       // about one sweep a call
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_GT(worst_uncorrected, 1e3 * worst);  // the correction is what makes it exact
 }
 
 TEST(DampingDesign, FactorizationFromRootsEqualsTheDesign) {

@@ -26,6 +26,42 @@ TEST(CoriolisProduct, EqualsTheMatrixTimesTheVectorOnEveryRobot) {
   }
 }
 
+TEST(CoriolisProduct, TwoRightHandSidesInOnePassEqualTwoProducts) {
+  std::mt19937 rng(13);
+  for (const auto& [label, m] : test::allTestRobots()) {
+    Data d(m);
+    Eigen::VectorXd out1(m.nv), out2(m.nv);
+    for (int k = 0; k < 10; ++k) {
+      const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng),
+                            y1 = test::randomVelocity(m, rng), y2 = test::randomVelocity(m, rng);
+      coriolisMatrix(m, d, q, qd);
+      const Eigen::VectorXd e1 = d.C * y1, e2 = d.C * y2;
+      computeAllTerms(m, d, q, qd, m.tool_frame);
+      ASSERT_EQ(coriolisProduct2(m, d, y1, y2, out1, out2), Status::Ok);
+      EXPECT_LT((out1 - e1).norm(), 1e-10 * std::max(1.0, e1.norm())) << label;
+      EXPECT_LT((out2 - e2).norm(), 1e-10 * std::max(1.0, e2.norm())) << label;
+      // The task-space form with a second product: the same mu v, and C y2.
+      TaskSpace ts(m, Bodies::Whole);
+      TaskSpaceOptions opt;
+      opt.with_mu = false;
+      opt.with_jdot = true;
+      if (computeTaskSpace(m, d, m.tool_frame, ts, opt) != Status::Ok) continue;
+      Vec6 v, mu_v1, mu_v2;
+      v.setRandom();
+      ASSERT_EQ(taskCoriolisProduct(m, d, ts, v, mu_v1), Status::Ok);
+      ASSERT_EQ(taskCoriolisProduct(m, d, ts, v, mu_v2, y2, out2), Status::Ok);
+      EXPECT_LT((mu_v1 - mu_v2).norm(), 1e-12 * std::max(1.0, mu_v1.norm())) << label;
+      EXPECT_LT((out2 - e2).norm(), 1e-10 * std::max(1.0, e2.norm())) << label;
+    }
+  }
+  const Model m = test::allTestRobots().front().model;
+  Data d(m);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(m.nv), bad = y, out(m.nv), short_out(m.nv - 1);
+  bad[3] = NAN;
+  EXPECT_EQ(coriolisProduct2(m, d, y, bad, out, out), Status::NonFinite);
+  EXPECT_EQ(coriolisProduct2(m, d, y, y, out, short_out), Status::InvalidSize);
+}
+
 TEST(CoriolisProduct, TaskSpaceProductEqualsMuTimesTheVector) {
   std::mt19937 rng(12);
   for (const auto& [label, m] : test::allTestRobots()) {
@@ -59,8 +95,10 @@ TEST(CoriolisProduct, IsAllocationFree) {
   const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
   Eigen::VectorXd out(m.nv);
   computeAllTerms(m, d, q, qd, m.tool_frame);
+  Eigen::VectorXd out2(m.nv);
   test::AllocationScope scope;
   coriolisProduct(m, d, qd, out);
+  coriolisProduct2(m, d, qd, q, out, out2);
   EXPECT_EQ(scope.count(), 0u);
 }
 

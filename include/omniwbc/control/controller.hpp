@@ -79,6 +79,7 @@ class Controller {
   ControllerOutput out_;
   Mat6 D_ = Mat6::Zero(), Lambda_d_inv_ = Mat6::Identity(), K_sqrt_ = Mat6::Zero();
   Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_;
+  Eigen::VectorXd y_base_, c_base_;  // [qd_v; 0] and C(q, qd) [qd_v; 0] (the admittance, eq. 3.13)
   Eigen::VectorXd q_ref_, qd_ref_;  // posture reference (base entries follow the task)
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design

@@ -31,6 +31,10 @@ Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const Vec
 /// coriolisMatrix), in O(n): C y = sum_i J_i^T (I_i J-dot_i y + B_i J_i y).
 /// Needs computeAllTerms (or rnea/nonLinearEffects) at (q, qd) first; out has nv entries.
 Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::Ref<Eigen::VectorXd> out) noexcept;
+/// out1 = C(q, qd) y1 and out2 = C(q, qd) y2 in one pass (cheaper than two
+/// coriolisProduct calls: the per-body momenta are shared).
+Status coriolisProduct2(const Model& model, Data& data, const VecRef& y1, const VecRef& y2,
+                        Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2) noexcept;
 /// Forward dynamics -> data.qdd = M^-1 (tau + tau_ext - C qd - g). Also leaves
 /// data.M, data.M_llt and data.bias. Singular if M is not positive definite.
 Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,

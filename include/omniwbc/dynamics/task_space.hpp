@@ -5,6 +5,7 @@
 //   mu = J-bar^T (C - M J-bar J-dot) J-bar.
 // M and J are those of the selection (Table 2.1): the base alone uses
 // M_v + M_a,up (arm locked), the arm alone M_a (base held).
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/dynamics/sub_bodies.hpp"
 
 namespace omniwbc {
@@ -61,6 +62,9 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
 /// mu v = J-bar^T C (J-bar v) - Lambda J-dot (J-bar v), with C y from coriolisProduct.
 /// v and out in S axes. Needs computeTaskSpace with with_jdot (or with_mu).
 Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out) noexcept;
+/// The same, and out2 = C(q, qd) y2 (nv entries) in the same pass (coriolisProduct2).
+Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out,
+                           const VecRef& y2, Eigen::Ref<Eigen::VectorXd> out2) noexcept;
 
 /// out = N w = w - J^T (J-bar^T w) (eq. 2.81 applied to a vector, O(6n)); w, out: n entries.
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,

@@ -26,6 +26,7 @@ struct Data {
   std::vector<Vec6> v, a, f;          ///< body velocities, accelerations, forces
   std::vector<Vec6> Sdot;             ///< time derivatives of S
   std::vector<Vec6> w, wd;            ///< scratch of coriolisProduct (J_i y, J-dot_i y)
+  std::vector<Vec6> w2, wd2, f2;      ///< scratch of coriolisProduct2's second product
   std::vector<SpatialInertia> Iw;     ///< body inertias
   std::vector<SpatialInertia> Ic;     ///< composite (subtree) inertias
   std::vector<Mat6> Bc;               ///< composite Coriolis factors (coriolisMatrix)
