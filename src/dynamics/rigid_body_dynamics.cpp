@@ -3,6 +3,7 @@
 
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "small_cholesky.hpp"
 #include "spatial_kinematics.hpp"
 
 namespace omniwbc {
@@ -50,13 +51,18 @@ Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const Ve
   detail::spatialVelocities(model, data, qd);
   detail::crbaPasses(model, data);
   detail::rneaPasses(model, data, &qd, nullptr, true, data.bias);
-  data.M_llt.compute(data.M);
-  if (data.M_llt.info() != Eigen::Success) {
+  data.qdd = tau + tau_ext - data.bias;
+  const bool factored = detail::withSmallSize(model.nv, [&]<int N>() {
+    Eigen::Map<Eigen::Matrix<double, N, N>> L(data.M_factor.data(), model.nv, model.nv);
+    L = data.M;
+    if (!detail::choleskyInPlace<N>(L, model.nv, data.M_inv_diag.data())) return false;
+    detail::choleskySolveInPlace<N>(L, data.M_inv_diag.data(), data.qdd.data(), model.nv);
+    return true;
+  });
+  if (!factored) {
     data.qdd.setZero();
     return Status::Singular;
   }
-  data.qdd = tau + tau_ext - data.bias;
-  data.M_llt.solveInPlace(data.qdd);
   if (!data.qdd.allFinite()) {
     data.qdd.setZero();
     return Status::Singular;

@@ -6,6 +6,7 @@
 
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
+#include "small_cholesky.hpp"
 
 namespace omniwbc {
 
@@ -18,54 +19,13 @@ TaskSpace::TaskSpace(const Model& model, Bodies b)
       Cy_full(Eigen::VectorXd::Zero(model.nv)) {}
 
 namespace {
-// A plain Cholesky for the small (n <= ~30) selection: Eigen's dynamic-size LLT
-// and triangular solves spend most of their time in dispatch at this size
-// (measured: 3x slower on the 10-DOF robot). Lower triangle of A -> L.
-bool choleskyInPlace(Eigen::MatrixXd& A) {
-  const int n = static_cast<int>(A.rows());
-  for (int j = 0; j < n; ++j) {
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
-    if (!(d > 0)) return false;
-    const double l = std::sqrt(d), inv = 1.0 / l;
-    A(j, j) = l;
-    for (int i = j + 1; i < n; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
-      A(i, j) = s * inv;
-    }
-  }
-  return true;
-}
-
-/// B <- (L L^T)^-1 B, column by column.
-/// The reciprocals of the diagonal are taken once (divisions are slow), up to
-/// kMaxInline entries on the stack; beyond that it divides.
-template <typename Mat>
-void choleskySolveInPlace(const Eigen::MatrixXd& L, Mat& B) {
-  constexpr int kMaxInline = 64;
-  const int n = static_cast<int>(L.rows());
-  double inv[kMaxInline];
-  const bool cached = n <= kMaxInline;
-  for (int i = 0; i < n && cached; ++i) inv[i] = 1.0 / L(i, i);
-  for (int c = 0; c < B.cols(); ++c) {
-    for (int i = 0; i < n; ++i) {  // L y = b
-      double s = B(i, c);
-      for (int k = 0; k < i; ++k) s -= L(i, k) * B(k, c);
-      B(i, c) = cached ? s * inv[i] : s / L(i, i);
-    }
-    for (int i = n - 1; i >= 0; --i) {  // L^T x = y
-      double s = B(i, c);
-      for (int k = i + 1; k < n; ++k) s -= L(k, i) * B(k, c);
-      B(i, c) = cached ? s * inv[i] : s / L(i, i);
-    }
-  }
-}
-
 Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
   if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
-  ts.Msel = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
-  return choleskyInPlace(ts.Msel) ? Status::Ok : Status::Singular;
+  return detail::withSmallSize(ts.n, [&]<int N>() {
+    Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), ts.n, ts.n);
+    A = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
+    return detail::choleskyInPlace<N>(A, ts.n, ts.inv_diag.data()) ? Status::Ok : Status::Singular;
+  });
 }
 
 /// The n-dependent part of computeTaskSpace with the size known at compile
@@ -81,20 +41,8 @@ Status factorAndProject(const Model& model, const Data& data, TaskSpace& ts) {
   const int n = N == Eigen::Dynamic ? ts.n : N;
   Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), n, n);
   A = data.M.block(ts.offset, ts.offset, n, n);
-  double* inv = ts.inv_diag.data();
-  for (int j = 0; j < n; ++j) {  // left-looking Cholesky
-    double d = A(j, j);
-    for (int k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
-    if (!(d > 0)) return Status::Singular;
-    const double l = std::sqrt(d);
-    inv[j] = 1.0 / l;
-    A(j, j) = l;
-    for (int i = j + 1; i < n; ++i) {
-      double s = A(i, j);
-      for (int k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
-      A(i, j) = s * inv[j];
-    }
-  }
+  const double* inv = ts.inv_diag.data();
+  if (!detail::choleskyInPlace<N>(A, n, ts.inv_diag.data())) return Status::Singular;
   Eigen::Map<const Eigen::Matrix<double, 6, N>> J(ts.J.data(), 6, n);
   Eigen::Map<Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
   W = J;
@@ -121,20 +69,6 @@ void dynamicallyConsistentInverse(TaskSpace& ts) {
   Eigen::Map<const Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
   Eigen::Map<Eigen::Matrix<double, N, 6>> Jbar(ts.Jbar.data(), n, 6);
   Jbar.noalias() = W.transpose().lazyProduct(ts.Lambda);
-}
-
-/// Calls f.template operator()<N>() with N = n for the common selection sizes
-/// (the base 3, arms of 6 and 7, and those plus the base), else Eigen::Dynamic.
-template <typename F>
-auto withSelectionSize(int n, F&& f) {
-  switch (n) {
-    case 3: return f.template operator()<3>();
-    case 6: return f.template operator()<6>();
-    case 7: return f.template operator()<7>();
-    case 9: return f.template operator()<9>();
-    case 10: return f.template operator()<10>();
-    default: return f.template operator()<Eigen::Dynamic>();
-  }
 }
 
 /// J-dot of the selected columns for a point (in S) on a body, from the spatial
@@ -174,7 +108,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   }
   ts.J = data.J.middleCols(ts.offset, ts.n);
   const Status factored =
-      withSelectionSize(ts.n, [&]<int N>() { return factorAndProject<N>(model, data, ts); });
+      detail::withSmallSize(ts.n, [&]<int N>() { return factorAndProject<N>(model, data, ts); });
   if (factored != Status::Ok) {
     zeroOutputs(ts);
     return factored;
@@ -230,7 +164,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
     }
     ts.Lambda.noalias() = es.eigenvectors() * inv_e.asDiagonal() * es.eigenvectors().transpose();
   }
-  withSelectionSize(ts.n, [&]<int N>() { dynamicallyConsistentInverse<N>(ts); });  // eq. 2.53b
+  detail::withSmallSize(ts.n, [&]<int N>() { dynamicallyConsistentInverse<N>(ts); });  // eq. 2.53b
   if (opt.with_nullspace) {
     ts.N.setIdentity();
     ts.N.noalias() -= ts.J.transpose().lazyProduct(ts.Jbar.transpose());  // eq. 2.81
@@ -300,7 +234,10 @@ Status reflectedMassFactored(TaskSpace& ws, const Eigen::Ref<const Matrix6X>& J_
   // u^T J_tr M^-1 J_tr^T u with x = J_tr^T u.
   ws.x.noalias() = J_point.block(0, ws.offset, 3, ws.n).transpose() * (u / norm);
   ws.y = ws.x;
-  choleskySolveInPlace(ws.Msel, ws.y);
+  detail::withSmallSize(ws.n, [&]<int N>() {
+    const Eigen::Map<const Eigen::Matrix<double, N, N>> L(ws.Msel.data(), ws.n, ws.n);
+    detail::choleskySolveInPlace<N>(L, ws.inv_diag.data(), ws.y.data(), ws.n);
+  });
   const double inv = ws.x.dot(ws.y);
   if (!(inv > 1e-15)) return Status::Singular;
   mass = 1.0 / inv;  // eq. 2.83

@@ -34,6 +34,7 @@ Data::Data(const Model& model)
       Ic6(model.nv, Mat6::Zero()), M(Eigen::MatrixXd::Zero(model.nv, model.nv)),
       C(Eigen::MatrixXd::Zero(model.nv, model.nv)), tau(Eigen::VectorXd::Zero(model.nv)),
       bias(Eigen::VectorXd::Zero(model.nv)), gravity(Eigen::VectorXd::Zero(model.nv)),
-      qdd(Eigen::VectorXd::Zero(model.nv)), tmp(Eigen::VectorXd::Zero(model.nv)), M_llt(model.nv) {}
+      qdd(Eigen::VectorXd::Zero(model.nv)), tmp(Eigen::VectorXd::Zero(model.nv)),
+      M_factor(Eigen::MatrixXd::Zero(model.nv, model.nv)), M_inv_diag(Eigen::VectorXd::Zero(model.nv)) {}
 
 }  // namespace omniwbc

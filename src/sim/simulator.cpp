@@ -59,16 +59,25 @@ Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineF
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
 }
 
+const Data& Simulator::truth() {
+  if (!truth_current_) {
+    forwardKinematics(model_, truth_, engine_->q());
+    truth_current_ = true;
+  }
+  return truth_;
+}
+
 void Simulator::externalTorques(double t) {
   tau_ext_.setZero();
   wrench_task_.setZero();
   wrench_total_.setZero();
   const Frame& task = model_.frames[controller_.config().frame];
-  const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
   n_wrenches_ = 0;
   for (const WrenchProfile& w : scenario_.disturbances) {
     const Vec6 F = w.at(t);
     if (F.isZero(0.0)) continue;
+    truth();
+    const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
     wrenches_[n_wrenches_++] = AppliedWrench{w.body, w.point, F};
     wrench_total_ += F;
     wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_);
@@ -126,6 +135,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   auto put = [&](const SimLog::Block& b, const auto& v) {
     for (int i = 0; i < b.size; ++i) row[b.at + i] = v[i];
   };
+  truth();
   row[log_.t.at] = t;
   put(log_.q, engine_->q());
   put(log_.qd, engine_->qd());
@@ -180,7 +190,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   wheel_cmd_hold_.setZero();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    forwardKinematics(model_, truth_, engine_->q());
+    truth_current_ = false;  // the true kinematics, computed when first needed (truth())
     externalTorques(t);
     sensor_.measure(engine_->sensedQ(), engine_->sensedQd());
     DesiredPose desired;

@@ -36,7 +36,7 @@ Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::R
 Status coriolisProduct2(const Model& model, Data& data, const VecRef& y1, const VecRef& y2,
                         Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2) noexcept;
 /// Forward dynamics -> data.qdd = M^-1 (tau + tau_ext - C qd - g). Also leaves
-/// data.M, data.M_llt and data.bias. Singular if M is not positive definite.
+/// data.M, data.M_factor (its Cholesky factor) and data.bias. Singular if M is not positive definite.
 Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,
                        const VecRef& tau_ext) noexcept;
 

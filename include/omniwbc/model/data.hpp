@@ -38,7 +38,8 @@ struct Data {
   Eigen::VectorXd gravity;            ///< g(q)
   Eigen::VectorXd qdd;                ///< forward dynamics result
   Eigen::VectorXd tmp;                ///< scratch (nv)
-  Eigen::LLT<Eigen::MatrixXd> M_llt;  ///< Cholesky factor of M
+  Eigen::MatrixXd M_factor;           ///< forwardDynamics: L of M = L L^T (lower triangle)
+  Eigen::VectorXd M_inv_diag;         ///< forwardDynamics: 1 / diag(L)
   Vec6 jdot_qd = Vec6::Zero();        ///< computeAllTerms: J-dot q-dot of the frame
 };
 
