@@ -22,10 +22,8 @@ struct MassOptions {
 };
 
 Bodies movingOption(const std::string& s) {
-  if (s == "base") return Bodies::Base;
-  if (s == "arm") return Bodies::Arm;
-  if (s == "both") return Bodies::Whole;
-  throw UsageError("--moving: '" + s + "' is not one of: base, arm, both");
+  if (const std::optional<Bodies> b = movingBodiesFromName(s)) return *b;
+  throw UsageError(fmt::format("--moving: '{}' is not one of: {}", s, kMovingBodiesNames));
 }
 
 void runReflectedMass(const MassOptions& o) {

@@ -106,16 +106,23 @@ SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& sour
   if (!t.IsSequence() || t.size() != 6) r.fail(t, "twist", "must be [vx, vy, vz, wx, wy, wz] in S");
   for (int i = 0; i < 6; ++i) c.request.twist[i] = r.number(t[i], fmt::format("twist[{}]", i));
   const std::string moving = root["moving"] ? r.text(root["moving"], "moving") : "both";
-  if (moving == "base") c.request.moving = Bodies::Base;
-  else if (moving == "arm") c.request.moving = Bodies::Arm;
-  else if (moving == "both") c.request.moving = Bodies::Whole;
-  else r.fail(root["moving"], "moving", "'" + moving + "' is not one of: base, arm, both");
+  if (const std::optional<Bodies> b = movingBodiesFromName(moving))
+    c.request.moving = *b;
+  else
+    r.fail(root["moving"], "moving", fmt::format("'{}' is not one of: {}", moving, kMovingBodiesNames));
   if (const YAML::Node h = root["humans"]) {
     r.requireSequence(h, "humans");
     c.request.humans.resize(3, static_cast<Eigen::Index>(h.size()));
     for (std::size_t i = 0; i < h.size(); ++i) c.request.humans.col(static_cast<Eigen::Index>(i)) = r.vec3(h[i], fmt::format("humans[{}]", i));
   }
   return c;
+}
+
+std::optional<Bodies> movingBodiesFromName(std::string_view name) noexcept {
+  if (name == "base") return Bodies::Base;
+  if (name == "arm") return Bodies::Arm;
+  if (name == "both") return Bodies::Whole;
+  return std::nullopt;
 }
 
 SafetyCheck loadSafetyCheck(const std::string& path) {
