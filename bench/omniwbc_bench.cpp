@@ -142,13 +142,19 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   times.reserve(1 << 20);
   std::size_t k = 0;
   const test::AllocationScope scope;
+  // Every 4th call is timed on its own for the percentiles (a sample of the
+  // same sequence), so the two clock reads mostly stay out of the mean.
   for (auto _ : st) {
-    const State& s = states[k++ % states.size()];
-    const auto t0 = std::chrono::steady_clock::now();
-    ctl.update(s.q, s.qd, goal);
-    const auto t1 = std::chrono::steady_clock::now();
+    const State& s = states[k % states.size()];
+    if ((k++ & 3) == 0 && times.size() < times.capacity()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      ctl.update(s.q, s.qd, goal);
+      const auto t1 = std::chrono::steady_clock::now();
+      times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    } else {
+      ctl.update(s.q, s.qd, goal);
+    }
     benchmark::DoNotOptimize(ctl.output().tau.data());
-    if (times.size() < times.capacity()) times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
   }
   reportAllocs(st, scope.count());
   if (!times.empty()) {

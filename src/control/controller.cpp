@@ -14,11 +14,11 @@ namespace omniwbc {
 namespace {
 /// Relative off-diagonal residual at which the Jacobi sweeps on Lambda stop
 /// (per pair, beside the diagonal): from the last cycle's eigenvectors one sweep
-/// usually gets there. sqrtMatrix() corrects for the residual to first order,
-/// so Lambda^1/2 is exact to about 1e-9 of each entry (measured 1.5e-9 on the
-/// benchmark's 1 kHz trajectory, cond(Lambda) ~ 1600; 5e-14 at 1e-9, for one
-/// more sweep a cycle).
-constexpr double kLambdaRootTolerance = 1e-6;
+/// gets there. sqrtMatrix() corrects for the residual to second order, so
+/// Lambda^1/2 is exact to about 1e-12 of each entry (measured 9e-13 on the
+/// benchmark's fast 1 kHz sine sequence, 5e-14 on a slower one; cond(Lambda)
+/// ~ 1600-1900; 1.02 sweeps a cycle).
+constexpr double kLambdaRootTolerance = 1e-5;
 }  // namespace
 
 Controller::Controller(const Model& model, ControllerConfig config)

@@ -101,7 +101,12 @@ Status computeAllTerms(const Model& model, Data& data, const VecRef& q, const Ve
   }
   // g from the composite inertias: with qd = qdd = 0 every body accelerates at
   // a_g = [-g; 0], so g_i = S_i . (Ic_i a_g).
-  for (int i = 0; i < model.nv; ++i) data.gravity[i] = data.S[i].dot(data.Ic[i] * a_g);
+  // With a_g = [a; 0]: Ic a_g = [m a; h x a].
+  const Vec3 ag = a_g.head<3>();
+  for (int i = 0; i < model.nv; ++i) {
+    const SpatialInertia& Ic = data.Ic[i];
+    data.gravity[i] = data.S[i].head<3>().dot(Ic.m * ag) + data.S[i].tail<3>().dot(Ic.h.cross(ag));
+  }
   // J-dot qd of the frame origin from the spatial acceleration at qdd = 0:
   // a_p = alpha_lin + alpha_ang x r + w x v_p, r = p - ref.
   const Vec6 alpha = data.a[fr.body] - a_g;

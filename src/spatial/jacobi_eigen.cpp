@@ -122,19 +122,22 @@ int WarmSymmetricEigen6::compute(const Mat6& A, double tolerance) noexcept {
 
 Mat6 WarmSymmetricEigen6::sqrtMatrix() const noexcept {
   // In the eigenbasis, A = diag(e) + R with the small off-diagonal residual R
-  // the sweeps left. sqrt(diag(e) + R) = diag(s) + X + O(|R|^2), s = sqrt(e),
-  // where X solves diag(s) X + X diag(s) = R (the derivative of the square
-  // root): X_pq = R_pq / (s_p + s_q). So the root is exact to second order in
-  // the residual, and a loose tolerance in compute() costs no accuracy here.
+  // the sweeps left. With s = sqrt(e) and the Sylvester operator
+  // L(X) = diag(s) X + X diag(s), whose inverse is X_pq = Y_pq / (s_p + s_q):
+  //   sqrt(diag(e) + R) = diag(s) + X1 + X2 + O(|R|^3),
+  //   X1 = L^-1(R), X2 = -L^-1(X1^2)
+  // (square the sum and match the orders). The denominators are sums, so close
+  // eigenvalues do no harm; a loose tolerance in compute() costs no accuracy.
   const Vec6 s = e_.cwiseMax(0.0).cwiseSqrt();
-  Mat6 S = Mat6::Zero();
-  for (int p = 0; p < 6; ++p) {
-    S(p, p) = s[p];
-    for (int q = p + 1; q < 6; ++q) {
+  Mat6 W;  // 1 / (s_p + s_q), 0 where that is 0
+  for (int p = 0; p < 6; ++p)
+    for (int q = 0; q < 6; ++q) {
       const double den = s[p] + s[q];
-      S(p, q) = S(q, p) = den > 0 ? R_(p, q) / den : 0.0;
+      W(p, q) = den > 0 ? 1.0 / den : 0.0;
     }
-  }
+  const Mat6 X1 = R_.cwiseProduct(W);
+  Mat6 S = X1 - (X1 * X1).cwiseProduct(W);
+  S.diagonal() += s;
   return V_ * S * V_.transpose();
 }
 

@@ -99,9 +99,9 @@ TEST(WarmSymmetricEigen6, MatchesEigensDecompositionColdAndWarmWithBoundedSweeps
 }
 
 // A loose tolerance (the controller's) stops after about one sweep; the root is
-// still exact to second order in the residual, which V diag(sqrt e) V^T alone
+// still exact to third order in the residual, which V diag(sqrt e) V^T alone
 // is not.
-TEST(WarmSymmetricEigen6, LooseToleranceRootIsCorrectedToSecondOrder) {
+TEST(WarmSymmetricEigen6, LooseToleranceRootIsCorrectedForTheResidual) {
   std::mt19937 rng(6);
   WarmSymmetricEigen6 jacobi;
   const Mat6 A0 = randomSpd(rng, 5.0), dA = randomSpd(rng, 1.0);
@@ -111,7 +111,7 @@ TEST(WarmSymmetricEigen6, LooseToleranceRootIsCorrectedToSecondOrder) {
     // A smooth path, like Lambda over 1 ms cycles, with eigenvalues 1e3 apart.
     Mat6 A = A0 + 0.05 * std::sin(1e-2 * k) * dA;
     A.diagonal().head<3>() *= 1e3;
-    const int used = jacobi.compute(A, 1e-6);
+    const int used = jacobi.compute(A, 1e-5);
     if (k < 5) continue;  // the cold start
     sweeps += used;
     const Mat6 exact = symmetricSqrt(A);
@@ -121,7 +121,7 @@ TEST(WarmSymmetricEigen6, LooseToleranceRootIsCorrectedToSecondOrder) {
     worst_uncorrected = std::max(worst_uncorrected, (plain - exact).norm() / exact.norm());
   }
   EXPECT_LE(sweeps, 195 * 2);       // about one sweep a call
-  EXPECT_LT(worst, 1e-9);
+  EXPECT_LT(worst, 1e-10);
   EXPECT_GT(worst_uncorrected, 1e3 * worst);  // the correction is what makes it exact
 }
 

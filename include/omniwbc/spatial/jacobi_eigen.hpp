@@ -17,13 +17,13 @@ class WarmSymmetricEigen6 {
   /// Decomposes A (symmetric); returns the number of sweeps used. It stops when
   /// the off-diagonal part of V^T A V is below `tolerance` of the whole
   /// (Frobenius); eigenvalues() and eigenvectors() are then exact to about that,
-  /// sqrtMatrix() to its square (it corrects for the residual).
+  /// sqrtMatrix() to its cube (it corrects for the residual to second order).
   int compute(const Mat6& A, double tolerance = kExact) noexcept;
   /// A = V diag(e) V^T (unsorted).
   const Vec6& eigenvalues() const noexcept { return e_; }
   const Mat6& eigenvectors() const noexcept { return V_; }
   /// A^1/2 of the last decomposition: V (diag(sqrt(max(e, 0))) + X) V^T, with X
-  /// the first-order correction for the residual compute() left (see the .cpp).
+  /// the second-order correction for the residual compute() left (see the .cpp).
   Mat6 sqrtMatrix() const noexcept;
   /// Forget the warm start (the next call starts from the identity).
   void reset() noexcept {
