@@ -19,30 +19,32 @@ TaskSpace::TaskSpace(const Model& model, Bodies b)
       Cy_full(Eigen::VectorXd::Zero(model.nv)) {}
 
 namespace {
+/// M_sel = L L^T into ts.Msel (lower triangle) and ts.inv_diag, at compile-time size N.
+template <int N>
+Status factorSelectionAt(const Data& data, TaskSpace& ts) {
+  Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), ts.n, ts.n);
+  A = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
+  return detail::choleskyInPlace<N>(A, ts.n, ts.inv_diag.data()) ? Status::Ok : Status::Singular;
+}
+
 Status factorSelection(const Model& model, const Data& data, TaskSpace& ts) {
   if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
-  return detail::withSmallSize(ts.n, [&]<int N>() {
-    Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), ts.n, ts.n);
-    A = data.M.block(ts.offset, ts.offset, ts.n, ts.n);
-    return detail::choleskyInPlace<N>(A, ts.n, ts.inv_diag.data()) ? Status::Ok : Status::Singular;
-  });
+  return detail::withSmallSize(ts.n, [&]<int N>() { return factorSelectionAt<N>(data, ts); });
 }
 
 /// The n-dependent part of computeTaskSpace with the size known at compile
 /// time (N = Eigen::Dynamic for any other size): at n = 10 the fixed-size loops
 /// unroll and vectorise, about twice as fast as the dynamic ones (measured).
-///   M_sel = L L^T (Cholesky, lower triangle of ts.Msel),
+///   M_sel = L L^T (factorSelectionAt),
 ///   ts.JMinv = J M^-1: J L^-T by forward substitution over its columns, then
 ///   (J L^-T) L^-1 backward (each column a contiguous 6-vector),
 ///   Lambda^-1 = (J M^-1) J^T.
 template <int N>
-Status factorAndProject(const Model& model, const Data& data, TaskSpace& ts) {
-  if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) return Status::InvalidSize;
+Status factorAndProject(const Data& data, TaskSpace& ts) {
+  if (const Status s = factorSelectionAt<N>(data, ts); s != Status::Ok) return s;
   const int n = N == Eigen::Dynamic ? ts.n : N;
-  Eigen::Map<Eigen::Matrix<double, N, N>> A(ts.Msel.data(), n, n);
-  A = data.M.block(ts.offset, ts.offset, n, n);
+  const Eigen::Map<const Eigen::Matrix<double, N, N>> A(ts.Msel.data(), n, n);
   const double* inv = ts.inv_diag.data();
-  if (!detail::choleskyInPlace<N>(A, n, ts.inv_diag.data())) return Status::Singular;
   Eigen::Map<const Eigen::Matrix<double, 6, N>> J(ts.J.data(), 6, n);
   Eigen::Map<Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
   W = J;
@@ -108,7 +110,7 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts
   }
   ts.J = data.J.middleCols(ts.offset, ts.n);
   const Status factored =
-      detail::withSmallSize(ts.n, [&]<int N>() { return factorAndProject<N>(model, data, ts); });
+      detail::withSmallSize(ts.n, [&]<int N>() { return factorAndProject<N>(data, ts); });
   if (factored != Status::Ok) {
     zeroOutputs(ts);
     return factored;
