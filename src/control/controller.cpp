@@ -164,10 +164,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   // rows of C(q, qd) [qd_v; 0] (eq. 3.13), computed with mu v when both are due.
   const bool admittance_now = has_base && cycle_ % cfg_.base_decimation == 0;
   bool have_cv = false;
-  if (admittance_now) {
-    y_base_.setZero();
-    y_base_.head<3>() = qd.head<3>();
-  }
+  if (admittance_now) y_base_.head<3>() = qd.head<3>();  // its arm rows stay 0
   Vec6 mu_v = Vec6::Zero();
   if (need_mu) {
     // Feed-forward: mu v_t; inertia shaping: mu (J_x qd) = mu (x-tilde-dot + v_t). In S axes.

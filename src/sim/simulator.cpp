@@ -59,12 +59,10 @@ Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineF
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
 }
 
-const Data& Simulator::truth() {
-  if (!truth_current_) {
-    forwardKinematics(model_, truth_, engine_->q());
-    truth_current_ = true;
-  }
-  return truth_;
+void Simulator::updateTruth() {
+  if (truth_current_) return;
+  forwardKinematics(model_, truth_, engine_->q());
+  truth_current_ = true;
 }
 
 void Simulator::externalTorques(double t) {
@@ -76,7 +74,7 @@ void Simulator::externalTorques(double t) {
   for (const WrenchProfile& w : scenario_.disturbances) {
     const Vec6 F = w.at(t);
     if (F.isZero(0.0)) continue;
-    truth();
+    updateTruth();
     const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
     wrenches_[n_wrenches_++] = AppliedWrench{w.body, w.point, F};
     wrench_total_ += F;
@@ -135,7 +133,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   auto put = [&](const SimLog::Block& b, const auto& v) {
     for (int i = 0; i < b.size; ++i) row[b.at + i] = v[i];
   };
-  truth();
+  updateTruth();
   row[log_.t.at] = t;
   put(log_.q, engine_->q());
   put(log_.qd, engine_->qd());
@@ -190,7 +188,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   wheel_cmd_hold_.setZero();
   for (long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    truth_current_ = false;  // the true kinematics, computed when first needed (truth())
+    truth_current_ = false;  // the true kinematics, computed when first needed (updateTruth())
     externalTorques(t);
     sensor_.measure(engine_->sensedQ(), engine_->sensedQd());
     DesiredPose desired;

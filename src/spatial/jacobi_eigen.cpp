@@ -87,18 +87,17 @@ int WarmSymmetricEigen6::compute(const Mat6& A, double tolerance) noexcept {
   Mat6 B = V_.transpose() * A * V_;
   B = 0.5 * (B + B.transpose());
   const double scale = B.squaredNorm();
-  const double stop = std::max(tolerance * tolerance, 2.5e-25) * scale;
+  // Never asked for more than kExact: beyond it the rotations only churn rounding.
+  const double tol2 = std::max(tolerance * tolerance, kExact * kExact);
   int sweep = 0;
-  const double tol2 = std::max(tolerance * tolerance, 2.5e-25);
   for (; sweep < kMaxSweeps; ++sweep) {
     bool active = false;
     double off = 0;
     for (int p = 0; p < 6; ++p)
       for (int q = p + 1; q < 6; ++q) off += B(p, q) * B(p, q);
-    // Converged when the off-diagonal part is 7e-13 of the whole (relative):
-    // the eigenvalues are then exact to about 1e-24, far below what the
-    // damping design needs, and a warm start gets there in one or two sweeps.
-    if (off <= stop || scale == 0.0) break;
+    // Converged when the off-diagonal part is below `tolerance` of the whole
+    // (Frobenius), or when no pair is left above it beside its diagonal (below).
+    if (off <= tol2 * scale || scale == 0.0) break;
     // One sweep: the 15 pairs in 5 rounds of 3 disjoint pairs (a round-robin
     // ordering). Rotations on disjoint pairs commute and none changes another's
     // 2 x 2 block, so the three angles of a round are computed together (their

@@ -28,6 +28,13 @@ std::string scenarioWith(const std::string& dir, const std::string& name, const 
 
 nlohmann::json metrics(const std::string& dir) { return nlohmann::json::parse(test::readFile(dir + "/metrics.json")); }
 
+/// The K = 5000 variant of the thesis' whole-body push on MuJoCo, with `extra`
+/// appended to the scenario (a `mujoco:` section), into OUT (metrics.json there).
+CliResult runMujocoPushK5000(const std::string& out, const std::string& name, const std::string& extra) {
+  const std::string file = scenarioWith(out, name, "scenarios/thesis/whole_body_push.yaml", extra);
+  return run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
+}
+
 // Issue 8's acceptance run: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
 // path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers;
 // then the same K = 5000 run with the Euler integrator against it.
@@ -54,9 +61,7 @@ TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
   // (which treats joint damping implicitly) is stable too and gives the same
   // run as the implicit integrator above.
   const std::string out_euler = freshDir("mujoco_euler");
-  const std::string file = scenarioWith(out_euler, "euler", "scenarios/thesis/whole_body_push.yaml",
-                                        "mujoco: {integrator: euler}\n");
-  const CliResult e = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out_euler);
+  const CliResult e = runMujocoPushK5000(out_euler, "euler", "mujoco: {integrator: euler}\n");
   ASSERT_EQ(e.status, 0) << e.err;
   const auto euler = metrics(out_euler).at("variants").at("K=5000");
   const auto& implicit = m.at("variants").at("K=5000");
@@ -84,9 +89,7 @@ TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
 // robot: still stable; the tool ends off by the odometry's drift only.
 TEST(CliMujoco, BaseAt50HzWithWheelOdometryIsStable) {
   const std::string out = freshDir("mujoco_odometry");
-  const std::string file = scenarioWith(out, "odometry", "scenarios/thesis/whole_body_push.yaml",
-                                       "mujoco: {base_rate_hz: 50, base_pose: odometry}\n");
-  const CliResult r = run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
+  const CliResult r = runMujocoPushK5000(out, "odometry", "mujoco: {base_rate_hz: 50, base_pose: odometry}\n");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto v = metrics(out).at("variants").at("K=5000");
   EXPECT_TRUE(v.at("stable").get<bool>());

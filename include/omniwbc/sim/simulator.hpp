@@ -67,9 +67,9 @@ class Simulator {
   std::size_t n_wrenches_ = 0;
   Sensor sensor_;
   std::unique_ptr<ScenarioTrajectory> trajectory_;
-  Data truth_;  // kinematics of the true state (poses, wrench Jacobians): use truth()
+  Data truth_;  // kinematics of the true state (poses, wrench Jacobians): call updateTruth() first
   bool truth_current_ = false;
-  const Data& truth();  // truth_ at the engine's present state
+  void updateTruth();  // truth_ at the engine's present state, once per step
   SimLog log_;
   Eigen::VectorXd tau_ext_, tau_one_, tau_hold_;
   Matrix6X J_;
