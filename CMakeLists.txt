@@ -25,12 +25,22 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/robots/rbkairos_panda.yaml OMNIWBC_DEFAULT
 configure_file(cmake/default_robot.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS robots/rbkairos_panda.yaml)
 
-add_library(omniwbc
+# Three libraries, one package (docs/architecture.md):
+#   omniwbc::core   spatial, model, kinematics, dynamics, control, safety,
+#                   identification, the built-in simulator: Eigen only
+#   omniwbc::io     every file reader and writer: yaml-cpp, urdfdom, fmt, nlohmann-json
+#   omniwbc::mujoco the MuJoCo engine (OMNIWBC_WITH_MUJOCO)
+# omniwbc::omniwbc links all that were built.
+option(OMNIWBC_WITH_MUJOCO "Build the MuJoCo engine (omniwbc::mujoco)" ON)
+
+add_library(omniwbc_core
   src/core/status.cpp
   src/spatial/se3.cpp
   src/spatial/jacobi_eigen.cpp
   src/model/model.cpp
   src/model/model_builder.cpp
+  src/model/inertia_check.cpp
+  src/model/point_of_interest.cpp
   src/model/arm_only.cpp
   src/model/wheel_joints.cpp
   src/kinematics/forward_kinematics.cpp
@@ -41,17 +51,7 @@ add_library(omniwbc
   src/dynamics/coriolis_matrix.cpp
   src/dynamics/sub_bodies.cpp
   src/dynamics/task_space.cpp
-  src/description/inertia_check.cpp
-  src/description/yaml_reader.cpp
-  src/description/yaml_robot_loader.cpp
-  src/description/poi_reader.cpp
-  src/description/urdf_robot_loader.cpp
-  src/description/mjcf_writer.cpp
-  src/description/export_mjcf.cpp
-  src/description/export_mjcf_mecanum.cpp
-  src/description/export_urdf.cpp
   src/identification/com_from_wheel_loads.cpp
-  src/identification/wheel_load_file.cpp
   src/identification/inertial_identification.cpp
   src/control/pose_error.cpp
   src/control/damping_design.cpp
@@ -64,48 +64,93 @@ add_library(omniwbc
   src/safety/safe_motion_unit.cpp
   src/safety/safety_setup.cpp
   src/sim/plant.cpp
-  src/sim/scenario_loader.cpp
+  src/sim/scenario.cpp
   src/sim/scenario_trajectory.cpp
   src/sim/wrench_profile.cpp
   src/sim/sensor.cpp
   src/sim/sim_log.cpp
   src/sim/simulator.cpp
   src/sim/metrics.cpp
-  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
-add_library(omniwbc::omniwbc ALIAS omniwbc)
-target_include_directories(omniwbc PUBLIC
+add_library(omniwbc::core ALIAS omniwbc_core)
+set_target_properties(omniwbc_core PROPERTIES EXPORT_NAME core)
+target_include_directories(omniwbc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(omniwbc PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt ${urdfdom_LIBRARIES})
-target_include_directories(omniwbc SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(omniwbc_core PUBLIC Eigen3::Eigen)
 # No errno from math functions: lets the compiler fuse sin/cos and inline sqrt.
-target_compile_options(omniwbc PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+target_compile_options(omniwbc_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
+
+add_library(omniwbc_io
+  src/io/yaml_reader.cpp
+  src/io/yaml_robot_loader.cpp
+  src/io/poi_reader.cpp
+  src/io/urdf_robot_loader.cpp
+  src/io/mjcf_writer.cpp
+  src/io/export_mjcf.cpp
+  src/io/export_mjcf_mecanum.cpp
+  src/io/export_urdf.cpp
+  src/io/scenario_loader.cpp
+  src/io/safety_curve_file.cpp
+  src/io/safety_reader.cpp
+  src/io/wheel_load_file.cpp
+  src/io/motion_log.cpp
+  src/io/run_files.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
+)
+add_library(omniwbc::io ALIAS omniwbc_io)
+set_target_properties(omniwbc_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(omniwbc_io PUBLIC omniwbc_core nlohmann_json::nlohmann_json
+  PRIVATE yaml-cpp fmt::fmt ${urdfdom_LIBRARIES})
+target_include_directories(omniwbc_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_compile_options(omniwbc_io PRIVATE -Wall -Wextra -Wpedantic)
+
+# The layers link one way (core <- io <- mujoco): checked here and by the
+# architecture.layers test (scripts/check_architecture.py).
+get_target_property(OMNIWBC_CORE_LINKS omniwbc_core LINK_LIBRARIES)
+if(NOT OMNIWBC_CORE_LINKS STREQUAL "Eigen3::Eigen")
+  message(FATAL_ERROR "omniwbc::core must link Eigen only, links: ${OMNIWBC_CORE_LINKS}")
+endif()
 
 # Link-time optimisation lets the dynamics inline the kinematics across files.
 # Fat LTO objects keep the installed static library usable without LTO.
+option(OMNIWBC_LTO "Link-time optimisation of Release builds" ON)
 include(CheckIPOSupported)
 check_ipo_supported(RESULT OMNIWBC_IPO OUTPUT OMNIWBC_IPO_MESSAGE LANGUAGES CXX)
 function(omniwbc_enable_ipo target)
-  if(OMNIWBC_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  if(OMNIWBC_LTO AND OMNIWBC_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
     set_property(TARGET ${target} PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
     target_compile_options(${target} PRIVATE -ffat-lto-objects)
   endif()
 endfunction()
-omniwbc_enable_ipo(omniwbc)
+omniwbc_enable_ipo(omniwbc_core)
 
 # The MuJoCo engine (docs/mujoco.md): its own library, so the core needs no MuJoCo.
-find_package(mujoco REQUIRED)
-find_package(PNG REQUIRED)
-find_package(OpenGL REQUIRED COMPONENTS EGL)
-add_library(omniwbc_mujoco
-  src/mujoco/mujoco_messages.cpp
-  src/mujoco/mujoco_engine.cpp
-  src/mujoco/offscreen_renderer.cpp
-  src/mujoco/png_file.cpp)
-add_library(omniwbc::omniwbc_mujoco ALIAS omniwbc_mujoco)
-target_link_libraries(omniwbc_mujoco PUBLIC omniwbc mujoco::mujoco PRIVATE fmt::fmt PNG::PNG OpenGL::EGL)
-target_compile_options(omniwbc_mujoco PRIVATE -Wall -Wextra -Wpedantic)
+set(OMNIWBC_COMPONENTS core io)
+if(OMNIWBC_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+  find_package(PNG REQUIRED)
+  find_package(OpenGL REQUIRED COMPONENTS EGL)
+  add_library(omniwbc_mujoco
+    src/mujoco/mujoco_messages.cpp
+    src/mujoco/mujoco_engine.cpp
+    src/mujoco/offscreen_renderer.cpp
+    src/mujoco/png_file.cpp)
+  add_library(omniwbc::mujoco ALIAS omniwbc_mujoco)
+  set_target_properties(omniwbc_mujoco PROPERTIES EXPORT_NAME mujoco)
+  target_link_libraries(omniwbc_mujoco PUBLIC omniwbc_core mujoco::mujoco PRIVATE omniwbc_io fmt::fmt PNG::PNG OpenGL::EGL)
+  target_compile_options(omniwbc_mujoco PRIVATE -Wall -Wextra -Wpedantic)
+  target_compile_definitions(omniwbc_mujoco PUBLIC OMNIWBC_HAS_MUJOCO=1)
+  list(APPEND OMNIWBC_COMPONENTS mujoco)
+endif()
+
+# Everything that was built, under one name.
+add_library(omniwbc INTERFACE)
+add_library(omniwbc::omniwbc ALIAS omniwbc)
+target_link_libraries(omniwbc INTERFACE omniwbc_core omniwbc_io)
+if(OMNIWBC_WITH_MUJOCO)
+  target_link_libraries(omniwbc INTERFACE omniwbc_mujoco)
+endif()
 
 # The report's replay script is embedded in the tool.
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/apps/omniwbc/report/viewer.js OMNIWBC_VIEWER_JS)
@@ -115,13 +160,16 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/repo
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
   apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_safety.cpp
-  apps/omniwbc/report/run_files.cpp apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
+  apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
   apps/omniwbc/report/scene_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE
   OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
-target_link_libraries(omniwbc_cli PRIVATE omniwbc omniwbc_mujoco nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
+target_link_libraries(omniwbc_cli PRIVATE omniwbc_core omniwbc_io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
+if(OMNIWBC_WITH_MUJOCO)
+  target_link_libraries(omniwbc_cli PRIVATE omniwbc_mujoco)
+endif()
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)
 omniwbc_enable_ipo(omniwbc_cli)
 
@@ -133,12 +181,31 @@ if(OMNIWBC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
-# Installation and find_package(omniwbc).
+# What each library links, for the architecture.layers test (scripts/check_architecture.py).
+set(OMNIWBC_TARGET_LINKS "")
+foreach(t omniwbc_core omniwbc_io omniwbc_mujoco)
+  if(TARGET ${t})
+    get_target_property(_links ${t} LINK_LIBRARIES)
+    string(REPLACE ";" " " _links "${_links}")
+    string(APPEND OMNIWBC_TARGET_LINKS "${t}: ${_links}\n")
+  endif()
+endforeach()
+file(WRITE ${PROJECT_BINARY_DIR}/architecture/targets.txt "${OMNIWBC_TARGET_LINKS}")
+
+# Installation and find_package(omniwbc [COMPONENTS core io mujoco]).
 include(CMakePackageConfigHelpers)
-install(TARGETS omniwbc EXPORT omniwbcTargets
+set(OMNIWBC_INSTALL_TARGETS omniwbc_core omniwbc_io omniwbc)
+if(OMNIWBC_WITH_MUJOCO)
+  list(APPEND OMNIWBC_INSTALL_TARGETS omniwbc_mujoco)
+endif()
+install(TARGETS ${OMNIWBC_INSTALL_TARGETS} EXPORT omniwbcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS omniwbc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY include/omniwbc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY include/omniwbc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+  PATTERN mujoco EXCLUDE)
+if(OMNIWBC_WITH_MUJOCO)
+  install(DIRECTORY include/omniwbc/mujoco DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/omniwbc)
+endif()
 install(DIRECTORY robots DESTINATION ${CMAKE_INSTALL_DATADIR}/omniwbc)
 install(EXPORT omniwbcTargets NAMESPACE omniwbc:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omniwbc)
 configure_package_config_file(cmake/omniwbcConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfig.cmake

@@ -1,6 +1,6 @@
 #include "bench_models.hpp"
 
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/model/arm_only.hpp"
 #include "omniwbc/model/model_builder.hpp"
 

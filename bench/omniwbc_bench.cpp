@@ -13,6 +13,7 @@
 #include <kdl/chainjnttojacsolver.hpp>
 
 #include "bench_models.hpp"
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "omniwbc/control/controller.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
@@ -75,31 +76,31 @@ void runOmniwbc(benchmark::State& st, const std::string& name, F&& work) {
 
 void omniwbcJacobian(benchmark::State& st, std::string name) {
   runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) {
-    forwardKinematics(m, d, s.q);
-    frameJacobian(m, d, m.tool_frame, d.J);
+    bench::ok(forwardKinematics(m, d, s.q));
+    bench::ok(frameJacobian(m, d, m.tool_frame, d.J));
   });
 }
 void omniwbcJdotQd(benchmark::State& st, std::string name) {
   runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) {
-    forwardKinematics(m, d, s.q, s.qd);
-    frameJdotQd(m, d, m.tool_frame, s.qd, d.jdot_qd);
+    bench::ok(forwardKinematics(m, d, s.q, s.qd));
+    bench::ok(frameJdotQd(m, d, m.tool_frame, s.qd, d.jdot_qd));
   });
 }
 void omniwbcMass(benchmark::State& st, std::string name) {
-  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { crba(m, d, s.q); });
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { bench::ok(crba(m, d, s.q)); });
 }
 void omniwbcBias(benchmark::State& st, std::string name) {
-  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { nonLinearEffects(m, d, s.q, s.qd); });
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { bench::ok(nonLinearEffects(m, d, s.q, s.qd)); });
 }
 void omniwbcGravity(benchmark::State& st, std::string name) {
-  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { gravityTorques(m, d, s.q); });
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { bench::ok(gravityTorques(m, d, s.q)); });
 }
 void omniwbcAll(benchmark::State& st, std::string name) {
   runOmniwbc(st, name,
-             [](const Model& m, Data& d, const State& s) { computeAllTerms(m, d, s.q, s.qd, m.tool_frame); });
+             [](const Model& m, Data& d, const State& s) { bench::ok(computeAllTerms(m, d, s.q, s.qd, m.tool_frame)); });
 }
 void omniwbcCoriolis(benchmark::State& st, std::string name) {
-  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { coriolisMatrix(m, d, s.q, s.qd); });
+  runOmniwbc(st, name, [](const Model& m, Data& d, const State& s) { bench::ok(coriolisMatrix(m, d, s.q, s.qd)); });
 }
 void omniwbcTaskSpace(benchmark::State& st, std::string name) {
   const Model& m = robot(name);
@@ -107,8 +108,8 @@ void omniwbcTaskSpace(benchmark::State& st, std::string name) {
   TaskSpaceOptions opt;
   opt.with_mu = false;
   runOmniwbc(st, name, [&](const Model& mm, Data& d, const State& s) {
-    computeAllTerms(mm, d, s.q, s.qd, mm.tool_frame);
-    computeTaskSpace(mm, d, mm.tool_frame, ts, opt);
+    bench::ok(computeAllTerms(mm, d, s.q, s.qd, mm.tool_frame));
+    bench::ok(computeTaskSpace(mm, d, mm.tool_frame, ts, opt));
   });
 }
 
@@ -122,7 +123,7 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   c.mode = Bodies::Whole;
   c.posture.kp = Eigen::VectorXd::Constant(m.nv, 50);
   c.posture.kd = Eigen::VectorXd::Constant(m.nv, 10);
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   const State s0 = sampleState(m);
   std::vector<State> states(2000, s0);
   for (std::size_t k = 0; k < states.size(); ++k)
@@ -132,12 +133,12 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
       states[k].qd[i] = 0.3 * w * std::cos(w * t + i);
     }
   Data d(m);
-  forwardKinematics(m, d, s0.q);
+  bench::ok(forwardKinematics(m, d, s0.q));
   DesiredPose goal;
   goal.p = d.oMf[m.tool_frame].p + Vec3(0.05, 0.02, -0.03);
   goal.q = Eigen::Quaterniond(d.oMf[m.tool_frame].R);
   goal.v = Vec3(0.1, 0, 0);  // a moving target: the feed-forward runs
-  ctl.update(s0.q, s0.qd, goal);
+  bench::ok(ctl.update(s0.q, s0.qd, goal));
   std::vector<double> times;
   times.reserve(1 << 20);
   std::size_t k = 0;
@@ -148,11 +149,11 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
     const State& s = states[k % states.size()];
     if ((k++ & 3) == 0 && times.size() < times.capacity()) {
       const auto t0 = std::chrono::steady_clock::now();
-      ctl.update(s.q, s.qd, goal);
+      bench::ok(ctl.update(s.q, s.qd, goal));
       const auto t1 = std::chrono::steady_clock::now();
       times.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
     } else {
-      ctl.update(s.q, s.qd, goal);
+      bench::ok(ctl.update(s.q, s.qd, goal));
     }
     benchmark::DoNotOptimize(ctl.output().tau.data());
   }
@@ -171,17 +172,17 @@ void omniwbcPlantStep(benchmark::State& st, std::string name) {
   const Model& m = robot(name);
   PlantConfig pc;
   pc.base_drive = BaseDrive::Torque;
-  Plant plant(m, pc);
+  Plant plant(shareModel(m), pc);
   const State s = sampleState(m);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
   Data d(m);
-  gravityTorques(m, d, s.q);
+  bench::ok(gravityTorques(m, d, s.q));
   const Eigen::VectorXd tau = d.gravity;  // holds the robot: the state stays bounded
-  plant.reset(s.q, zero);
+  bench::ok(plant.reset(s.q, zero));
   const test::AllocationScope scope;
   long k = 0;
   for (auto _ : st) {
-    if (++k % 1000 == 0) plant.reset(s.q, zero);
+    if (++k % 1000 == 0) bench::ok(plant.reset(s.q, zero));
     benchmark::DoNotOptimize(plant.step(tau, Eigen::Vector3d::Zero(), zero));
   }
   reportAllocs(st, scope.count());
@@ -192,7 +193,7 @@ void omniwbcPlantStep(benchmark::State& st, std::string name) {
 // on the smooth 1 kHz state sequence of controller_step.
 void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
   const Model& m = robot(name);
-  SafeMotionUnit smu(m, m.points_of_interest, isoTs15066Curves());
+  SafeMotionUnit smu(shareModel(m), m.points_of_interest, isoTs15066Curves());
   SafetyResponse res = smu.makeResponse();
   SafetyRequest req;
   req.moving = Bodies::Whole;
@@ -204,7 +205,7 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
   for (std::size_t k = 0; k < qs.size(); ++k)
     for (int i = 0; i < m.nv; ++i) qs[k][i] += 0.3 * std::sin(2.0 * M_PI * (0.5 + 0.1 * i) * 1e-3 * k + i);
   req.q = qs[0];
-  smu.evaluate(req, res);
+  bench::ok(smu.evaluate(req, res));
   std::size_t k = 0;
   const test::AllocationScope scope;
   for (auto _ : st) {
@@ -224,9 +225,8 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
 void simWholeBody(benchmark::State& st, bool record, EngineKind engine, bool euler) {
   const std::vector<Scenario> all = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml");
   Scenario s = forEngine(all.front(), engine);
-  if (euler) s.mujoco.model.integrator = MecanumMjcfOptions::Integrator::Euler;
-  const Model m = scenarioModel(s);
-  Simulator sim(m, s, engine == EngineKind::Mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory());
+  if (euler) s.mujoco.model.integrator = RollerModelOptions::Integrator::Euler;
+  Simulator sim(s, engine == EngineKind::Mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory());
   double simulated = 0;
   for (auto _ : st) {
     const SimResult r = sim.run({}, record);

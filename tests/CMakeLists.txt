@@ -24,11 +24,12 @@ omniwbc_test(test_kinematics kinematics/test_jacobian.cpp kinematics/test_dh_ref
 omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_task_space.cpp
   dynamics/test_realtime_dynamics.cpp dynamics/test_coriolis_product.cpp)
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
-omniwbc_test(test_description description/test_yaml_errors.cpp description/test_urdf.cpp)
+omniwbc_test(test_io io/test_yaml_errors.cpp io/test_urdf.cpp io/test_export_urdf.cpp)
 omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
   identification/test_inertial_identification.cpp)
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
-  control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp)
+  control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp
+  control/test_admittance.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
@@ -50,3 +51,27 @@ set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)
 # The MuJoCo engine (issue 8).
 omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
 target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
+
+# The public headers of omniwbc::core and omniwbc::io compile as C++17 (the
+# ROS layer's standard: Debian's ROS message headers do not compile as C++20).
+file(GLOB_RECURSE OMNIWBC_CXX17_HEADERS RELATIVE ${PROJECT_SOURCE_DIR}/include
+  ${PROJECT_SOURCE_DIR}/include/omniwbc/*.hpp)
+list(FILTER OMNIWBC_CXX17_HEADERS EXCLUDE REGEX "^omniwbc/mujoco/")
+set(OMNIWBC_CXX17_TU "// Generated: every core and io public header, compiled as C++17.\n")
+foreach(h IN LISTS OMNIWBC_CXX17_HEADERS)
+  string(APPEND OMNIWBC_CXX17_TU "#include <${h}>\n")
+endforeach()
+string(APPEND OMNIWBC_CXX17_TU "int main() { return 0; }\n")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/cxx17_headers.cpp CONTENT "${OMNIWBC_CXX17_TU}")
+add_executable(test_cxx17_headers ${CMAKE_CURRENT_BINARY_DIR}/cxx17_headers.cpp)
+target_link_libraries(test_cxx17_headers PRIVATE omniwbc_core omniwbc_io)
+set_target_properties(test_cxx17_headers PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+target_compile_options(test_cxx17_headers PRIVATE -Wall -Wextra -Wpedantic -Werror)
+add_test(NAME architecture.headers_compile_as_cxx17 COMMAND test_cxx17_headers)
+
+# The layers depend one way (docs/architecture.md), checked on the sources and
+# on the build's targets.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME architecture.layers
+  COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_architecture.py
+          --source ${PROJECT_SOURCE_DIR} --targets ${PROJECT_BINARY_DIR}/architecture/targets.txt)

@@ -6,7 +6,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 
 namespace omniwbc::cli {
 

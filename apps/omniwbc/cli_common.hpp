@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
 
+#include "omniwbc/core/status.hpp"
 #include "omniwbc/model/model.hpp"
 
 namespace omniwbc::cli {
@@ -14,6 +15,12 @@ namespace omniwbc::cli {
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// A library call on the user's input: anything but Ok (a non-finite result,
+/// a singular configuration) is a UsageError naming the call and the status.
+inline void check(Status s, const char* call) {
+  if (s != Status::Ok) throw UsageError(std::string(call) + " failed on this input: " + toString(s));
+}
 
 /// Parses "v1 v2 ..." (spaces or commas) into exactly `expected` finite numbers.
 Eigen::VectorXd parseVector(const std::string& text, Eigen::Index expected, const std::string& option);

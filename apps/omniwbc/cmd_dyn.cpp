@@ -37,14 +37,14 @@ void runDyn(const DynOptions& o) {
   const Bodies bodies = parseBodies(o.bodies);
   if (!(o.damping >= 0)) throw UsageError("--damping: must be >= 0");
   Data data(model);
-  computeAllTerms(model, data, q, qd, frame);
-  coriolisMatrix(model, data, q, qd);
+  check(computeAllTerms(model, data, q, qd, frame), "computeAllTerms");
+  check(coriolisMatrix(model, data, q, qd), "coriolisMatrix");
   TaskSpace ts(model, bodies);
   TaskSpaceOptions opt;
   opt.damping = o.damping;
   const Status st = computeTaskSpace(model, data, frame, ts, opt);
   SubBodyBlocks blocks(model);
-  subBodyBlocks(model, data, blocks);
+  check(subBodyBlocks(model, data, blocks), "subBodyBlocks");
   nlohmann::json j;
   j["robot"] = model.name;
   j["dof"] = model.nv;

@@ -5,7 +5,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc::cli {
 

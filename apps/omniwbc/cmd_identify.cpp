@@ -5,6 +5,8 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "omniwbc/io/wheel_load_file.hpp"
+#include "omniwbc/io/motion_log.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/identification/com_from_wheel_loads.hpp"
 #include "omniwbc/identification/inertial_identification.hpp"

@@ -24,7 +24,7 @@ void runInfo(const std::string& robot) {
     const auto& L = model.limits[i];
     if (0.0 < L.q_min || 0.0 > L.q_max) q[i] = 0.5 * (L.q_min + L.q_max);
   }
-  forwardKinematics(model, data, q);
+  check(forwardKinematics(model, data, q), "forwardKinematics");
   std::cout << fmt::format("omniwbc {} -- robot '{}' ({} dof: 3 base + {} arm), from {}\n", "0.1.0", model.name,
                            model.nv, model.armDofs(), model.source);
   double mass = 0;
@@ -48,7 +48,7 @@ void runInfo(const std::string& robot) {
                              model.frames[f].name, X.p.x(), X.p.y(), X.p.z(), rpy.x(), rpy.y(), rpy.z());
   }
   Matrix6X J(6, model.nv);
-  frameJacobian(model, data, model.tool_frame, J);
+  check(frameJacobian(model, data, model.tool_frame, J), "frameJacobian");
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
   const auto sv = svd.singularValues();
   std::cout << fmt::format("\ntool Jacobian (6 x {}): singular values {:.4f} .. {:.4f}, condition {:.2f}\n",
@@ -59,15 +59,15 @@ void runInfo(const std::string& robot) {
     for (std::size_t i = 0; i < model.wheels.size(); ++i)
       std::cout << fmt::format("  {:<18} [{:8.4f} {:8.4f} {:8.4f}]\n", model.wheels[i].name,
                                model.wheel_matrix(i, 0), model.wheel_matrix(i, 1), model.wheel_matrix(i, 2));
-    wheelSpeedsFromBodyTwist(model, Eigen::Vector3d(0.5, 0, 0), w);
+    check(wheelSpeedsFromBodyTwist(model, Eigen::Vector3d(0.5, 0, 0), w), "wheelSpeedsFromBodyTwist");
     std::cout << "  0.5 m/s forward -> wheel speeds [" << w.transpose().format(Eigen::IOFormat(4, 0, " "))
               << "] rad/s\n";
   }
   // Dynamics at the same pose: the blocks of eq. 2.47 and reflected masses (eq. 2.83).
   const Eigen::VectorXd qd = Eigen::VectorXd::Zero(model.nv);
-  computeAllTerms(model, data, q, qd, model.tool_frame);
+  check(computeAllTerms(model, data, q, qd, model.tool_frame), "computeAllTerms");
   SubBodyBlocks blocks(model);
-  subBodyBlocks(model, data, blocks);
+  check(subBodyBlocks(model, data, blocks), "subBodyBlocks");
   std::cout << fmt::format("\ndynamics: M_v + M_a,up = diag-ish [{:.2f} {:.2f} {:.3f}] (kg, kg, kg m^2), "
                            "|M_va| = {:.3f}, max |g| = {:.2f} Nm\n",
                            data.M(0, 0), data.M(1, 1), data.M(2, 2), blocks.M_va.norm(),

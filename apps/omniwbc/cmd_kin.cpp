@@ -26,12 +26,12 @@ void runKin(const KinOptions& o) {
   const bool with_qd = !o.qd.empty();
   if (with_qd) {
     const Eigen::VectorXd qd = parseVector(o.qd, model.nv, "--qd");
-    forwardKinematics(model, data, q, qd);
-    frameJdotQd(model, data, frame, qd, jdqd);
+    check(forwardKinematics(model, data, q, qd), "forwardKinematics");
+    check(frameJdotQd(model, data, frame, qd, jdqd), "frameJdotQd");
   } else {
-    forwardKinematics(model, data, q);
+    check(forwardKinematics(model, data, q), "forwardKinematics");
   }
-  frameJacobian(model, data, frame, J);
+  check(frameJacobian(model, data, frame, J), "frameJacobian");
   const SE3& X = data.oMf[frame];
   const Eigen::Vector4d quat = rotationToQuaternionWxyz(X.R);
   if (o.json) {

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "omniwbc/io/safety_files.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
@@ -40,8 +41,8 @@ void runReflectedMass(const MassOptions& o) {
   const Vec3 point = fr.placement.act(p_local);
   const Vec3 u_body = fr.placement.R * u_local.normalized();
   Data data(model);
-  forwardKinematics(model, data, q);
-  crba(model, data, q);
+  check(forwardKinematics(model, data, q), "forwardKinematics");
+  check(crba(model, data, q), "crba");
   const SmuRow row = smuRow(model, fr.body, moving);
   const Vec3 u_S = data.oMi[fr.body].R * u_body, p_S = data.oMi[fr.body].act(point);
   nlohmann::json j;

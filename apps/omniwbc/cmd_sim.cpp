@@ -12,11 +12,12 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "report/plots.hpp"
 #include "report/report_html.hpp"
-#include "report/run_files.hpp"
+#include "omniwbc/io/run_files.hpp"
 #include "report/scene_frames.hpp"
 
 namespace omniwbc::cli {
@@ -93,7 +94,6 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
   if (!opt.quiet)
     std::cerr << fmt::format("omniwbc sim: {} ({} variant{})\n", opt.scenario, scenarios.size(),
                              scenarios.size() == 1 ? "" : "s");
-  std::vector<std::unique_ptr<Model>> models;
   std::vector<std::unique_ptr<Simulator>> sims;
   std::vector<report::RunRecord> runs;
   int status = 0;
@@ -107,9 +107,7 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
     run.label = engines.size() > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
     run.file_stem = report::fileStem(s.label()) + (mujoco && engines.size() > 1 ? "_mujoco" : "");
     try {
-      models.push_back(std::make_unique<Model>(scenarioModel(s)));
-      sims.push_back(std::make_unique<Simulator>(*models.back(), s, mujoco ? EngineFactory(makeMujocoEngine)
-                                                                           : EngineFactory()));
+      sims.push_back(std::make_unique<Simulator>(s, mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory()));
     } catch (const Error& e) {
       throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
     }

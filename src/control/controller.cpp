@@ -1,5 +1,7 @@
 #include "omniwbc/control/controller.hpp"
 
+#include "omniwbc/core/error.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,8 +23,11 @@ namespace {
 constexpr double kLambdaRootTolerance = 1e-5;
 }  // namespace
 
-Controller::Controller(const Model& model, ControllerConfig config)
-    : model_(model), cfg_(completeConfig(model, std::move(config))), data_(model), ts_(model, cfg_.mode),
+Controller::Controller(ModelPtr model, ControllerConfig config)
+    : Controller(modelOf(model, "Controller"), model, std::move(config)) {}
+
+Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig config)
+    : owner_(std::move(owner)), model_(model), cfg_(completeConfig(model, std::move(config))), data_(model), ts_(model, cfg_.mode),
       base_(model), arm_(model) {
   const int nv = model.nv, na = model.armDofs();
   out_.tau = Eigen::VectorXd::Zero(nv);
@@ -40,7 +45,9 @@ Controller::Controller(const Model& model, ControllerConfig config)
   if (posture_from_state_) cfg_.posture.q_desired = Eigen::VectorXd::Zero(nv);
   q_ref_ = cfg_.posture.q_desired;
   qd_ref_ = Eigen::VectorXd::Zero(nv);
-  if (!posture_from_state_) postureChanged();
+  if (!posture_from_state_)
+    if (const Status s = postureChanged(); s != Status::Ok)
+      throw Error("posture.q_desired", std::string("forward kinematics failed: ") + toString(s));
   if (cfg_.shaping.enabled) Lambda_d_inv_ = cfg_.shaping.Lambda_d.llt().solve(Mat6::Identity());
   K_sqrt_ = symmetricSqrt(cfg_.impedance.K);
 }
@@ -58,20 +65,21 @@ Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired
   if (!q_desired.allFinite()) return Status::NonFinite;
   cfg_.posture.q_desired = q_desired;
   posture_from_state_ = false;
-  postureChanged();
-  return Status::Ok;
+  return postureChanged();
 }
 
-void Controller::postureChanged() noexcept {
+Status Controller::postureChanged() noexcept {
   q_ref_ = cfg_.posture.q_desired;
   qd_ref_.setZero();
-  if (!cfg_.posture.base_follows_task) return;
+  if (!cfg_.posture.base_follows_task) return Status::Ok;
   // ^V T_E at the desired arm posture: forward kinematics with the base at the origin.
   q_ref_.head<3>().setZero();
-  bodyPlacements(model_, data_, q_ref_);
+  const Status s = bodyPlacements(model_, data_, q_ref_);
+  q_ref_ = cfg_.posture.q_desired;
+  if (s != Status::Ok) return s;
   const Frame& f = model_.frames[cfg_.frame];
   X_VE_posture_ = data_.oMi[Model::kChassisBody].inverse() * (data_.oMi[f.body] * f.placement);
-  q_ref_ = cfg_.posture.q_desired;
+  return Status::Ok;
 }
 
 void Controller::planarBaseReference(const DesiredPose& desired, Vec3& p_V, double& yaw,
@@ -114,17 +122,29 @@ Status Controller::setStiffness(const Mat6& K) noexcept {
   return Status::Ok;
 }
 
+Status Controller::checkInput(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const Vec6* wrench_ext) noexcept {
+  const int nv = model_.nv;
+  if (q.size() != nv) return fail(Status::InvalidSize, "input q", static_cast<int>(q.size()));
+  if (qd.size() != nv) return fail(Status::InvalidSize, "input qd", static_cast<int>(qd.size()));
+  for (int i = 0; i < nv; ++i)
+    if (!std::isfinite(q[i])) return fail(Status::NonFinite, "input q", i);
+  for (int i = 0; i < nv; ++i)
+    if (!std::isfinite(qd[i])) return fail(Status::NonFinite, "input qd", i);
+  if (cfg_.shaping.enabled && !wrench_ext) return fail(Status::NotAvailable, "input wrench_ext (inertia shaping)");
+  if (wrench_ext)
+    for (int i = 0; i < 6; ++i)
+      if (!std::isfinite((*wrench_ext)[i])) return fail(Status::NonFinite, "input wrench_ext", i);
+  return Status::Ok;
+}
+
 Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                           const DesiredPose& desired, const Vec6* wrench_ext) noexcept {
   out_.limits = 0;
   out_.safe_output = false;
-  Status s = Status::Ok;
-  if (q.size() != model_.nv || qd.size() != model_.nv)
-    s = Status::InvalidSize;
-  else if (!q.allFinite() || !qd.allFinite() || (wrench_ext && !wrench_ext->allFinite()))
-    s = Status::NonFinite;
-  else if (cfg_.shaping.enabled && !wrench_ext)
-    s = Status::NotAvailable;
+  out_.fault = "";
+  out_.fault_index = -1;
+  Status s = checkInput(q, qd, wrench_ext);
   if (s == Status::Ok) s = runLaw(q, qd, desired, wrench_ext);
   if (s != Status::Ok) safeOutput(s);
   out_.status = s;
@@ -132,101 +152,27 @@ Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   return s;
 }
 
+// One cycle as named stages (the MuJoCo habit: mj_fwdPosition, mj_fwdVelocity,
+// ...); the first that fails names itself in ControllerOutput::fault.
 Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                           const DesiredPose& desired, const Vec6* wrench_ext) noexcept {
-  const int nv = model_.nv, nb = model_.n_base, o = ts_.offset, n = ts_.n;
   if (posture_from_state_) {
     cfg_.posture.q_desired = q;
     posture_from_state_ = false;
-    postureChanged();
+    if (const Status s = postureChanged(); s != Status::Ok) return fail(s, "posture reference");
   }
-  // The law needs no bias (C enters only through coriolisProduct); a velocity
-  // or position arm's admittance does.
-  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque;
-  if (Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame, need_bias); s != Status::Ok) return s;
-  q_valid_ = q;
-  have_valid_ = true;
-  // mu enters only as mu v (the feed-forward), and C only as C y: both come from
-  // O(n) products (coriolisProduct) instead of forming C and mu.
-  const bool need_mu = cfg_.feed_forward || cfg_.shaping.enabled;
   const bool has_base = cfg_.mode != Bodies::Arm;
-  TaskSpaceOptions opt = cfg_.task_space;
-  opt.with_mu = false;
-  opt.with_jdot = need_mu;
-  opt.with_nullspace = false;  // tau_n = -N (M grad V) as a product (nullspaceProject)
-  opt.jacobian_ready = true;   // computeAllTerms left the frame's Jacobian in data.J
-  if (Status s = computeTaskSpace(model_, data_, cfg_.frame, ts_, opt); s != Status::Ok) return s;
-  out_.condition = ts_.condition;
-  const Vec6 twist = data_.J * qd;  // the whole task-frame twist (the held bodies may still move)
-  if (Status s = poseError(data_.oMf[cfg_.frame], twist, desired, out_.error); s != Status::Ok) return s;
-  const Mat3& R = out_.error.R_SD;
-  // The admittance runs this cycle (at its own rate): it needs C_v qd_v, the base
-  // rows of C(q, qd) [qd_v; 0] (eq. 3.13), computed with mu v when both are due.
+  // The admittance runs this cycle (at its own rate, eq. 3.13).
   const bool admittance_now = has_base && cycle_ % cfg_.base_decimation == 0;
-  bool have_cv = false;
-  if (admittance_now) y_base_.head<3>() = qd.head<3>();  // its arm rows stay 0
   Vec6 mu_v = Vec6::Zero();
-  if (need_mu) {
-    // Feed-forward: mu v_t; inertia shaping: mu (J_x qd) = mu (x-tilde-dot + v_t). In S axes.
-    const Vec6 v_D = cfg_.shaping.enabled ? Vec6(out_.error.xd + out_.error.v_t) : out_.error.v_t;
-    Vec6 v_S;
-    v_S << R * v_D.head<3>(), R * v_D.tail<3>();
-    if (!v_S.isZero(0.0)) {
-      const Status s = admittance_now ? taskCoriolisProduct(model_, data_, ts_, v_S, mu_v, y_base_, c_base_)
-                                      : taskCoriolisProduct(model_, data_, ts_, v_S, mu_v);
-      if (s != Status::Ok) return s;
-      have_cv = admittance_now;
-    }
-  }
-
-  // Primary task (control law under 3.9, or 2.61 with inertia shaping).
-  const Mat6 Lambda_design = cfg_.shaping.enabled ? cfg_.shaping.Lambda_d : taskMatrixInD(R, ts_.Lambda);
-  if (cfg_.impedance.design == DampingDesign::Factorization) {
-    // Warm-started: about one Jacobi sweep a cycle (see kLambdaRootTolerance).
-    lambda_eigen_.compute(Lambda_design, kLambdaRootTolerance);
-    D_ = factorizationDampingFromRoots(lambda_eigen_.sqrtMatrix(), K_sqrt_, cfg_.impedance.xi);
-  } else {
-    D_ = doubleDiagonalizationDamping(Lambda_design, cfg_.impedance.K, cfg_.impedance.xi);
-  }
-  const Status law = cfg_.shaping.enabled
-                         ? impedanceTorqueShaped(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, Lambda_d_inv_,
-                                                 *wrench_ext, tau_sel_, &mu_v)
-                         : impedanceTorque(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, cfg_.feed_forward,
-                                           tau_sel_, &mu_v, &Lambda_design);
-  if (law != Status::Ok) return law;
-  // Secondary task (eqs. 3.11-3.12), not for the base alone (3 DOF, no redundancy).
-  if (cfg_.posture.enabled && cfg_.mode != Bodies::Base) {
-    if (cfg_.posture.base_follows_task) baseReference(q, desired);
-    if (Status s = nullspaceTorque(model_, data_, ts_, q, qd, q_ref_, cfg_.posture.kp.segment(o, n),
-                                   cfg_.posture.kd.segment(o, n), work_, tau_n_, &qd_ref_);
-        s != Status::Ok)
-      return s;
-    tau_sel_ += tau_n_;
-  }
-  out_.tau.setZero();
-  out_.tau.segment(o, n) = tau_sel_;
-  if (cfg_.mode == Bodies::Base) {  // the arm is held: gravity plus a joint-space PD to the posture
-    for (int j = nb; j < nv; ++j)
-      out_.tau[j] = data_.gravity[j] - cfg_.posture.kp[j] * (q[j] - cfg_.posture.q_desired[j]) -
-                    cfg_.posture.kd[j] * qd[j];
-  }
-
-  // Admittance interface of the base (eq. 3.13), at its own rate.
+  bool have_cv = false;
+  if (const Status s = modelTerms(q, qd, desired); s != Status::Ok) return s;
+  if (const Status s = feedForward(qd, admittance_now, mu_v, have_cv); s != Status::Ok) return fail(s, "feed-forward mu v");
+  if (const Status s = primaryTask(wrench_ext, mu_v); s != Status::Ok) return fail(s, "impedance law");
+  if (const Status s = secondaryTask(q, qd, desired); s != Status::Ok) return fail(s, "null-space posture task");
+  assembleTorques(q, qd);
   if (has_base) {
-    if (admittance_now) {
-      const double phi = q[2];
-      const Eigen::Vector3d damping_force = base_.dampingForce(phi, cfg_.base_virtual_damping);
-      if (!have_cv)
-        if (Status st = coriolisProduct(model_, data_, y_base_, c_base_); st != Status::Ok) return st;
-      if (Status st = admittanceAccelerationFrom(data_, c_base_.head<3>(), out_.tau.head<3>(),
-                                                 out_.base_acceleration, damping_force);
-          st != Status::Ok)
-        return st;
-      out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
-    }
-    out_.base_velocity = base_.velocity();
-    out_.base_twist = base_.bodyTwist(q[2]);
-    if (!model_.wheels.empty()) base_.wheelSpeeds(model_, q[2], out_.wheel_speeds);
+    if (const Status s = baseAdmittance(q, admittance_now, have_cv); s != Status::Ok) return fail(s, "base admittance");
   } else {
     out_.base_acceleration.setZero();
     out_.base_velocity.setZero();
@@ -234,14 +180,128 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
     out_.wheel_speeds.setZero();
   }
   limitArmTorques();
-  if (cfg_.arm_interface != ArmInterface::Torque && model_.armDofs() > 0) {
-    out_.limits |= arm_.step(model_, data_, out_.tau.tail(model_.armDofs()), cfg_.dt);
-    out_.arm_velocity = arm_.velocity();
-    out_.arm_position = arm_.position();
-  }
+  armInterface();
   if (!out_.tau.allFinite() || !out_.base_velocity.allFinite() || !out_.wheel_speeds.allFinite())
-    return Status::NonFinite;
+    return fail(Status::NonFinite, "output check");
   return Status::Ok;
+}
+
+Status Controller::fail(Status s, const char* stage, int index) noexcept {
+  out_.fault = stage;
+  out_.fault_index = index;
+  return s;
+}
+
+Status Controller::modelTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                              const DesiredPose& desired) noexcept {
+  // The law needs no bias (C enters only through coriolisProduct); a velocity
+  // or position arm's admittance does.
+  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque;
+  if (const Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame, need_bias); s != Status::Ok)
+    return fail(s, "model terms (computeAllTerms)");
+  q_valid_ = q;
+  have_valid_ = true;
+  // mu enters only as mu v (the feed-forward), and C only as C y: both come from
+  // O(n) products (coriolisProduct) instead of forming C and mu.
+  TaskSpaceOptions opt = cfg_.task_space;
+  opt.with_mu = false;
+  opt.with_jdot = cfg_.feed_forward || cfg_.shaping.enabled;
+  opt.with_nullspace = false;  // tau_n = -N (M grad V) as a product (nullspaceProject)
+  // computeAllTerms left the frame's Jacobian in data.J.
+  if (const Status s = computeTaskSpace(model_, data_, cfg_.frame, data_.J, ts_, opt); s != Status::Ok)
+    return fail(s, "task space");
+  out_.condition = ts_.condition;
+  const Vec6 twist = data_.J * qd;  // the whole task-frame twist (the held bodies may still move)
+  if (const Status s = poseError(data_.oMf[cfg_.frame], twist, desired, out_.error); s != Status::Ok)
+    return fail(s, "pose error (set point)");
+  return Status::Ok;
+}
+
+Status Controller::feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool admittance_now, Vec6& mu_v,
+                               bool& have_cv) noexcept {
+  // The admittance needs C_v qd_v, the base rows of C(q, qd) [qd_v; 0]
+  // (eq. 3.13): computed with mu v when both are due.
+  if (admittance_now) y_base_.head<3>() = qd.head<3>();  // its arm rows stay 0
+  if (!(cfg_.feed_forward || cfg_.shaping.enabled)) return Status::Ok;
+  // Feed-forward: mu v_t; inertia shaping: mu (J_x qd) = mu (x-tilde-dot + v_t). In S axes.
+  const Mat3& R = out_.error.R_SD;
+  const Vec6 v_D = cfg_.shaping.enabled ? Vec6(out_.error.xd + out_.error.v_t) : out_.error.v_t;
+  Vec6 v_S;
+  v_S << R * v_D.head<3>(), R * v_D.tail<3>();
+  if (v_S.isZero(0.0)) return Status::Ok;
+  const Status s = admittance_now ? taskCoriolisProduct(model_, data_, ts_, v_S, mu_v, y_base_, c_base_)
+                                  : taskCoriolisProduct(model_, data_, ts_, v_S, mu_v);
+  have_cv = admittance_now && s == Status::Ok;
+  return s;
+}
+
+Status Controller::primaryTask(const Vec6* wrench_ext, const Vec6& mu_v) noexcept {
+  // The control law under 3.9, or 2.61 with inertia shaping.
+  const Mat6 Lambda_design =
+      cfg_.shaping.enabled ? cfg_.shaping.Lambda_d : taskMatrixInD(out_.error.R_SD, ts_.Lambda);
+  if (cfg_.impedance.design == DampingDesign::Factorization) {
+    // Warm-started: about one Jacobi sweep a cycle (see kLambdaRootTolerance).
+    lambda_eigen_.compute(Lambda_design, kLambdaRootTolerance);
+    D_ = factorizationDampingFromRoots(lambda_eigen_.sqrtMatrix(), K_sqrt_, cfg_.impedance.xi);
+  } else {
+    D_ = doubleDiagonalizationDamping(Lambda_design, cfg_.impedance.K, cfg_.impedance.xi);
+  }
+  return cfg_.shaping.enabled
+             ? impedanceTorqueShaped(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, Lambda_d_inv_, *wrench_ext,
+                                     tau_sel_, &mu_v)
+             : impedanceTorque(model_, data_, ts_, out_.error, cfg_.impedance.K, D_, cfg_.feed_forward, tau_sel_,
+                               &mu_v, &Lambda_design);
+}
+
+Status Controller::secondaryTask(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                 const DesiredPose& desired) noexcept {
+  // Eqs. 3.11-3.12, not for the base alone (3 DOF, no redundancy).
+  if (!cfg_.posture.enabled || cfg_.mode == Bodies::Base) return Status::Ok;
+  if (cfg_.posture.base_follows_task) baseReference(q, desired);
+  const int o = ts_.offset, n = ts_.n;
+  if (const Status s = nullspaceTorque(model_, data_, ts_, q, qd, q_ref_, cfg_.posture.kp.segment(o, n),
+                                       cfg_.posture.kd.segment(o, n), work_, tau_n_, &qd_ref_);
+      s != Status::Ok)
+    return s;
+  tau_sel_ += tau_n_;
+  return Status::Ok;
+}
+
+void Controller::assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  out_.tau.setZero();
+  out_.tau.segment(ts_.offset, ts_.n) = tau_sel_;
+  if (cfg_.mode != Bodies::Base) return;
+  // The arm is held: gravity plus a joint-space PD to the posture.
+  for (int j = model_.n_base; j < model_.nv; ++j)
+    out_.tau[j] = data_.gravity[j] - cfg_.posture.kp[j] * (q[j] - cfg_.posture.q_desired[j]) - cfg_.posture.kd[j] * qd[j];
+}
+
+Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now,
+                                  bool have_cv) noexcept {
+  // The admittance interface of the base (eq. 3.13), at its own rate.
+  const double phi = q[2];
+  if (admittance_now) {
+    const Eigen::Vector3d damping_force = base_.dampingForce(phi, cfg_.base_virtual_damping);
+    if (!have_cv)
+      if (const Status s = coriolisProduct(model_, data_, y_base_, c_base_); s != Status::Ok) return s;
+    if (const Status s = admittanceAccelerationFrom(data_, c_base_.head<3>(), out_.tau.head<3>(),
+                                                    out_.base_acceleration, damping_force);
+        s != Status::Ok)
+      return s;
+    out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
+  }
+  out_.base_velocity = base_.velocity();
+  out_.base_twist = base_.bodyTwist(phi);
+  if (!model_.wheels.empty()) return base_.wheelSpeeds(model_, phi, out_.wheel_speeds);
+  return Status::Ok;
+}
+
+void Controller::armInterface() noexcept {
+  if (cfg_.arm_interface == ArmInterface::Torque || model_.armDofs() == 0) return;
+  out_.limits |= arm_.step(model_, data_, out_.tau.tail(model_.armDofs()), cfg_.dt);
+  out_.arm_velocity = arm_.velocity();
+  out_.arm_position = arm_.position();
 }
 
 void Controller::limitArmTorques() noexcept {

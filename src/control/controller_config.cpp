@@ -2,7 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
+#include "omniwbc/core/text.hpp"
 
 #include "omniwbc/core/error.hpp"
 
@@ -18,7 +18,7 @@ bool spd(const Mat6& A) {
 }
 void fillVector(Eigen::VectorXd& v, int n, double value, const std::string& field) {
   if (v.size() == 0) v = Eigen::VectorXd::Constant(n, value);
-  require(v.size() == n, field, fmt::format("has {} entries, the model has {} coordinates", v.size(), n));
+  require(v.size() == n, field, cat("has ", v.size(), " entries, the model has ", n, " coordinates"));
   require(v.allFinite() && (v.array() >= 0).all(), field, "entries must be finite and >= 0");
 }
 }  // namespace
@@ -29,7 +29,7 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
     require(model.n_base == Model::kBaseDofs, "mode", "base and whole-body modes need a mobile base");
   require(model.armDofs() > 0 || c.mode == Bodies::Base, "mode", "arm and whole-body modes need an arm");
   if (c.frame < 0) c.frame = c.mode == Bodies::Base ? model.vehicle_frame : model.tool_frame;
-  require(c.frame >= 0 && c.frame < nf, "frame", fmt::format("index {} out of range (0..{})", c.frame, nf - 1));
+  require(c.frame >= 0 && c.frame < nf, "frame", cat("index ", c.frame, " out of range (0..", nf - 1, ")"));
   require(std::isfinite(c.dt) && c.dt > 0, "dt", "must be positive");
   require(spd(c.impedance.K), "impedance.K", "must be symmetric positive definite");
   require(c.impedance.xi.allFinite() && (c.impedance.xi.array() > 0).all(), "impedance.xi", "must be positive");
@@ -40,7 +40,7 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
           "needs the whole-body mode of a mobile manipulator");
   if (c.posture.q_desired.size() != 0) {
     require(c.posture.q_desired.size() == model.nv, "posture.q_desired",
-            fmt::format("has {} entries, the model has {} coordinates", c.posture.q_desired.size(), model.nv));
+            cat("has ", c.posture.q_desired.size(), " entries, the model has ", model.nv, " coordinates"));
     require(c.posture.q_desired.allFinite(), "posture.q_desired", "not finite");
   }
   require((c.base_limits.v_max.array() > 0).all() && (c.base_limits.a_max.array() > 0).all(), "base_limits",

@@ -90,7 +90,7 @@ Status nullspaceTorque(const Model& model, const Data& data, const TaskSpace& ts
   if (ts.has_N) {
     tau.noalias() = -ts.N * work;
   } else {
-    nullspaceProject(ts, work, tau);
+    if (const Status s = nullspaceProject(ts, work, tau); s != Status::Ok) return s;
     tau = -tau;
   }
   return Status::Ok;

@@ -10,7 +10,7 @@
 //   C_kj = (Ic_k S_k) . S-dot_j + (Bc_k^T S_k) . S_j (k a descendant of j)
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
-#include "spatial_kinematics.hpp"
+#include "omniwbc/dynamics/spatial_kinematics.hpp"
 
 namespace omniwbc {
 

@@ -4,7 +4,7 @@
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
 #include "small_cholesky.hpp"
-#include "spatial_kinematics.hpp"
+#include "omniwbc/dynamics/spatial_kinematics.hpp"
 
 namespace omniwbc {
 

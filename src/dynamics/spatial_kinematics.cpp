@@ -1,4 +1,4 @@
-#include "spatial_kinematics.hpp"
+#include "omniwbc/dynamics/spatial_kinematics.hpp"
 
 namespace omniwbc::detail {
 

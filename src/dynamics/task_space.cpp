@@ -101,14 +101,30 @@ void zeroOutputs(TaskSpace& ts) {
 
 Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
                         const TaskSpaceOptions& opt) noexcept {
-  if (!opt.jacobian_ready)
-    if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size())) {
+    zeroOutputs(ts);
+    return Status::UnknownIndex;
+  }
+  if (const Status s = frameJacobian(model, data, frame, data.J); s != Status::Ok) return s;
+  return computeTaskSpace(model, data, frame, data.J, ts, opt);
+}
+
+Status computeTaskSpace(const Model& model, Data& data, int frame, const Eigen::Ref<const Matrix6X>& J,
+                        TaskSpace& ts, const TaskSpaceOptions& opt) noexcept {
   ts.has_N = false;
-  if (ts.n != selectionSize(model, ts.bodies) || ts.n == 0) {
+  if (frame < 0 || frame >= static_cast<int>(model.frames.size())) {
+    zeroOutputs(ts);
+    return Status::UnknownIndex;
+  }
+  if (J.cols() != model.nv || ts.n != selectionSize(model, ts.bodies) || ts.n == 0) {
     zeroOutputs(ts);
     return Status::InvalidSize;
   }
-  ts.J = data.J.middleCols(ts.offset, ts.n);
+  if (!J.allFinite()) {
+    zeroOutputs(ts);
+    return Status::NonFinite;
+  }
+  ts.J = J.middleCols(ts.offset, ts.n);
   const Status factored =
       detail::withSmallSize(ts.n, [&]<int N>() { return factorAndProject<N>(data, ts); });
   if (factored != Status::Ok) {

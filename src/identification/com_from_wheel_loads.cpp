@@ -6,7 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <Eigen/LU>
-#include <fmt/format.h>
+#include "omniwbc/core/text.hpp"
 
 #include "omniwbc/core/error.hpp"
 
@@ -117,7 +117,7 @@ void checkExperiment(const WheelLoadExperiment& e) {
   int level = 0, tilted = 0;
   for (const auto& ph : e.phases) {
     const std::string where = e.source + ": phase '" + ph.name + "'";
-    if (ph.readings.size() != nw) throw Error(where, fmt::format("loads for {} wheels, expected {}", ph.readings.size(), nw));
+    if (ph.readings.size() != nw) throw Error(where, cat("loads for ", ph.readings.size(), " wheels, expected ", nw));
     int loaded = 0;
     for (std::size_t w = 0; w < nw; ++w) {
       if (ph.readings[w].empty()) throw Error(where + " wheel '" + e.wheel_names[w] + "'", "no reading");

@@ -1,8 +1,15 @@
 #include "omniwbc/model/model.hpp"
 
+#include "omniwbc/core/error.hpp"
+
 #include "omniwbc/model/data.hpp"
 
 namespace omniwbc {
+
+const Model& modelOf(const ModelPtr& model, const char* who) {
+  if (!model) throw Error(who, "no model (null ModelPtr)");
+  return *model;
+}
 
 int Model::frameId(std::string_view frame_name) const {
   for (std::size_t i = 0; i < frames.size(); ++i)
@@ -36,5 +43,28 @@ Data::Data(const Model& model)
       bias(Eigen::VectorXd::Zero(model.nv)), gravity(Eigen::VectorXd::Zero(model.nv)),
       qdd(Eigen::VectorXd::Zero(model.nv)), tmp(Eigen::VectorXd::Zero(model.nv)),
       M_factor(Eigen::MatrixXd::Zero(model.nv, model.nv)), M_inv_diag(Eigen::VectorXd::Zero(model.nv)) {}
+
+Status check(const Model& model, const Data& data) noexcept {
+  const auto nv = static_cast<std::size_t>(model.nv);
+  if (model.nv < 0 || model.n_base < 0 || model.n_base > model.nv) return Status::InvalidSize;
+  // The model's arrays (a hand-edited Model must keep them consistent).
+  if (model.parent.size() != nv || model.joint_placement.size() != nv || model.joint_type.size() != nv ||
+      model.joint_axis.size() != nv || model.body_inertia.size() != nv || model.limits.size() != nv ||
+      model.support.size() != nv || model.joint_names.size() != nv || model.body_names.size() != nv)
+    return Status::InvalidSize;
+  for (std::size_t i = 0; i < nv; ++i)
+    if (model.parent[i] >= static_cast<int>(i) || model.parent[i] < -1) return Status::UnknownIndex;
+  for (const Frame& f : model.frames)
+    if (f.body < 0 || f.body >= model.nv) return Status::UnknownIndex;
+  // The workspace.
+  if (data.oMi.size() != nv || data.axis.size() != nv || data.omega.size() != nv || data.vel.size() != nv ||
+      data.oMf.size() != model.frames.size() || data.J.cols() != model.nv || data.S.size() != nv ||
+      data.v.size() != nv || data.a.size() != nv || data.f.size() != nv || data.Sdot.size() != nv ||
+      data.Iw.size() != nv || data.Ic.size() != nv || data.M.rows() != model.nv || data.M.cols() != model.nv ||
+      data.C.rows() != model.nv || data.tau.size() != model.nv || data.bias.size() != model.nv ||
+      data.gravity.size() != model.nv || data.qdd.size() != model.nv)
+    return Status::InvalidSize;
+  return Status::Ok;
+}
 
 }  // namespace omniwbc

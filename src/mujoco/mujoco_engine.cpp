@@ -7,7 +7,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
 #include "omniwbc/mujoco/mujoco_messages.hpp"
 
@@ -31,7 +31,7 @@ int need(const mjModel* m, mjtObj type, const std::string& name, const char* wha
 
 }  // namespace
 
-mjModel* loadMjcfText(const std::string& xml, const std::string& name) {
+MjModelHandle loadMjcfText(const std::string& xml, const std::string& name) {
   mujoco::installHandlers();
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
@@ -40,14 +40,17 @@ mjModel* loadMjcfText(const std::string& xml, const std::string& name) {
     throw Error(name, "MuJoCo's virtual file system refused the model");
   std::memcpy(vfs->filedata[mj_findFileVFS(vfs.get(), file.c_str())], xml.data(), xml.size());
   char err[1024] = "";
-  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), err, sizeof err);
+  MjModelHandle m(mj_loadXML(file.c_str(), vfs.get(), err, sizeof err));
   mj_deleteVFS(vfs.get());
   if (!m) throw Error(name, std::string("MuJoCo could not load the generated MJCF: ") + err);
   return m;
 }
 
-MujocoEngine::MujocoEngine(const Model& model, const Scenario& scenario)
-    : model_(model), cfg_(scenario.mujoco), dt_(scenario.plant.dt),
+MujocoEngine::MujocoEngine(ModelPtr model, const Scenario& scenario)
+    : MujocoEngine(modelOf(model, "MujocoEngine"), model, scenario) {}
+
+MujocoEngine::MujocoEngine(const Model& model, ModelPtr owner, const Scenario& scenario)
+    : owner_(std::move(owner)), model_(model), cfg_(scenario.mujoco), dt_(scenario.plant.dt),
       divergence_speed_(scenario.plant.divergence_speed),
       odometry_(scenario.mujoco.base_pose == ScenarioMujoco::BasePose::Odometry) {
   if (model.n_base != Model::kBaseDofs) throw Error(scenario.source, "the MuJoCo engine needs a mobile base");
@@ -59,38 +62,34 @@ MujocoEngine::MujocoEngine(const Model& model, const Scenario& scenario)
     throw Error(scenario.source + ": mujoco", e.what());
   }
   m_ = loadMjcfText(xml_, model.name);
-  bool made = mujoco::guarded([&] { d_ = mj_makeData(m_); });
+  bool made = mujoco::guarded([&] { d_.reset(mj_makeData(m_.get())); });
   if (!made || !d_) {
-    mj_deleteModel(m_);
     throw Error(scenario.source + ": mujoco", std::string("mj_makeData failed: ") + mujoco::threadGuard().error);
   }
-  const int fj = need(m_, mjOBJ_JOINT, MecanumMjcfNames::kFreeJoint, "joint");
+  const int fj = need(m_.get(), mjOBJ_JOINT, MecanumMjcfNames::kFreeJoint, "joint");
   free_qpos_ = m_->jnt_qposadr[fj];
   free_dof_ = m_->jnt_dofadr[fj];
   for (int i = model.n_base; i < model.nv; ++i) {
-    const int j = need(m_, mjOBJ_JOINT, model.joint_names[i], "joint");
+    const int j = need(m_.get(), mjOBJ_JOINT, model.joint_names[i], "joint");
     arm_qpos_.push_back(m_->jnt_qposadr[j]);
     arm_dof_.push_back(m_->jnt_dofadr[j]);
-    arm_act_.push_back(need(m_, mjOBJ_ACTUATOR, model.joint_names[i], "actuator"));
+    arm_act_.push_back(need(m_.get(), mjOBJ_ACTUATOR, model.joint_names[i], "actuator"));
   }
   for (const MecanumWheel& w : model.wheels) {
-    wheel_dof_.push_back(m_->jnt_dofadr[need(m_, mjOBJ_JOINT, w.name, "joint")]);
-    wheel_act_.push_back(need(m_, mjOBJ_ACTUATOR, w.name, "actuator"));
+    wheel_dof_.push_back(m_->jnt_dofadr[need(m_.get(), mjOBJ_JOINT, w.name, "joint")]);
+    wheel_act_.push_back(need(m_.get(), mjOBJ_ACTUATOR, w.name, "actuator"));
     // A motor behind joint damping kv takes kv w_cmd; a velocity actuator takes w_cmd.
     wheel_gain_.push_back(m_->actuator_biastype[wheel_act_.back()] == mjBIAS_NONE ? m_->dof_damping[wheel_dof_.back()]
                                                                                    : 1.0);
   }
-  const int chassis = need(m_, mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
+  const int chassis = need(m_.get(), mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
   for (int i = 0; i < model.nv; ++i)
-    body_of_.push_back(i <= Model::kChassisBody ? chassis : need(m_, mjOBJ_BODY, model.body_names[i], "body"));
+    body_of_.push_back(i <= Model::kChassisBody ? chassis : need(m_.get(), mjOBJ_BODY, model.body_names[i], "body"));
   q_ = qd_ = q_odo_ = qd_odo_ = Eigen::VectorXd::Zero(model.nv);
   wheel_speed_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
 }
 
-MujocoEngine::~MujocoEngine() {
-  if (d_) mj_deleteData(d_);
-  if (m_) mj_deleteModel(m_);
-}
+MujocoEngine::~MujocoEngine() = default;
 
 Eigen::Vector2d MujocoEngine::chassisTilt() const noexcept {
   const mjtNum* q = d_->qpos + free_qpos_ + 3;
@@ -120,7 +119,7 @@ void MujocoEngine::placeBase(const Eigen::VectorXd& q, const Eigen::VectorXd& qd
 
 bool MujocoEngine::stepPhysics(int steps) noexcept {
   for (int k = 0; k < steps; ++k) {
-    if (!mujoco::guarded([&] { mj_step(m_, d_); })) {
+    if (!mujoco::guarded([&] { mj_step(m_.get(), d_.get()); })) {
       fault_ = fmt::format("MuJoCo error: {}", mujoco::threadGuard().error);
       return false;
     }
@@ -139,7 +138,7 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   if (q.size() != model_.nv || qd.size() != model_.nv) return Status::InvalidSize;
   if (!q.allFinite() || !qd.allFinite()) return Status::NonFinite;
   fault_.clear();
-  mj_resetData(m_, d_);
+  mj_resetData(m_.get(), d_.get());
   bad_qacc_ = 0;
   const mjtNum level[4] = {1, 0, 0, 0};
   const Eigen::VectorXd still = Eigen::VectorXd::Zero(model_.nv);
@@ -163,7 +162,7 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   mju_zero(d_->act, m_->na);
   placeBase(q, qd, z, tilt);
   d_->time = 0;
-  if (!mujoco::guarded([&] { mj_forward(m_, d_); })) {
+  if (!mujoco::guarded([&] { mj_forward(m_.get(), d_.get()); })) {
     fault_ = fmt::format("MuJoCo error: {}", mujoco::threadGuard().error);
     return Status::NonFinite;
   }
@@ -201,7 +200,8 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
     d_->ctrl[wheel_act_[i]] = wheels ? wheel_gain_[i] * in.wheel_speeds[static_cast<Eigen::Index>(i)] : 0.0;
   for (int j = 0; j < model_.armDofs(); ++j) d_->ctrl[arm_act_[j]] = in.tau[nb + j];  // ctrlrange clips
   mju_zero(d_->xfrc_applied, 6 * m_->nbody);
-  for (const AppliedWrench& w : in.wrenches) {
+  for (std::size_t i = 0; i < in.n_wrenches; ++i) {
+    const AppliedWrench& w = in.wrenches[i];
     const int b = body_of_[static_cast<std::size_t>(w.body)];
     // The point in S from MuJoCo's own body pose; the moment about the body's COM.
     mjtNum p[3];
@@ -229,7 +229,7 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
   if (odometry_) {
     // Dead reckoning from the wheel speeds (eq. 2.30's least-squares inverse).
     Eigen::Vector3d twist;
-    bodyTwistFromWheelSpeeds(model_, wheel_speed_, twist);
+    if (bodyTwistFromWheelSpeeds(model_, wheel_speed_, twist) != Status::Ok) twist.setZero();  // finite speeds: cannot fail
     qd_odo_.head<3>() = baseRatesFromBodyTwist(q_odo_[2], twist);
     q_odo_.head<3>() += dt_ * qd_odo_.head<3>();
     q_odo_.tail(model_.armDofs()) = q_.tail(model_.armDofs());
@@ -238,7 +238,7 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
   return Status::Ok;
 }
 
-std::unique_ptr<Engine> makeMujocoEngine(const Model& model, const Scenario& scenario) {
+std::unique_ptr<Engine> makeMujocoEngine(const ModelPtr& model, const Scenario& scenario) {
   return std::make_unique<MujocoEngine>(model, scenario);
 }
 

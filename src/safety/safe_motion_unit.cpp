@@ -42,9 +42,13 @@ Bodies smuSelection(SmuRow row) noexcept {
   }
 }
 
-SafeMotionUnit::SafeMotionUnit(const Model& model, std::vector<PointOfInterest> pois, SafetyCurveSet curves,
+SafeMotionUnit::SafeMotionUnit(ModelPtr model, std::vector<PointOfInterest> pois, SafetyCurveSet curves,
                                SafetyConfig config)
-    : model_(model), pois_(std::move(pois)), curves_(std::move(curves)), cfg_(config), data_(model),
+    : SafeMotionUnit(modelOf(model, "SafeMotionUnit"), model, std::move(pois), std::move(curves), config) {}
+
+SafeMotionUnit::SafeMotionUnit(const Model& model, ModelPtr owner, std::vector<PointOfInterest> pois,
+                               SafetyCurveSet curves, SafetyConfig config)
+    : owner_(std::move(owner)), model_(model), pois_(std::move(pois)), curves_(std::move(curves)), cfg_(config), data_(model),
       ts_base_(model, model.n_base > 0 ? Bodies::Base : Bodies::Arm), ts_arm_(model, Bodies::Arm),
       ts_whole_(model, Bodies::Whole), J_(6, model.nv), qd_(Eigen::VectorXd::Zero(model.nv)),
 
@@ -63,7 +67,7 @@ SafeMotionUnit::SafeMotionUnit(const Model& model, std::vector<PointOfInterest> 
     const SafetyCurve* c = curves_.find(p.primitive, p.region);
     if (!c)
       throw Error(where, std::string("no safety curve for primitive '") + toString(p.primitive) + "' and region '" +
-                             p.region + "'");
+                             toString(p.region) + "'");
     curve_of_.push_back(c);
   }
   for (PointOfInterest& p : pois_)
@@ -106,10 +110,9 @@ Status SafeMotionUnit::evaluate(const SafetyRequest& req, SafetyResponse& res) n
   TaskSpaceOptions opt;
   opt.with_mu = false;
   opt.with_nullspace = false;
-  opt.jacobian_ready = true;
-  if (computeTaskSpace(model_, data_, frame, moving, opt) != Status::Ok) {
+  if (computeTaskSpace(model_, data_, frame, data_.J, moving, opt) != Status::Ok) {
     opt.damping = 1e-3;  // near a singularity: the robust mode keeps the mapping bounded
-    if (Status s = computeTaskSpace(model_, data_, frame, moving, opt); s != Status::Ok) return fail(s);
+    if (Status s = computeTaskSpace(model_, data_, frame, data_.J, moving, opt); s != Status::Ok) return fail(s);
   }
   if (base_given) {
     // The base as the set point moves it; the arm makes up the rest of the twist.

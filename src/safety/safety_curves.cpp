@@ -2,59 +2,34 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
-#include <fmt/format.h>
-
-#include "../description/yaml_reader.hpp"
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/core/text.hpp"
 
 namespace omniwbc {
-
-const char* toString(ContactPrimitive p) noexcept {
-  switch (p) {
-    case ContactPrimitive::Any: return "any";
-    case ContactPrimitive::Sphere: return "sphere";
-    case ContactPrimitive::Edge: return "edge";
-    case ContactPrimitive::Wedge: return "wedge";
-    case ContactPrimitive::Flat: return "flat";
-  }
-  return "?";
-}
 
 const std::vector<BodyRegionLimits>& isoTs15066Regions() {
   // ISO/TS 15066:2016 Annex A, quasi-static F_max, effective spring constant
   // k (N/mm in the table -> N/m here) and effective mass of the region
   // (../shared/reference/robot-facts.md).
   static const std::vector<BodyRegionLimits> table = {
-      {"skull", 130, 150e3, 4.4},     {"face", 65, 75e3, 4.4},         {"neck", 150, 50e3, 1.2},
-      {"back", 210, 35e3, 40},        {"chest", 140, 25e3, 40},        {"abdomen", 110, 10e3, 40},
-      {"pelvis", 180, 25e3, 40},      {"upper_arm", 150, 30e3, 3},     {"lower_arm", 160, 40e3, 2},
-      {"hand", 140, 75e3, 0.6},       {"thigh", 220, 50e3, 75},        {"lower_leg", 130, 60e3, 75},
+      {BodyRegion::Skull, 130, 150e3, 4.4},    {BodyRegion::Face, 65, 75e3, 4.4},
+      {BodyRegion::Neck, 150, 50e3, 1.2},      {BodyRegion::Back, 210, 35e3, 40},
+      {BodyRegion::Chest, 140, 25e3, 40},      {BodyRegion::Abdomen, 110, 10e3, 40},
+      {BodyRegion::Pelvis, 180, 25e3, 40},     {BodyRegion::UpperArm, 150, 30e3, 3},
+      {BodyRegion::LowerArm, 160, 40e3, 2},    {BodyRegion::Hand, 140, 75e3, 0.6},
+      {BodyRegion::Thigh, 220, 50e3, 75},      {BodyRegion::LowerLeg, 130, 60e3, 75},
   };
   return table;
 }
 
-bool isBodyRegion(const std::string& name) {
+SafetyCurve SafetyCurve::iso(BodyRegion region, double transient_factor) {
   for (const auto& r : isoTs15066Regions())
-    if (name == r.name) return true;
-  return false;
-}
-
-std::string bodyRegionNames() {
-  std::string s;
-  for (const auto& r : isoTs15066Regions()) s += (s.empty() ? "" : ", ") + std::string(r.name);
-  return s;
-}
-
-SafetyCurve SafetyCurve::iso(const std::string& region, double transient_factor) {
-  for (const auto& r : isoTs15066Regions())
-    if (region == r.name) {
+    if (region == r.region) {
       if (!(transient_factor >= 1.0 && transient_factor <= 2.0))
-        throw Error("safety curve iso/" + region, "transient_factor must be in [1, 2]");
+        throw Error(cat("safety curve iso/", toString(region)), "transient_factor must be in [1, 2]");
       SafetyCurve c;
-      c.name = "iso_ts_15066/" + region;
+      c.name = cat("iso_ts_15066/", toString(region));
       c.region = region;
       c.source = transient_factor == 1.0 ? "ISO/TS 15066 Annex A, quasi-static" : "ISO/TS 15066 Annex A, transient";
       c.F_ = transient_factor * r.F_max;
@@ -62,7 +37,7 @@ SafetyCurve SafetyCurve::iso(const std::string& region, double transient_factor)
       c.m_H_ = r.m_H;
       return c;
     }
-  throw Error("safety curve", "unknown body region '" + region + "' (" + bodyRegionNames() + ")");
+  throw Error("safety curve", cat("no ISO/TS 15066 row for body region ", static_cast<int>(region)));
 }
 
 SafetyCurve SafetyCurve::table(std::vector<double> masses, std::vector<double> speeds, const std::string& where) {
@@ -70,12 +45,11 @@ SafetyCurve SafetyCurve::table(std::vector<double> masses, std::vector<double> s
     throw Error(where, "needs at least 2 points, one speed per mass");
   for (std::size_t i = 0; i < masses.size(); ++i) {
     if (!std::isfinite(masses[i]) || !(masses[i] > 0) || !std::isfinite(speeds[i]) || !(speeds[i] > 0))
-      throw Error(where, fmt::format("point {}: mass and speed must be positive and finite", i));
+      throw Error(where, cat("point ", i, ": mass and speed must be positive and finite"));
     if (i > 0 && !(masses[i] > masses[i - 1]))
-      throw Error(where, fmt::format("point {}: masses must increase strictly (sorted)", i));
+      throw Error(where, cat("point ", i, ": masses must increase strictly (sorted)"));
     if (i > 0 && speeds[i] > speeds[i - 1])
-      throw Error(where, fmt::format("point {}: the speed increases with the mass ({} > {} m/s); a safety curve "
-                                     "must not increase", i, speeds[i], speeds[i - 1]));
+      throw Error(where, cat("point ", i, ": the speed increases with the mass (", speeds[i], " > ", speeds[i - 1], " m/s); a safety curve must not increase"));
   }
   SafetyCurve c;
   c.is_iso_ = false;
@@ -119,7 +93,7 @@ double SafetyCurve::speed(double m) const noexcept {
   return h00 * v_[i] + h10 * h * slope_[i] + h01 * v_[i + 1] + h11 * h * slope_[i + 1];
 }
 
-const SafetyCurve* SafetyCurveSet::find(ContactPrimitive primitive, const std::string& region) const noexcept {
+const SafetyCurve* SafetyCurveSet::find(ContactPrimitive primitive, BodyRegion region) const noexcept {
   for (const SafetyCurve& c : curves_)
     if (c.primitive == primitive && c.region == region) return &c;
   for (const SafetyCurve& c : curves_)
@@ -129,59 +103,8 @@ const SafetyCurve* SafetyCurveSet::find(ContactPrimitive primitive, const std::s
 
 SafetyCurveSet isoTs15066Curves(double transient_factor) {
   SafetyCurveSet set;
-  for (const auto& r : isoTs15066Regions()) set.add(SafetyCurve::iso(r.name, transient_factor));
+  for (const auto& r : isoTs15066Regions()) set.add(SafetyCurve::iso(r.region, transient_factor));
   return set;
-}
-
-SafetyCurveSet loadSafetyCurvesYaml(const std::string& text, const std::string& source) {
-  const detail::YamlReader r(source);
-  const YAML::Node root = r.parse(text);
-  r.allowOnly(root, "", {"format", "iso_default", "transient_factor", "curves"});
-  if (root["format"] && r.text(root["format"], "format") != "omniwbc-safety-curves/1")
-    r.fail(root["format"], "format", "expected 'omniwbc-safety-curves/1'");
-  SafetyCurveSet set;
-  const YAML::Node curves = r.require(root, "curves", "");
-  r.requireSequence(curves, "curves");
-  for (std::size_t i = 0; i < curves.size(); ++i) {
-    const std::string p = fmt::format("curves[{}]", i);
-    const YAML::Node c = curves[i];
-    r.allowOnly(c, p, {"name", "primitive", "region", "source", "points"});
-    std::vector<double> m, v;
-    const YAML::Node pts = r.require(c, "points", p);
-    r.requireSequence(pts, p + ".points");
-    for (std::size_t k = 0; k < pts.size(); ++k) {
-      const std::string pp = fmt::format("{}.points[{}]", p, k);
-      if (!pts[k].IsSequence() || pts[k].size() != 2) r.fail(pts[k], pp, "must be [mass_kg, v_max_m_s]");
-      m.push_back(r.number(pts[k][0], pp + "[0]"));
-      v.push_back(r.number(pts[k][1], pp + "[1]"));
-    }
-    SafetyCurve curve = [&] {
-      try {
-        return SafetyCurve::table(m, v, "");
-      } catch (const Error& e) {
-        r.fail(pts, p + ".points", e.problem());
-      }
-    }();
-    curve.name = r.text(r.require(c, "name", p), p + ".name");
-    curve.region = r.text(r.require(c, "region", p), p + ".region");
-    if (!isBodyRegion(curve.region))
-      r.fail(c["region"], p + ".region", "unknown body region '" + curve.region + "' (" + bodyRegionNames() + ")");
-    curve.primitive = c["primitive"] ? r.primitive(c["primitive"], p + ".primitive") : ContactPrimitive::Any;
-    if (c["source"]) curve.source = r.text(c["source"], p + ".source");
-    set.add(std::move(curve));
-  }
-  const bool iso = root["iso_default"] && r.boolean(root["iso_default"], "iso_default");
-  const double factor = root["transient_factor"] ? r.number(root["transient_factor"], "transient_factor") : 1.0;
-  if (factor < 1.0 || factor > 2.0) r.fail(root["transient_factor"], "transient_factor", "must be in [1, 2]");
-  if (iso) {
-    const SafetyCurveSet defaults = isoTs15066Curves(factor);
-    for (const SafetyCurve& c : defaults.curves()) set.add(c);
-  }
-  return set;
-}
-
-SafetyCurveSet loadSafetyCurves(const std::string& path) {
-  return loadSafetyCurvesYaml(detail::readTextFile(path, "safety curve file"), path);
 }
 
 }  // namespace omniwbc

@@ -8,8 +8,10 @@
 
 namespace omniwbc {
 
-Plant::Plant(const Model& model, PlantConfig config)
-    : model_(model), cfg_(config), data_(model), q_(Eigen::VectorXd::Zero(model.nv)),
+Plant::Plant(ModelPtr model, PlantConfig config) : Plant(modelOf(model, "Plant"), model, config) {}
+
+Plant::Plant(const Model& model, ModelPtr owner, PlantConfig config)
+    : owner_(std::move(owner)), model_(model), cfg_(config), data_(model), q_(Eigen::VectorXd::Zero(model.nv)),
       qd_(Eigen::VectorXd::Zero(model.nv)), tau_applied_(Eigen::VectorXd::Zero(model.nv)),
       qd_next_(Eigen::VectorXd::Zero(model.nv)), rhs_(Eigen::VectorXd::Zero(model.armDofs())),
       arm_llt_(model.armDofs()) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-#include <fmt/format.h>
+#include "omniwbc/core/text.hpp"
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
@@ -30,9 +30,15 @@ std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 
 }  // namespace
 
-Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineFactory& engine)
-    : model_(model), scenario_(scenario), controller_(model, scenario.controller),
-      engine_(engine ? engine(model, scenario) : std::make_unique<BuiltinEngine>(model, plantOf(scenario))),
+Simulator::Simulator(ModelPtr model, const Scenario& scenario, const EngineFactory& engine)
+    : Simulator(modelOf(model, "Simulator"), model, scenario, engine) {}
+
+Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
+    : Simulator(modelOf(scenario.model, "Simulator (the scenario has no model)"), scenario.model, scenario, engine) {}
+
+Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine)
+    : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
+      engine_(engine ? engine(owner_, scenario) : std::make_unique<BuiltinEngine>(owner_, plantOf(scenario))),
       wrenches_(scenario.disturbances.size()),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {
@@ -42,14 +48,15 @@ Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineF
   for (const WrenchProfile& w : scenario.disturbances)
     if (w.body < 0 || w.body >= model.nv) throw Error(scenario.source, "disturbance on unknown link '" + w.link + "'");
   const int frame = controller_.config().frame;
-  forwardKinematics(model_, truth_, scenario.q0);
+  if (const Status s = forwardKinematics(model_, truth_, scenario.q0); s != Status::Ok)
+    throw Error(scenario.source, cat("start state: forward kinematics failed (", toString(s), ")"));
   const SE3& X0 = truth_.oMf[frame];
   trajectory_ = std::make_unique<ScenarioTrajectory>(scenario_, X0.p, Eigen::Quaterniond(X0.R));
   std::vector<std::string> poi_names;
   if (scenario.safety.enabled) {
     SafetyConfig cfg = scenario.safety.setup.config;
     cfg.reference_frame = frame;  // the SMU scales the controller's set point
-    smu_ = std::make_unique<SafeMotionUnit>(model, scenario.safety.setup.pois, scenario.safety.setup.curves, cfg);
+    smu_ = std::make_unique<SafeMotionUnit>(owner_, scenario.safety.setup.pois, scenario.safety.setup.curves, cfg);
     smu_response_ = smu_->makeResponse();
     smu_request_.moving = scenario.controller.mode;
     smu_request_.humans.resize(3, static_cast<Eigen::Index>(scenario.safety.humans.size()));
@@ -61,7 +68,7 @@ Simulator::Simulator(const Model& model, const Scenario& scenario, const EngineF
 
 void Simulator::updateTruth() {
   if (truth_current_) return;
-  forwardKinematics(model_, truth_, engine_->q());
+  check(forwardKinematics(model_, truth_, engine_->q()), "forward kinematics of the true state");
   truth_current_ = true;
 }
 
@@ -78,7 +85,7 @@ void Simulator::externalTorques(double t) {
     const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
     wrenches_[n_wrenches_++] = AppliedWrench{w.body, w.point, F};
     wrench_total_ += F;
-    wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_);
+    if (!check(wrenchTorques(model_, truth_, w.body, w.point, F, tau_one_), "disturbance torques")) tau_one_.setZero();
     tau_ext_ += tau_one_;
     if (w.body == task.body) {  // what a wrist force/torque sensor would read, moved to the task point
       const Vec3 p = truth_.oMi[w.body].act(w.point);
@@ -96,7 +103,8 @@ void Simulator::safetyStep(double t, const DesiredPose& nominal) {
   smu_request_.twist << nominal.v, nominal.w;
   for (std::size_t h = 0; h < scenario_.safety.humans.size(); ++h)
     smu_request_.humans.col(static_cast<Eigen::Index>(h)) = scenario_.safety.humans[h].at(t);
-  smu_->evaluate(smu_request_, smu_response_);  // bad input: scaling 0 (stop)
+  // Bad input gives scaling 0 (stop), counted in SimResult::safety_faults.
+  if (smu_->evaluate(smu_request_, smu_response_) != Status::Ok) ++safety_faults_;
 }
 
 void Simulator::clampWithinThreshold() {
@@ -114,7 +122,7 @@ void Simulator::recordSafety(double* row, double t) {
     const PoiReport& r = smu_response_.pois[i];
     const PointOfInterest& p = smu_->pois()[i];
     double* c = row + log_.poi.at + SimLog::kPoiColumns * static_cast<int>(i);
-    pointJacobian(model_, truth_, p.body, p.point, J_);
+    if (!check(pointJacobian(model_, truth_, p.body, p.point, J_), "POI Jacobian of the safety record")) J_.setZero();
     const Vec3 v_actual = J_.topRows<3>() * engine_->qd();
     c[0] = r.reflected_mass;
     c[1] = std::isfinite(r.v_safe) ? r.v_safe : 0.0;
@@ -150,10 +158,13 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   put(log_.desired_p, desired.p);
   const double dv[4] = {desired.q.w(), desired.q.x(), desired.q.y(), desired.q.z()};
   put(log_.desired_q, dv);
-  frameJacobian(model_, truth_, frame, J_);
+  if (!check(frameJacobian(model_, truth_, frame, J_), "task Jacobian of the log")) J_.setZero();
   const Vec6 twist = J_ * engine_->qd();
   PoseError e;
-  poseError(X, twist, desired, e);
+  if (!check(poseError(X, twist, desired, e), "pose error of the log")) {
+    e.x.setZero();
+    e.xd.setZero();
+  }
   put(log_.error, e.x);
   put(log_.error_rate, e.xd);
   put(log_.wrench, wrench_total_);  // summed by externalTorques for this instant
@@ -173,10 +184,11 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   const bool shaping = scenario_.controller.shaping.enabled;
   log_.values.clear();
   if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
+  fault_ = Status::Ok;
+  safety_faults_ = 0;
   if (const Status s0 = engine_->reset(scenario_.q0, scenario_.qd0); s0 != Status::Ok) {
-    res.end = SimResult::End::Diverged;
-    res.message = fmt::format("the {} engine refused the start state ({}): {}", engine_->name(), toString(s0),
-                              engine_->faultMessage());
+    res.end = SimResult::End::StartRefused;
+    res.message = cat("the ", engine_->name(), " engine refused the start state (", toString(s0), "): ", engine_->faultMessage());
     return res;
   }
   sensor_.reset(scenario_.q0, scenario_.qd0);
@@ -211,32 +223,38 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       base_cmd_hold_ = out.base_velocity;
       wheel_cmd_hold_ = out.wheel_speeds;
       if (s != Status::Ok && res.safe_output_cycles == 1)
-        res.message = fmt::format("controller safe output at t = {:.3f} s: {}", t, toString(s));
+        res.message = cat("controller safe output at t = ", fixed(t, 3), " s: ", toString(s));
     }
     if (record) {
       recordRow(t, desired);
       if (on_row) on_row(t);
     }
     res.end_time = t;
+    if (fault_ != Status::Ok) {
+      res.end = SimResult::End::ModelFault;
+      res.message = cat("model fault at t = ", fixed(t, 3), " s: ", fault_stage_, " (", toString(fault_), ")");
+      break;
+    }
     if (k == steps) break;
     if (smu_) {
       clock_.step(dt, smu_response_.scaling);
       clampWithinThreshold();
     }
     const EngineInput in{tau_hold_, base_cmd_hold_, wheel_cmd_hold_, tau_ext_,
-                         std::span<const AppliedWrench>(wrenches_.data(), n_wrenches_)};
+                         wrenches_.data(), n_wrenches_};
     const Status ps = engine_->step(in);
     if (ps != Status::Ok) {
       res.end = SimResult::End::Diverged;
       const std::string why = engine_->faultMessage();
-      res.message = fmt::format("diverged at t = {:.3f} s ({}{}{}): {}", t + dt, toString(ps), why.empty() ? "" : ", ",
-                                why, stateText(engine_->q(), engine_->qd()));
+      res.message = cat("diverged at t = ", fixed(t + dt, 3), " s (", toString(ps), why.empty() ? "" : ", ", why,
+                        "): ", stateText(engine_->q(), engine_->qd()));
       break;
     }
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
   }
   if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
   res.velocity_clips = engine_->velocityClips();
+  res.safety_faults = safety_faults_;
   if (progress) progress(1.0);
   res.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;

@@ -5,9 +5,14 @@
 namespace omniwbc {
 
 Vec3 rotationToRpy(const Mat3& R) {
-  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
-  const double roll = std::atan2(R(2, 1), R(2, 2));
+  // R = Rz(yaw) Ry(pitch) Rx(roll). Roll is solved from the yaw actually
+  // chosen, so at pitch = +-90 deg (where only roll -+ yaw is defined and the
+  // entries the usual atan2(R21, R22) reads are rounding noise) the three
+  // angles still give R back exactly.
   const double yaw = std::atan2(R(1, 0), R(0, 0));
+  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+  const double sy = std::sin(yaw), cy = std::cos(yaw);
+  const double roll = std::atan2(sy * R(0, 2) - cy * R(1, 2), cy * R(1, 1) - sy * R(0, 1));
   return {roll, pitch, yaw};
 }
 

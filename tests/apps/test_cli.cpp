@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/identification/inertial_identification.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
@@ -41,12 +41,12 @@ TEST(Cli, KinJsonMatchesTheLibrary) {
   Eigen::VectorXd q(10), qd(10);
   std::istringstream(kQ) >> q[0] >> q[1] >> q[2] >> q[3] >> q[4] >> q[5] >> q[6] >> q[7] >> q[8] >> q[9];
   std::istringstream(kQd) >> qd[0] >> qd[1] >> qd[2] >> qd[3] >> qd[4] >> qd[5] >> qd[6] >> qd[7] >> qd[8] >> qd[9];
-  forwardKinematics(m, d, q, qd);
+  EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
   const int f = m.frameId("panda_flange");
   Matrix6X J(6, 10);
-  frameJacobian(m, d, f, J);
+  EXPECT_EQ(frameJacobian(m, d, f, J), Status::Ok);
   Vec6 a;
-  frameJdotQd(m, d, f, qd, a);
+  EXPECT_EQ(frameJdotQd(m, d, f, qd, a), Status::Ok);
   for (int r6 = 0; r6 < 6; ++r6) {
     for (int c = 0; c < 10; ++c) EXPECT_DOUBLE_EQ(j["jacobian"][r6][c].template get<double>(), J(r6, c));
     EXPECT_DOUBLE_EQ(j["jdot_qd"][r6].template get<double>(), a[r6]);
@@ -156,8 +156,8 @@ TEST(CliExport, UrdfRoundTripKeepsTheKinematicsAndMasses) {
   std::mt19937 rng(3);
   for (int s = 0; s < 20; ++s) {
     const Eigen::VectorXd q = test::randomConfiguration(a, rng);
-    forwardKinematics(a, da, q);
-    forwardKinematics(b, db, q);
+    EXPECT_EQ(forwardKinematics(a, da, q), Status::Ok);
+    EXPECT_EQ(forwardKinematics(b, db, q), Status::Ok);
     EXPECT_LT((da.oMf[a.tool_frame].p - db.oMf[b.frameId("panda_tcp")].p).norm(), 1e-12);
     for (int i = 0; i < a.nv; ++i) EXPECT_NEAR(a.body_inertia[i].mass, b.body_inertia[i].mass, 1e-12);
   }
@@ -221,7 +221,7 @@ TEST(CliIdentify, InertiaRecoversAPayloadFromACsvLog) {
     f << "\n";
     f.precision(17);
     for (std::size_t k = 0; k < tr.t.size(); ++k) {
-      rnea(truth, d, tr.q[k], tr.qd[k], tr.qdd[k]);
+      EXPECT_EQ(rnea(truth, d, tr.q[k], tr.qd[k], tr.qdd[k]), Status::Ok);
       f << tr.t[k];
       const Eigen::VectorXd tau = d.tau;
       for (const Eigen::VectorXd* v : {&tr.q[k], &tr.qd[k], &tr.qdd[k], &tau})

@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/cli_runner.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/safety/safe_motion_unit.hpp"
@@ -21,8 +21,8 @@ TEST(CliSafety, ReflectedMassMatchesTheLibraryForEveryMovingSet) {
   Eigen::VectorXd q(m.nv);
   q << 0.3, -0.2, 0.7, 0.2, -0.5, 0.1, -2.0, 0.3, 1.7, 0.5;
   Data d(m);
-  forwardKinematics(m, d, q);
-  crba(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
+  EXPECT_EQ(crba(m, d, q), Status::Ok);
   const Frame& f = m.frames[m.frameId("panda_link4")];
   const Vec3 p = f.placement.act(Vec3(0.05, 0, 0)), u = d.oMi[f.body].R * (f.placement.R * Vec3(0, 1, 0));
   for (const auto& [moving, sel, row] : {std::tuple{"both", Bodies::Whole, "arm POI, arm + vehicle move: M, J_b"},

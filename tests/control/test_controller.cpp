@@ -9,7 +9,7 @@
 #include "omniwbc/control/impedance_law.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/sim/plant.hpp"
@@ -28,7 +28,7 @@ Eigen::VectorXd start(const Model& m, double phi = 0.0) {
 
 DesiredPose poseOf(const Model& m, const Eigen::VectorXd& q, int frame) {
   Data d(m);
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   DesiredPose p;
   p.p = d.oMf[frame].p;
   p.q = Eigen::Quaterniond(d.oMf[frame].R);
@@ -48,8 +48,8 @@ struct Trace {
 Trace run(const Model& m, ControllerConfig cfg, PlantConfig pc, Eigen::VectorXd q0, Eigen::VectorXd qd0,
           const std::function<DesiredPose(double)>& target, double seconds,
           const std::function<Vec3(double)>& force = [](double) { return Vec3::Zero(); }) {
-  Controller ctl(m, cfg);
-  Plant plant(m, pc);
+  Controller ctl(shareModel(m), cfg);
+  Plant plant(shareModel(m), pc);
   EXPECT_EQ(plant.reset(q0, qd0), Status::Ok);
   ctl.reset(q0, qd0);
   Trace tr;
@@ -69,8 +69,8 @@ Trace run(const Model& m, ControllerConfig cfg, PlantConfig pc, Eigen::VectorXd 
     Vec6 w = Vec6::Zero();
     w.head<3>() = force(t);
     Data& d = plant.data();
-    forwardKinematics(m, d, plant.q());
-    wrenchTorques(m, d, f.body, f.placement.p, w, tau_ext);
+    EXPECT_EQ(forwardKinematics(m, d, plant.q()), Status::Ok);
+    EXPECT_EQ(wrenchTorques(m, d, f.body, f.placement.p, w, tau_ext), Status::Ok);
     const Status ps = plant.step(out.tau, out.base_velocity, tau_ext);
     EXPECT_EQ(ps, Status::Ok) << "t = " << t;
     if (ps != Status::Ok) break;
@@ -224,8 +224,8 @@ TEST(Controller, SelfMotionDriftsWithoutThePostureTaskAndSettlesWithIt) {
   // Start with a velocity in the dynamically consistent null space of the tool task.
   Data d(m);
   TaskSpace ts(m, Bodies::Arm);
-  computeAllTerms(m, d, q0, Eigen::VectorXd::Zero(m.nv), m.tool_frame);
-  computeTaskSpace(m, d, m.tool_frame, ts, {0.0, 1e-3, false});
+  EXPECT_EQ(computeAllTerms(m, d, q0, Eigen::VectorXd::Zero(m.nv), m.tool_frame), Status::Ok);
+  EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, ts, {0.0, 1e-3, false}), Status::Ok);
   Eigen::VectorXd qd0 = Eigen::VectorXd::Zero(m.nv);
   Eigen::VectorXd v(7);
   v << 0.3, -0.2, 0.4, 0.1, -0.3, 0.2, 0.1;
@@ -252,8 +252,8 @@ TEST(Controller, NullSpaceTorqueMakesNoTaskForce) {
   std::mt19937 rng(3);
   for (int k = 0; k < 20; ++k) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
-    computeAllTerms(m, d, q, qd, m.tool_frame);
-    coriolisMatrix(m, d, q, qd);
+    EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
+    EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
     ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, ts), Status::Ok);
     Eigen::VectorXd work(m.nv), tau_n(m.nv);
     const Eigen::VectorXd kp = Eigen::VectorXd::Constant(m.nv, 80), kd = Eigen::VectorXd::Constant(m.nv, 30);
@@ -288,10 +288,10 @@ TEST(Controller, LimitClippingIsReported) {
   c.impedance.K = Mat6::Identity() * 5000;
   c.base_limits.v_max = Eigen::Vector3d(0.2, 0.2, 0.3);
   c.base_limits.a_max = Eigen::Vector3d(0.5, 0.5, 1.0);
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   ctl.reset(q0, Eigen::VectorXd::Zero(m.nv));
-  Plant plant(m);
-  plant.reset(q0, Eigen::VectorXd::Zero(m.nv));
+  Plant plant(shareModel(m));
+  EXPECT_EQ(plant.reset(q0, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   std::uint32_t seen = 0;
   Eigen::VectorXd prev = Eigen::VectorXd::Zero(m.nv), zero = Eigen::VectorXd::Zero(m.nv);
   bool first = true;
@@ -308,7 +308,7 @@ TEST(Controller, LimitClippingIsReported) {
     EXPECT_LE(std::abs(tw[1]), 0.2 + 1e-12);
     prev = out.tau;
     first = false;
-    plant.step(out.tau, out.base_velocity, zero);
+    EXPECT_EQ(plant.step(out.tau, out.base_velocity, zero), Status::Ok);
   }
   EXPECT_TRUE(seen & kTorqueRateClipped);
   EXPECT_TRUE(seen & kBaseVelocityClipped);
@@ -324,7 +324,7 @@ TEST(Controller, TorqueLimitIsReported) {
   c.mode = Bodies::Arm;
   c.limit_torque_rate = false;
   c.impedance.K = Mat6::Identity() * 5000;
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   ASSERT_EQ(ctl.update(q0, Eigen::VectorXd::Zero(m.nv), goal), Status::Ok);
   EXPECT_TRUE(ctl.output().limits & kTorqueClipped);
   for (int j = 3; j < m.nv; ++j) EXPECT_LE(std::abs(ctl.output().tau[j]), m.limits[j].tau_max);
@@ -334,13 +334,13 @@ TEST(Controller, BadInputGivesTheSafeOutputAndAStatus) {
   const Model m = loadDefaultRobot();
   ControllerConfig c = wholeBody(m);
   c.limit_torque_rate = false;
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   const Eigen::VectorXd q0 = start(m), zero = Eigen::VectorXd::Zero(m.nv);
   DesiredPose goal = poseOf(m, q0, m.tool_frame);
   goal.p.x() += 0.3;
   ASSERT_EQ(ctl.update(q0, zero, goal), Status::Ok);
   Data d(m);
-  gravityTorques(m, d, q0);
+  EXPECT_EQ(gravityTorques(m, d, q0), Status::Ok);
   auto expectSafe = [&](Status expected) {
     const ControllerOutput& out = ctl.output();
     EXPECT_EQ(out.status, expected);
@@ -378,17 +378,17 @@ TEST(Controller, BadConfigurationIsRejectedWithTheField) {
   ControllerConfig c = wholeBody(m);
   c.impedance.K(0, 0) = -1;
   try {
-    Controller ctl(m, c);
+    Controller ctl(shareModel(m), c);
     FAIL();
   } catch (const Error& e) {
     EXPECT_EQ(e.where(), "controller.impedance.K");
   }
   c = wholeBody(m);
   c.posture.kp = Eigen::VectorXd::Zero(4);
-  EXPECT_THROW({ Controller ctl(m, c); }, Error);
+  EXPECT_THROW({ Controller ctl(shareModel(m), c); }, Error);
   c = wholeBody(m);
   c.frame = 999;
-  EXPECT_THROW({ Controller ctl(m, c); }, Error);
+  EXPECT_THROW({ Controller ctl(shareModel(m), c); }, Error);
 }
 
 // Inertia shaping (eq. 2.61): at rest on target, the task acceleration under a
@@ -400,7 +400,7 @@ TEST(Controller, InertiaShapingGivesTheDesiredTaskInertia) {
   c.limit_torque = c.limit_torque_rate = false;
   c.shaping.enabled = true;
   c.shaping.Lambda_d = Vec6(5, 5, 5, 0.5, 0.5, 0.5).asDiagonal();
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   const Eigen::VectorXd q0 = start(m), zero = Eigen::VectorXd::Zero(m.nv);
   const DesiredPose goal = poseOf(m, q0, m.tool_frame);
   Vec6 F;
@@ -408,11 +408,11 @@ TEST(Controller, InertiaShapingGivesTheDesiredTaskInertia) {
   ASSERT_EQ(ctl.update(q0, zero, goal, &F), Status::Ok);
   Data d(m);
   Eigen::VectorXd tau_ext(m.nv);
-  forwardKinematics(m, d, q0);
+  EXPECT_EQ(forwardKinematics(m, d, q0), Status::Ok);
   const Frame& f = m.frames[m.tool_frame];
-  wrenchTorques(m, d, f.body, f.placement.p, F, tau_ext);
-  forwardDynamics(m, d, q0, zero, ctl.output().tau, tau_ext);  // torque base: tau_v acts
-  computeAllTerms(m, d, q0, zero, m.tool_frame);
+  EXPECT_EQ(wrenchTorques(m, d, f.body, f.placement.p, F, tau_ext), Status::Ok);
+  EXPECT_EQ(forwardDynamics(m, d, q0, zero, ctl.output().tau, tau_ext), Status::Ok);  // torque base: tau_v acts
+  EXPECT_EQ(computeAllTerms(m, d, q0, zero, m.tool_frame), Status::Ok);
   const Vec6 acc_S = d.J * d.qdd;  // J-dot qd = 0 at rest
   const Mat3 R = goal.q.toRotationMatrix();
   Vec6 acc_D, F_D;
@@ -430,25 +430,29 @@ TEST(Controller, UpdateIsAllocationFreeInEveryMode) {
     ControllerConfig c = wholeBody(m);
     c.mode = mode;
     c.arm_interface = mode == Bodies::Base ? ArmInterface::Torque : ArmInterface::Velocity;
-    Controller ctl(m, c);
+    Controller ctl(shareModel(m), c);
     DesiredPose goal = poseOf(m, q0, ctl.config().frame);
     goal.p.x() += 0.1;
-    ctl.update(q0, qd, goal);
+    EXPECT_EQ(ctl.update(q0, qd, goal), Status::Ok);
     Eigen::VectorXd bad = q0;
     bad[4] = NAN;
     test::AllocationScope scope;
-    for (int k = 0; k < 200; ++k) ctl.update(k == 100 ? bad : q0, qd, goal);
+    int refused = 0;
+    for (int k = 0; k < 200; ++k) refused += ctl.update(k == 100 ? bad : q0, qd, goal) != Status::Ok;
     EXPECT_EQ(scope.count(), 0u) << static_cast<int>(mode);
+    EXPECT_EQ(refused, 1) << "only the NaN state gives the safe output";
     EXPECT_TRUE(ctl.output().tau.allFinite());
   }
   ControllerConfig c = wholeBody(m);
   c.posture.base_follows_task = true;
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   const DesiredPose goal = poseOf(m, q0, ctl.config().frame);
-  ctl.update(q0, qd, goal);
+  EXPECT_EQ(ctl.update(q0, qd, goal), Status::Ok);
   test::AllocationScope scope;
-  for (int k = 0; k < 200; ++k) ctl.update(q0, qd, goal);
+  int refused = 0;
+  for (int k = 0; k < 200; ++k) refused += ctl.update(q0, qd, goal) != Status::Ok;
   EXPECT_EQ(scope.count(), 0u) << "base_follows_task";
+  EXPECT_EQ(refused, 0);
 }
 
 TEST(Controller, BaseFollowsTaskReferenceIsTheBasePoseThatPutsTheToolOnTheSetPoint) {
@@ -465,23 +469,23 @@ TEST(Controller, BaseFollowsTaskReferenceIsTheBasePoseThatPutsTheToolOnTheSetPoi
   q0[0] = 0.3;
   q0[1] = -0.2;
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
-  Controller ctl(m, c);
+  Controller ctl(shareModel(m), c);
   const DesiredPose here = poseOf(m, q0, ctl.config().frame);
   ASSERT_EQ(ctl.update(q0, zero, here), Status::Ok);
   Data d(m);
-  gravityTorques(m, d, q0);
+  EXPECT_EQ(gravityTorques(m, d, q0), Status::Ok);
   EXPECT_LT((ctl.output().tau - d.gravity).norm(), 1e-6);
   // Set point 0.2 m further along x of S: the base is pulled along +x.
   DesiredPose ahead = here;
   ahead.p.x() += 0.2;
-  Controller ctl2(m, c);
+  Controller ctl2(shareModel(m), c);
   ASSERT_EQ(ctl2.update(q0, zero, ahead), Status::Ok);
   EXPECT_GT(ctl2.output().tau[0], 0.0);
   EXPECT_THROW(
       [&] {
         ControllerConfig arm = c;
         arm.mode = Bodies::Arm;
-        Controller bad(m, arm);
+        Controller bad(shareModel(m), arm);
       }(),
       Error);
 }

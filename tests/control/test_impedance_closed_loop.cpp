@@ -7,7 +7,7 @@
 #include "omniwbc/control/damping_design.hpp"
 #include "omniwbc/control/admittance.hpp"
 #include "omniwbc/control/impedance_law.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/model/arm_only.hpp"
@@ -38,11 +38,11 @@ LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target targe
   int count = 0;
   for (int k = 0; k * dt < seconds; ++k) {
     const DesiredPose des = target(k * dt);
-    computeAllTerms(m, d, q, qd, m.tool_frame);
-    coriolisMatrix(m, d, q, qd);
-    computeTaskSpace(m, d, m.tool_frame, ts);
+    EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
+    EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
+    EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, ts), Status::Ok);
     const Vec6 twist = d.J * qd;
-    poseError(d.oMf[m.tool_frame], twist, des, run.last);
+    EXPECT_EQ(poseError(d.oMf[m.tool_frame], twist, des, run.last), Status::Ok);
     Mat6 T = Mat6::Zero();
     T.topLeftCorner<3, 3>() = run.last.R_SD;
     T.bottomRightCorner<3, 3>() = run.last.R_SD;
@@ -52,8 +52,8 @@ LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target targe
     Vec6 wrench = Vec6::Zero();
     wrench.head<3>() = force;
     const Frame& tool = m.frames[m.tool_frame];
-    wrenchTorques(m, d, tool.body, tool.placement.p, wrench, tau_ext);
-    forwardDynamics(m, d, q, qd, tau_imp + tau_n, tau_ext);
+    EXPECT_EQ(wrenchTorques(m, d, tool.body, tool.placement.p, wrench, tau_ext), Status::Ok);
+    EXPECT_EQ(forwardDynamics(m, d, q, qd, tau_imp + tau_n, tau_ext), Status::Ok);
     qd += dt * d.qdd;
     q += dt * qd;
     if (k * dt > 1.0) {
@@ -75,7 +75,7 @@ Eigen::VectorXd ready() {
 }
 DesiredPose poseAt(const Model& m, const Eigen::VectorXd& q) {
   Data d(m);
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   DesiredPose p;
   p.p = d.oMf[m.tool_frame].p;
   p.q = Eigen::Quaterniond(d.oMf[m.tool_frame].R);
@@ -133,13 +133,13 @@ TEST(Admittance, CommandedAccelerationIsTheBaseDynamicsWithTheArmHeld) {
     q[6] = -1.5;
     for (int i = 0; i < 3; ++i) qd[i] = u(rng);
     const Eigen::Vector3d tau_v(100 * u(rng), 100 * u(rng), 20 * u(rng));
-    crba(m, d, q);
-    coriolisMatrix(m, d, q, qd);
+    EXPECT_EQ(crba(m, d, q), Status::Ok);
+    EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
     Eigen::Vector3d qdd;
     ASSERT_EQ(admittanceAcceleration(m, d, qd, tau_v, qdd), Status::Ok);
     Eigen::VectorXd acc = Eigen::VectorXd::Zero(m.nv);
     acc.head<3>() = qdd;
-    rnea(m, d, q, qd, acc);
+    EXPECT_EQ(rnea(m, d, q, qd, acc), Status::Ok);
     EXPECT_LT((d.tau.head<3>() - tau_v).norm(), 1e-9 * std::max(1.0, tau_v.norm()));
   }
   Eigen::Vector3d qdd;

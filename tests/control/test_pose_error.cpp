@@ -28,7 +28,7 @@ TEST(PoseError, IsZeroAtTheDesiredPoseAndHasTheAngleAxisForm) {
     const Vec3 u = Vec3::Random().normalized(), dp = Vec3::Random();
     const double theta = 3.0 * (rng() % 1000) / 1000.0;  // up to 3 rad (< pi: the short way)
     const Mat3 R_SE = d.q.toRotationMatrix() * Eigen::AngleAxisd(theta, u).toRotationMatrix();
-    poseError(SE3(R_SE, d.p + d.q.toRotationMatrix() * dp), Vec6::Zero(), d, e);
+    EXPECT_EQ(poseError(SE3(R_SE, d.p + d.q.toRotationMatrix() * dp), Vec6::Zero(), d, e), Status::Ok);
     EXPECT_LT((e.x.head<3>() - dp).norm(), 1e-12);
     EXPECT_LT((e.x.tail<3>() - 2.0 * std::sin(theta / 2) * u).norm(), 1e-12);
   }
@@ -41,9 +41,9 @@ TEST(PoseError, AntipodalTargetQuaternionTakesTheShortWay) {
     d.q = randomQuaternion(rng);
     const Mat3 R_SE = d.q.toRotationMatrix() * Eigen::AngleAxisd(0.4, Vec3::UnitX()).toRotationMatrix();
     PoseError e1, e2;
-    poseError(SE3(R_SE, Vec3::Zero()), Vec6::Zero(), d, e1);
+    EXPECT_EQ(poseError(SE3(R_SE, Vec3::Zero()), Vec6::Zero(), d, e1), Status::Ok);
     d.q.coeffs() = -d.q.coeffs();  // the same orientation, the other hemisphere
-    poseError(SE3(R_SE, Vec3::Zero()), Vec6::Zero(), d, e2);
+    EXPECT_EQ(poseError(SE3(R_SE, Vec3::Zero()), Vec6::Zero(), d, e2), Status::Ok);
     EXPECT_LT((e1.x - e2.x).norm(), 1e-12);
     EXPECT_NEAR(e2.x.tail<3>().norm(), 2 * std::sin(0.2), 1e-12);  // 0.4 rad, not 2 pi - 0.4
     EXPECT_NE(e1.flipped, e2.flipped);
@@ -75,7 +75,7 @@ TEST(PoseError, VelocityErrorAndFeedForwardMatchFiniteDifferences) {
     twist.head<3>() = (Ep.p - Em.p) / (2 * h);
     twist.tail<3>() = rotationLog(Ep.R * Em.R.transpose()) / (2 * h);
     PoseError e, ep, em;
-    poseError(pathE(t), twist, pathD(t), e);
+    EXPECT_EQ(poseError(pathE(t), twist, pathD(t), e), Status::Ok);
     Vec6 tw_p = twist, tw_m = twist;  // the twist at t +- h, by the same differences
     {
       const SE3 a = pathE(t + 2 * h), b = pathE(t);
@@ -83,8 +83,8 @@ TEST(PoseError, VelocityErrorAndFeedForwardMatchFiniteDifferences) {
       const SE3 c = pathE(t), f = pathE(t - 2 * h);
       tw_m << (c.p - f.p) / (2 * h), rotationLog(c.R * f.R.transpose()) / (2 * h);
     }
-    poseError(pathE(t + h), tw_p, pathD(t + h), ep);
-    poseError(pathE(t - h), tw_m, pathD(t - h), em);
+    EXPECT_EQ(poseError(pathE(t + h), tw_p, pathD(t + h), ep), Status::Ok);
+    EXPECT_EQ(poseError(pathE(t - h), tw_m, pathD(t - h), em), Status::Ok);
     // Translational error rate exactly (eq. 3.6); v_t-dot exactly (eq. 3.9).
     EXPECT_LT(((ep.x.head<3>() - em.x.head<3>()) / (2 * h) - e.xd.head<3>()).norm(), 1e-6);
     EXPECT_LT(((ep.v_t - em.v_t) / (2 * h) - e.vd_t).norm(), 1e-5);

@@ -25,8 +25,8 @@ TEST(MuJoCo, MassMatrixAndBiasAgreeOnEveryRobot) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
       mj.setState(q, qd);
       mj.forwardPositionVelocity();
-      crba(m, d, q);
-      nonLinearEffects(m, d, q, qd);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
+      EXPECT_EQ(nonLinearEffects(m, d, q, qd), Status::Ok);
       worst_M = std::max(worst_M, rel(d.M, mj.massMatrix()));
       worst_b = std::max(worst_b, rel(d.bias, mj.bias()));
     }
@@ -58,15 +58,15 @@ TEST(KDL, ArmMassCoriolisAndGravityAgree) {
       ASSERT_GE(dyn.JntToMass(q_k, M_k), 0);
       ASSERT_GE(dyn.JntToCoriolis(q_k, qd_k, cor), 0);
       ASSERT_GE(dyn.JntToGravity(q_k, grav), 0);
-      crba(m, d, q);
-      gravityTorques(m, d, q);
-      nonLinearEffects(m, d, q, qd);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
+      EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
+      EXPECT_EQ(nonLinearEffects(m, d, q, qd), Status::Ok);
       worst_M = std::max(worst_M, rel(d.M.bottomRightCorner(na, na), M_k.data));
       worst_g = std::max(worst_g, rel(d.gravity.tail(na), grav.data));
       worst_c = std::max(worst_c, rel((d.bias - d.gravity).tail(na), cor.data));
       KDL::Frame tip;
       fk.JntToCart(q_k, tip);
-      forwardKinematics(m, d, q);
+      EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
       const SE3 X = d.oMi[Model::kChassisBody].inverse() * d.oMi[m.nv - 1];
       worst_fk = std::max(worst_fk, (X.p - Eigen::Vector3d(tip.p.x(), tip.p.y(), tip.p.z())).norm());
     }

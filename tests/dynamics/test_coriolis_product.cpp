@@ -17,9 +17,9 @@ TEST(CoriolisProduct, EqualsTheMatrixTimesTheVectorOnEveryRobot) {
     for (int k = 0; k < 20; ++k) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng),
                             y = test::randomVelocity(m, rng);
-      coriolisMatrix(m, d, q, qd);
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
       const Eigen::VectorXd expected = d.C * y;
-      computeAllTerms(m, d, q, qd, m.tool_frame);
+      EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
       ASSERT_EQ(coriolisProduct(m, d, y, out), Status::Ok);
       EXPECT_LT((out - expected).norm(), 1e-10 * std::max(1.0, expected.norm())) << label;
     }
@@ -34,9 +34,9 @@ TEST(CoriolisProduct, TwoRightHandSidesInOnePassEqualTwoProducts) {
     for (int k = 0; k < 10; ++k) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng),
                             y1 = test::randomVelocity(m, rng), y2 = test::randomVelocity(m, rng);
-      coriolisMatrix(m, d, q, qd);
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
       const Eigen::VectorXd e1 = d.C * y1, e2 = d.C * y2;
-      computeAllTerms(m, d, q, qd, m.tool_frame);
+      EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
       ASSERT_EQ(coriolisProduct2(m, d, y1, y2, out1, out2), Status::Ok);
       EXPECT_LT((out1 - e1).norm(), 1e-10 * std::max(1.0, e1.norm())) << label;
       EXPECT_LT((out2 - e2).norm(), 1e-10 * std::max(1.0, e2.norm())) << label;
@@ -72,8 +72,8 @@ TEST(CoriolisProduct, TaskSpaceProductEqualsMuTimesTheVector) {
         const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
         Vec6 v;
         v.setRandom();
-        computeAllTerms(m, d, q, qd, m.tool_frame);
-        coriolisMatrix(m, d, q, qd);
+        EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
+        EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
         if (computeTaskSpace(m, d, m.tool_frame, ts) != Status::Ok) continue;
         const Vec6 expected = ts.mu * v;
         Vec6 out;
@@ -94,11 +94,11 @@ TEST(CoriolisProduct, IsAllocationFree) {
   std::mt19937 rng(1);
   const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
   Eigen::VectorXd out(m.nv);
-  computeAllTerms(m, d, q, qd, m.tool_frame);
+  EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
   Eigen::VectorXd out2(m.nv);
   test::AllocationScope scope;
-  coriolisProduct(m, d, qd, out);
-  coriolisProduct2(m, d, qd, q, out, out2);
+  EXPECT_EQ(coriolisProduct(m, d, qd, out), Status::Ok);
+  EXPECT_EQ(coriolisProduct2(m, d, qd, q, out, out2), Status::Ok);
   EXPECT_EQ(scope.count(), 0u);
 }
 

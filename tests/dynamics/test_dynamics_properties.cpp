@@ -44,11 +44,11 @@ TEST(Dynamics, InverseDynamicsIsMqddPlusCqdPlusG) {
                             qdd = test::randomVelocity(m, rng, 3.0);
       ASSERT_EQ(rnea(m, d, q, qd, qdd), Status::Ok);
       const Eigen::VectorXd tau = d.tau;
-      crba(m, d, q);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
       const Eigen::MatrixXd M = d.M;
-      coriolisMatrix(m, d, q, qd);
-      gravityTorques(m, d, q);
-      nonLinearEffects(m, d, q, qd);
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
+      EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
+      EXPECT_EQ(nonLinearEffects(m, d, q, qd), Status::Ok);
       worst = std::max(worst, relErr(M * qdd + d.C * qd + d.gravity, tau));
       worst_bias = std::max(worst_bias, relErr(d.C * qd + d.gravity, d.bias));
     }
@@ -65,11 +65,11 @@ TEST(Dynamics, MdotMinus2CIsSkewSymmetric) {
     double worst = 0;
     for (int s = 0; s < kSamples; ++s) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
-      crba(m, d, q + h * qd);
+      EXPECT_EQ(crba(m, d, q + h * qd), Status::Ok);
       const Eigen::MatrixXd Mp = d.M;
-      crba(m, d, q - h * qd);
+      EXPECT_EQ(crba(m, d, q - h * qd), Status::Ok);
       const Eigen::MatrixXd Mdot = (Mp - d.M) / (2 * h);
-      coriolisMatrix(m, d, q, qd);
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
       const Eigen::MatrixXd K = Mdot - 2 * d.C;
       worst = std::max(worst, (K + K.transpose()).cwiseAbs().maxCoeff() / std::max(1.0, Mdot.cwiseAbs().maxCoeff()));
     }
@@ -84,9 +84,9 @@ TEST(Dynamics, CoriolisMatrixHasChristoffelSymmetry) {
     for (int s = 0; s < kSamples; ++s) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), x = test::randomVelocity(m, rng),
                             y = test::randomVelocity(m, rng);
-      coriolisMatrix(m, d, q, x);
+      EXPECT_EQ(coriolisMatrix(m, d, q, x), Status::Ok);
       const Eigen::VectorXd Cxy = d.C * y;
-      coriolisMatrix(m, d, q, y);
+      EXPECT_EQ(coriolisMatrix(m, d, q, y), Status::Ok);
       EXPECT_LT(relErr(Cxy, d.C * x), 1e-12) << label;
     }
   }
@@ -98,16 +98,16 @@ TEST(Dynamics, KineticEnergyIsTheSumOverLinks) {
     std::mt19937 rng(5);
     for (int s = 0; s < kSamples; ++s) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
-      crba(m, d, q);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
       const double T = 0.5 * qd.dot(d.M * qd);
-      forwardKinematics(m, d, q, qd);
+      EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
       EXPECT_NEAR(T, kineticEnergy(m, d), 1e-11 * std::max(1.0, T)) << label;
     }
   }
 }
 
 double potentialEnergy(const Model& m, Data& d, const Eigen::VectorXd& q) {
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   double U = 0;
   for (int i = 0; i < m.nv; ++i) U -= m.body_inertia[i].mass * m.gravity.dot(d.oMi[i].act(m.body_inertia[i].com));
   return U;
@@ -127,7 +127,7 @@ TEST(Dynamics, GravityIsTheGradientOfThePotentialEnergy) {
         qm[k] -= h;
         grad[k] = (potentialEnergy(m, d, qp) - potentialEnergy(m, d, qm)) / (2 * h);
       }
-      gravityTorques(m, d, q);
+      EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
       EXPECT_LT((d.gravity - grad).cwiseAbs().maxCoeff(), 1e-6 * std::max(1.0, grad.cwiseAbs().maxCoeff()))
           << label;
     }
@@ -144,7 +144,7 @@ TEST(Dynamics, ForwardDynamicsInvertsInverseDynamics) {
                             tau = test::randomVelocity(m, rng, 20.0), tau_ext = test::randomVelocity(m, rng, 5.0);
       ASSERT_EQ(forwardDynamics(m, d, q, qd, tau, tau_ext), Status::Ok);
       const Eigen::VectorXd qdd = d.qdd;
-      rnea(m, d, q, qd, qdd);
+      EXPECT_EQ(rnea(m, d, q, qd, qdd), Status::Ok);
       EXPECT_LT(relErr(d.tau, tau + tau_ext), 1e-9) << label;
     }
   }
@@ -158,11 +158,11 @@ TEST(Dynamics, FreeMotionConservesEnergy) {
     Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
     auto energy = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xd) {
-      forwardKinematics(m, d, x, xd);
+      EXPECT_EQ(forwardKinematics(m, d, x, xd), Status::Ok);
       return kineticEnergy(m, d) + potentialEnergy(m, d, x);
     };
     auto acc = [&](const Eigen::VectorXd& x, const Eigen::VectorXd& xd) {
-      forwardDynamics(m, d, x, xd, zero, zero);
+      EXPECT_EQ(forwardDynamics(m, d, x, xd, zero, zero), Status::Ok);
       return Eigen::VectorXd(d.qdd);
     };
     const double E0 = energy(q, qd);
@@ -175,7 +175,7 @@ TEST(Dynamics, FreeMotionConservesEnergy) {
       const Eigen::VectorXd k4v = qd + dt * k3a, k4a = acc(q + dt * k3v, k4v);
       q += dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v);
       qd += dt / 6 * (k1a + 2 * k2a + 2 * k3a + k4a);
-      forwardKinematics(m, d, q, qd);
+      EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
       scale = std::max(scale, kineticEnergy(m, d));
     }
     EXPECT_NEAR(energy(q, qd), E0, 1e-6 * std::max(1.0, scale)) << label;
@@ -191,16 +191,16 @@ TEST(Dynamics, AllTermsAgreeWithTheSeparateAlgorithms) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
       const int f = static_cast<int>(rng() % m.frames.size());
       ASSERT_EQ(computeAllTerms(m, d, q, qd, f), Status::Ok);
-      forwardKinematics(m, e, q, qd);
-      frameJacobian(m, e, f, J);
+      EXPECT_EQ(forwardKinematics(m, e, q, qd), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, e, f, J), Status::Ok);
       Vec6 jdqd;
-      frameJdotQd(m, e, f, qd, jdqd);
+      EXPECT_EQ(frameJdotQd(m, e, f, qd, jdqd), Status::Ok);
       EXPECT_LT((d.J - J).cwiseAbs().maxCoeff(), 1e-12) << label;
       EXPECT_LT((d.jdot_qd - jdqd).norm(), 1e-10 * std::max(1.0, jdqd.norm())) << label;
       EXPECT_LT((d.oMf[f].p - e.oMf[f].p).norm(), 1e-14) << label;
-      crba(m, e, q);
-      nonLinearEffects(m, e, q, qd);
-      gravityTorques(m, e, q);
+      EXPECT_EQ(crba(m, e, q), Status::Ok);
+      EXPECT_EQ(nonLinearEffects(m, e, q, qd), Status::Ok);
+      EXPECT_EQ(gravityTorques(m, e, q), Status::Ok);
       EXPECT_LT(relErr(d.M, e.M), 1e-14) << label;
       EXPECT_LT(relErr(d.bias, e.bias), 1e-14) << label;
       EXPECT_LT(relErr(d.gravity, e.gravity), 1e-12) << label;

@@ -20,20 +20,22 @@ TEST(RealtimeDynamics, EveryQuantityIsComputedWithoutAllocating) {
     Eigen::VectorXd tau_ext(m.nv);
     const test::AllocationScope scope;
     for (int i = 0; i < 5; ++i) {
-      computeAllTerms(m, d, q, qd, m.tool_frame);
-      coriolisMatrix(m, d, q, qd);
-      computeTaskSpace(m, d, m.tool_frame, whole);
-      computeTaskSpace(m, d, m.tool_frame, arm, {0.05, 1e-2, true});
-      computeTaskSpace(m, d, m.tool_frame, base);
-      subBodyBlocks(m, d, blocks);
+      EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
+      EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, whole), Status::Ok);
+      EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, arm, {0.05, 1e-2, true}), Status::Ok);
+      // The base alone has 3 dof for a 6-d task: Lambda^-1 is singular, the robust mode regularises it.
+      EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, base), Status::Singular);
+      EXPECT_EQ(computeTaskSpace(m, d, m.tool_frame, base, {0.05, 1e-2, true}), Status::Ok);
+      EXPECT_EQ(subBodyBlocks(m, d, blocks), Status::Ok);
       double mu;
-      reflectedMass(m, d, m.frames[m.tool_frame].body, Vec3(0.01, 0, 0), Vec3::UnitX(), whole, mu);
-      rnea(m, d, q, qd, tau);
-      nonLinearEffects(m, d, q, qd);
-      gravityTorques(m, d, q);
-      crba(m, d, q);
-      wrenchTorques(m, d, m.nv - 1, Vec3::Zero(), Vec6::Ones(), tau_ext);
-      forwardDynamics(m, d, q, qd, tau, tau_ext);
+      EXPECT_EQ(reflectedMass(m, d, m.frames[m.tool_frame].body, Vec3(0.01, 0, 0), Vec3::UnitX(), whole, mu), Status::Ok);
+      EXPECT_EQ(rnea(m, d, q, qd, tau), Status::Ok);
+      EXPECT_EQ(nonLinearEffects(m, d, q, qd), Status::Ok);
+      EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
+      EXPECT_EQ(wrenchTorques(m, d, m.nv - 1, Vec3::Zero(), Vec6::Ones(), tau_ext), Status::Ok);
+      EXPECT_EQ(forwardDynamics(m, d, q, qd, tau, tau_ext), Status::Ok);
     }
     EXPECT_EQ(scope.count(), 0u) << label;
   }

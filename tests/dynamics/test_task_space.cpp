@@ -31,8 +31,8 @@ TEST(TaskSpace, MatchesTheDefinitionsForEverySelection) {
       int checked = 0;
       for (int s = 0; s < 50; ++s) {
         const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
-        computeAllTerms(m, d, q, qd, m.tool_frame);
-        coriolisMatrix(m, d, q, qd);
+        EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
+        EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
         const Status st = computeTaskSpace(m, d, m.tool_frame, ts);
         // Near-singular samples (a 5- or 6-dof arm alone often is) lose digits in
         // any implementation: they are checked by the robust-mode test instead.
@@ -42,10 +42,10 @@ TEST(TaskSpace, MatchesTheDefinitionsForEverySelection) {
         const int o = ts.offset, n = ts.n;
         const Eigen::MatrixXd Minv = d.M.block(o, o, n, n).inverse();
         Matrix6X J(6, m.nv), Jd(6, m.nv);
-        forwardKinematics(m, d, q, qd);  // the classical velocities for the reference J-dot
-        frameJacobian(m, d, m.tool_frame, J);
+        EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);  // the classical velocities for the reference J-dot
+        EXPECT_EQ(frameJacobian(m, d, m.tool_frame, J), Status::Ok);
         const Frame& f = m.frames[m.tool_frame];
-        pointJacobianDerivative(m, d, f.body, f.placement.p, Jd);
+        EXPECT_EQ(pointJacobianDerivative(m, d, f.body, f.placement.p, Jd), Status::Ok);
         const Eigen::MatrixXd Js = J.middleCols(o, n), Jds = Jd.middleCols(o, n);
         const Mat6 Lambda = (Js * Minv * Js.transpose()).inverse();
         const double scale = Lambda.norm();
@@ -75,7 +75,7 @@ TEST(TaskSpace, NullSpaceTorquesGiveNoEndEffectorForceOrAcceleration) {
     for (int s = 0; s < 100; ++s) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng);
       const Eigen::VectorXd tau0 = test::randomVelocity(m, rng, 50.0);
-      computeAllTerms(m, d, q, qd, m.tool_frame);
+      EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
       ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, ts, {0.0, 1e-3, false}), Status::Ok);
       if (exactCondition(ts) > 1e6) continue;  // digits lost ~ condition x 1e-16
       ++checked;
@@ -88,12 +88,12 @@ TEST(TaskSpace, NullSpaceTorquesGiveNoEndEffectorForceOrAcceleration) {
       TaskSpace lean(m, Bodies::Whole);
       TaskSpaceOptions lean_opt{0.0, 1e-3, false};
       lean_opt.with_nullspace = false;
-      lean_opt.jacobian_ready = true;  // computeTaskSpace above left the tool Jacobian in d.J
-      ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, lean, lean_opt), Status::Ok);
+      // computeTaskSpace above left the tool Jacobian in d.J: pass it.
+      ASSERT_EQ(computeTaskSpace(m, d, m.tool_frame, d.J, lean, lean_opt), Status::Ok);
       EXPECT_FALSE(lean.has_N);
       EXPECT_LT((lean.Lambda - ts.Lambda).norm(), 1e-12 * ts.Lambda.norm());
       const Eigen::VectorXd tau = d.bias + tau_n;
-      forwardDynamics(m, d, q, qd, tau, zero);
+      EXPECT_EQ(forwardDynamics(m, d, q, qd, tau, zero), Status::Ok);
       EXPECT_LT((ts.J * d.qdd).norm(), 1e-7 * std::max(1.0, d.qdd.norm())) << label;
     }
     EXPECT_GE(checked, 80) << label;
@@ -105,7 +105,7 @@ TEST(TaskSpace, RobustModeStaysFiniteAtASingularity) {
   Data d(m);
   TaskSpace ts(m, Bodies::Arm);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);  // arm stretched upright: singular
-  computeAllTerms(m, d, q, q, m.flange_frame);
+  EXPECT_EQ(computeAllTerms(m, d, q, q, m.flange_frame), Status::Ok);
   EXPECT_EQ(computeTaskSpace(m, d, m.flange_frame, ts, {0.0, 1e-3, false}), Status::Singular);
   EXPECT_TRUE(ts.Lambda.isZero(0.0));
   EXPECT_FALSE(std::isfinite(ts.condition));
@@ -117,10 +117,10 @@ TEST(TaskSpace, RobustModeStaysFiniteAtASingularity) {
   EXPECT_LT(ts.min_eigenvalue, 1e-9);
   // Away from the singularity the robust mode changes nothing.
   q.tail<7>() << 0, -0.5, 0, -2.0, 0, 1.6, 0.8;
-  computeAllTerms(m, d, q, q, m.flange_frame);
+  EXPECT_EQ(computeAllTerms(m, d, q, q, m.flange_frame), Status::Ok);
   TaskSpace plain(m, Bodies::Arm);
-  computeTaskSpace(m, d, m.flange_frame, plain, {0.0, 1e-3, false});
-  computeTaskSpace(m, d, m.flange_frame, ts, {0.05, 1e-3, false});
+  EXPECT_EQ(computeTaskSpace(m, d, m.flange_frame, plain, {0.0, 1e-3, false}), Status::Ok);
+  EXPECT_EQ(computeTaskSpace(m, d, m.flange_frame, ts, {0.05, 1e-3, false}), Status::Ok);
   EXPECT_FALSE(ts.regularised);
   EXPECT_LT((ts.Lambda - plain.Lambda).norm(), 1e-12 * plain.Lambda.norm());
 }
@@ -138,19 +138,19 @@ TEST(TaskSpace, ReflectedMassIsTheInverseOfTheAccelerationPerUnitForce) {
       const int body = static_cast<int>(rng() % m.nv);
       const Vec3 point = test::randomVelocity(m, rng, 0.2).head<3>();
       const Vec3 u = test::randomVelocity(m, rng).head<3>().normalized();
-      crba(m, d, q);
+      EXPECT_EQ(crba(m, d, q), Status::Ok);
       double mu = 0;
       const Status st = reflectedMass(m, d, body, point, u, ws, mu);
       if (body < 2 && st != Status::Ok) continue;  // the x/y carriers cannot rotate
       ASSERT_EQ(st, Status::Ok) << label << " body " << body;
-      gravityTorques(m, d, q);
+      EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
       const Eigen::VectorXd g = d.gravity;
       Eigen::VectorXd tau_ext(m.nv);
       Vec6 wrench = Vec6::Zero();
       wrench.head<3>() = 10.0 * u;
-      wrenchTorques(m, d, body, point, wrench, tau_ext);
-      forwardDynamics(m, d, q, zero, g, tau_ext);
-      pointJacobian(m, d, body, point, d.J);
+      EXPECT_EQ(wrenchTorques(m, d, body, point, wrench, tau_ext), Status::Ok);
+      EXPECT_EQ(forwardDynamics(m, d, q, zero, g, tau_ext), Status::Ok);
+      EXPECT_EQ(pointJacobian(m, d, body, point, d.J), Status::Ok);
       const double acc = u.dot(d.J.topRows<3>() * d.qdd);
       EXPECT_NEAR(acc, 10.0 / mu, 1e-9 * std::max(1.0, std::abs(acc))) << label;
     }
@@ -162,10 +162,10 @@ TEST(TaskSpace, ReflectedMassOfSelectionsUsesTheirBlocks) {
   Data d(m);
   std::mt19937 rng(4);
   const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-  crba(m, d, q);
+  EXPECT_EQ(crba(m, d, q), Status::Ok);
   const int body = m.frames[m.tool_frame].body;
   const Vec3 point = m.frames[m.tool_frame].placement.p, u = Vec3(0.3, -0.5, 0.2).normalized();
-  pointJacobian(m, d, body, point, d.J);
+  EXPECT_EQ(pointJacobian(m, d, body, point, d.J), Status::Ok);
   const Eigen::MatrixXd Jt = d.J.topRows<3>();
   for (Bodies b : {Bodies::Base, Bodies::Arm, Bodies::Whole}) {
     TaskSpace ws(m, b);
@@ -194,7 +194,7 @@ TEST(SubBodies, VehicleBlockIsThePlanarRigidBody) {
   EXPECT_NEAR(ch.mass, 201.65, 1e-9);  // chassis + 4 wheels: the identified total
   for (int s = 0; s < 20; ++s) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-    crba(m, d, q);
+    EXPECT_EQ(crba(m, d, q), Status::Ok);
     ASSERT_EQ(subBodyBlocks(m, d, blocks), Status::Ok);
     const double phi = q[2], c = std::cos(phi), sn = std::sin(phi), cx = ch.com.x(), cy = ch.com.y();
     Eigen::Matrix3d Mv;
@@ -206,10 +206,10 @@ TEST(SubBodies, VehicleBlockIsThePlanarRigidBody) {
     Eigen::VectorXd q2 = q;
     q2.head<3>() << 5.0, -4.0, 1.0;
     const Eigen::MatrixXd Ma = blocks.M_a;
-    crba(m, d, q2);
+    EXPECT_EQ(crba(m, d, q2), Status::Ok);
     EXPECT_LT((d.M.bottomRightCorner(7, 7) - Ma).cwiseAbs().maxCoeff(), 1e-12);
     // No gravity on the planar base coordinates (eq. 3.1).
-    gravityTorques(m, d, q);
+    EXPECT_EQ(gravityTorques(m, d, q), Status::Ok);
     EXPECT_LT(d.gravity.head<3>().norm(), 1e-9);
   }
 }

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
 #include "omniwbc/model/wheel_joints.hpp"
@@ -21,7 +21,7 @@ TEST(WheelJoints, StructureOfEq249) {
   Data d(mw);
   std::mt19937 rng(1);
   Eigen::VectorXd q = test::randomConfiguration(mw, rng);
-  crba(mw, d, q);
+  EXPECT_EQ(crba(mw, d, q), Status::Ok);
   // No direct arm-wheel coupling (the zero blocks of eq. 2.49).
   EXPECT_LT(d.M.block(3, 7, 4, 7).cwiseAbs().maxCoeff(), 1e-12);
   // Total mass unchanged: the wheels moved out of the chassis lump.
@@ -41,16 +41,16 @@ TEST(WheelJoints, ProjectedModelIsThe3DofModelPlusSpinInertia) {
     const Eigen::VectorXd q3 = test::randomConfiguration(m3, rng);
     Eigen::VectorXd qw(mw.nv);
     qw << q3.head<3>(), test::randomVelocity(mw, rng, 3.0).head<4>(), q3.tail(7);
-    crba(m3, d3, q3);
-    crba(mw, dw, qw);
+    EXPECT_EQ(crba(m3, d3, q3), Status::Ok);
+    EXPECT_EQ(crba(mw, dw, qw), Status::Ok);
     ASSERT_EQ(wheelConstraintMatrix(mw, q3[2], T), Status::Ok);
     const Eigen::MatrixXd Mr = T.transpose() * dw.M * T;
     Eigen::MatrixXd expected = d3.M;
     const Eigen::MatrixXd Hq = T.block(3, 0, 4, 3);
     expected.topLeftCorner(3, 3) += m3.wheels[0].inertia.I_com(1, 1) * Hq.transpose() * Hq;
     EXPECT_LT((Mr - expected).cwiseAbs().maxCoeff(), 1e-9 * expected.norm());
-    gravityTorques(m3, d3, q3);
-    gravityTorques(mw, dw, qw);
+    EXPECT_EQ(gravityTorques(m3, d3, q3), Status::Ok);
+    EXPECT_EQ(gravityTorques(mw, dw, qw), Status::Ok);
     EXPECT_LT((T.transpose() * dw.gravity - d3.gravity).norm(), 1e-9);
   }
 }
@@ -64,8 +64,8 @@ TEST(WheelJoints, MatchesMuJoCo) {
     const Eigen::VectorXd q = test::randomConfiguration(mw, rng), qd = test::randomVelocity(mw, rng);
     mj.setState(q, qd);
     mj.forwardPositionVelocity();
-    crba(mw, d, q);
-    nonLinearEffects(mw, d, q, qd);
+    EXPECT_EQ(crba(mw, d, q), Status::Ok);
+    EXPECT_EQ(nonLinearEffects(mw, d, q, qd), Status::Ok);
     EXPECT_LT((d.M - mj.massMatrix()).norm() / d.M.norm(), 1e-7);
     EXPECT_LT((d.bias - mj.bias()).norm() / std::max(1.0, d.bias.norm()), 1e-7);
   }

@@ -8,8 +8,9 @@
 #include <Eigen/Geometry>
 #include <Eigen/QR>
 
+#include "omniwbc/io/wheel_load_file.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/identification/com_from_wheel_loads.hpp"
 #include "support/test_robots.hpp"
 

@@ -7,8 +7,9 @@
 
 #include <unistd.h>
 
+#include "omniwbc/io/motion_log.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/identification/inertial_identification.hpp"
 #include "support/test_robots.hpp"
@@ -42,9 +43,9 @@ TEST(InertialRegressor, YpiIsTheTorqueOfTheBody) {
       Data dp(mp);
       const Eigen::VectorXd q = test::randomConfiguration(m, rng), qd = test::randomVelocity(m, rng),
                             qdd = test::randomVelocity(m, rng, 2.0);
-      rnea(m, d, q, qd, qdd);
+      EXPECT_EQ(rnea(m, d, q, qd, qdd), Status::Ok);
       const Eigen::VectorXd tau0 = d.tau;
-      rnea(mp, dp, q, qd, qdd);
+      EXPECT_EQ(rnea(mp, dp, q, qd, qdd), Status::Ok);
       ASSERT_EQ(inertialRegressor(m, d, m.frames[frame].body, m.frames[frame].placement, q, qd, qdd, Y), Status::Ok);
       EXPECT_LT((Y * toParameters(payload()) - (dp.tau - tau0)).norm(), 1e-9 * std::max(1.0, dp.tau.norm())) << label;
     }
@@ -58,7 +59,7 @@ std::vector<MotionSample> noisyLog(const Model& truth, double sigma, unsigned se
   std::normal_distribution<double> noise(0.0, sigma);
   std::vector<MotionSample> log;
   for (std::size_t k = 0; k < tr.t.size(); ++k) {
-    rnea(truth, d, tr.q[k], tr.qd[k], tr.qdd[k]);
+    EXPECT_EQ(rnea(truth, d, tr.q[k], tr.qd[k], tr.qdd[k]), Status::Ok);
     Eigen::VectorXd tau = d.tau;
     for (int j = 0; j < tau.size(); ++j) tau[j] += noise(rng);
     log.push_back({tr.q[k], tr.qd[k], tr.qdd[k], tau});
@@ -127,9 +128,9 @@ std::vector<MotionSample> simulatedLog(const Model& truth, double tau_sigma, uns
   Eigen::VectorXd q = ref.q[0], qd = ref.qd[0];
   std::vector<Eigen::VectorXd> q_meas, tau_meas;
   for (std::size_t k = 0; k < ref.t.size(); ++k) {
-    crba(truth, d, q);
+    EXPECT_EQ(crba(truth, d, q), Status::Ok);
     const Eigen::MatrixXd M = d.M;
-    nonLinearEffects(truth, d, q, qd);
+    EXPECT_EQ(nonLinearEffects(truth, d, q, qd), Status::Ok);
     const Eigen::VectorXd v = ref.qdd[k] + 40.0 * (ref.qd[k] - qd) + 400.0 * (ref.q[k] - q);
     const Eigen::VectorXd tau = M * v + d.bias;
     Eigen::VectorXd qm = q, tm = tau;
@@ -139,7 +140,7 @@ std::vector<MotionSample> simulatedLog(const Model& truth, double tau_sigma, uns
     }
     q_meas.push_back(qm);
     tau_meas.push_back(tm);
-    forwardDynamics(truth, d, q, qd, tau, zero);
+    EXPECT_EQ(forwardDynamics(truth, d, q, qd, tau, zero), Status::Ok);
     qd += dt * d.qdd;
     q += dt * qd;
   }

@@ -3,7 +3,7 @@
 // retyped here from ../shared/reference/robot-facts.md.
 #include <gtest/gtest.h>
 
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
 #include "support/test_robots.hpp"
@@ -41,7 +41,7 @@ Eigen::Matrix4d relative(const Data& d, int from, int to) {
 TEST(DhReference, PandaFlangeAtZeroIsAtThePublishedPosition) {
   const Model m = loadDefaultRobot();
   Data d(m);
-  forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   const Eigen::Matrix4d A_T_F = relative(d, m.arm_base_frame, m.flange_frame);
   EXPECT_NEAR(A_T_F(0, 3), 0.088, 1e-12);
   EXPECT_NEAR(A_T_F(1, 3), 0.0, 1e-12);
@@ -55,7 +55,7 @@ TEST(DhReference, PandaLinkFramesAndArmJacobianFollowEq221And223) {
   Matrix6X Ja(6, m.armDofs());
   for (int s = 0; s < 100; ++s) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-    forwardKinematics(m, d, q);
+    EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     std::vector<Eigen::Matrix4d> frames;
     for (int i = 0; i < 7; ++i) {
@@ -79,7 +79,7 @@ TEST(DhReference, PandaLinkFramesAndArmJacobianFollowEq221And223) {
 TEST(DhReference, Ur5eFollowsTheStandardDhTable) {
   const Model m = loadRobot(test::sourcePath("robots/rbkairos_ur5e.yaml"));
   Data d(m);
-  forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   // Known UR geometry at q = 0: x = a2 + a3, y = -(d4 + d6), z = d1 - d5.
   const Eigen::Matrix4d T0 = relative(d, m.arm_base_frame, m.flange_frame);
   EXPECT_NEAR(T0(0, 3), -0.8172, 1e-12);
@@ -88,7 +88,7 @@ TEST(DhReference, Ur5eFollowsTheStandardDhTable) {
   std::mt19937 rng(4);
   for (int s = 0; s < 100; ++s) {
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-    forwardKinematics(m, d, q);
+    EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
     Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
     for (int i = 0; i < 6; ++i) {
       T = T * sdh(kUr5e[i].a, kUr5e[i].alpha, kUr5e[i].d, q[3 + i]);
@@ -103,7 +103,7 @@ TEST(DhReference, VehicleFrameFollowsEq232) {
   Data d(m);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
   q.head<3>() << 1.5, -0.7, 2.1;
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   const SE3& V = d.oMf[m.vehicle_frame];
   EXPECT_LT((V.R - rotZ(2.1)).cwiseAbs().maxCoeff(), 1e-15);
   EXPECT_LT((V.p - Vec3(1.5, -0.7, 0.345)).norm(), 1e-15);

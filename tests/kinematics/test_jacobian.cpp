@@ -22,9 +22,9 @@ Matrix6X finiteDifferenceJacobian(const Model& m, const Eigen::VectorXd& q, int 
     Eigen::VectorXd qp = q, qm = q;
     qp[k] += kStep;
     qm[k] -= kStep;
-    forwardKinematics(m, d, qp);
+    EXPECT_EQ(forwardKinematics(m, d, qp), Status::Ok);
     const SE3 Xp = d.oMf[frame];
-    forwardKinematics(m, d, qm);
+    EXPECT_EQ(forwardKinematics(m, d, qm), Status::Ok);
     const SE3 Xm = d.oMf[frame];
     J.block<3, 1>(0, k) = (Xp.p - Xm.p) / (2 * kStep);
     J.block<3, 1>(3, k) = rotationLog(Xp.R * Xm.R.transpose()) / (2 * kStep);
@@ -60,16 +60,16 @@ TEST(Jacobian, PointOnLinkMatchesFiniteDifferences) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng);
       const int body = static_cast<int>(rng() % m.nv);
       const Vec3 point = test::randomVelocity(m, rng, 0.3).head<3>();
-      forwardKinematics(m, d, q);
+      EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
       ASSERT_EQ(pointJacobian(m, d, body, point, J), Status::Ok);
       Eigen::Matrix<double, 3, Eigen::Dynamic> Jfd(3, m.nv);
       for (int k = 0; k < m.nv; ++k) {
         Eigen::VectorXd qp = q, qm = q;
         qp[k] += kStep;
         qm[k] -= kStep;
-        forwardKinematics(m, d, qp);
+        EXPECT_EQ(forwardKinematics(m, d, qp), Status::Ok);
         const Vec3 pp = d.oMi[body].act(point);
-        forwardKinematics(m, d, qm);
+        EXPECT_EQ(forwardKinematics(m, d, qm), Status::Ok);
         Jfd.col(k) = (pp - d.oMi[body].act(point)) / (2 * kStep);
       }
       ASSERT_LT((J.topRows<3>() - Jfd).cwiseAbs().maxCoeff(), kTol) << label << " body " << body;
@@ -87,10 +87,10 @@ TEST(Jacobian, JdotQdMatchesFiniteDifferences) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng);
       const Eigen::VectorXd qd = test::randomVelocity(m, rng);
       const int f = m.tool_frame;
-      forwardKinematics(m, d, q + kStep * qd);
-      frameJacobian(m, d, f, Jp);
-      forwardKinematics(m, d, q - kStep * qd);
-      frameJacobian(m, d, f, Jm);
+      EXPECT_EQ(forwardKinematics(m, d, q + kStep * qd), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, d, f, Jp), Status::Ok);
+      EXPECT_EQ(forwardKinematics(m, d, q - kStep * qd), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, d, f, Jm), Status::Ok);
       const Vec6 fd = (Jp - Jm) / (2 * kStep) * qd;
       ASSERT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
       Vec6 jdqd;
@@ -111,9 +111,9 @@ TEST(Jacobian, LocalExpressionIsTheRotatedSpaceJacobian) {
     Data d(m);
     Matrix6X Js(6, m.nv), Jl(6, m.nv);
     const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-    forwardKinematics(m, d, q);
-    frameJacobian(m, d, m.tool_frame, Js, Expressed::InS);
-    frameJacobian(m, d, m.tool_frame, Jl, Expressed::InLocal);
+    EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
+    EXPECT_EQ(frameJacobian(m, d, m.tool_frame, Js, Expressed::InS), Status::Ok);
+    EXPECT_EQ(frameJacobian(m, d, m.tool_frame, Jl, Expressed::InLocal), Status::Ok);
     const Mat3 R = d.oMf[m.tool_frame].R;
     EXPECT_LT((R * Jl.topRows<3>() - Js.topRows<3>()).cwiseAbs().maxCoeff(), 1e-12) << label;
     EXPECT_LT((R * Jl.bottomRows<3>() - Js.bottomRows<3>()).cwiseAbs().maxCoeff(), 1e-12) << label;
@@ -135,8 +135,8 @@ TEST(Jacobian, WholeBodyJacobianHasTheStructureOfEq241) {
     Matrix6X J(6, m.nv), Ja(6, m.armDofs());
     for (int s = 0; s < 20; ++s) {
       const Eigen::VectorXd q = test::randomConfiguration(m, rng);
-      forwardKinematics(m, d, q);
-      frameJacobian(m, d, m.tool_frame, J);
+      EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, d, m.tool_frame, J), Status::Ok);
       ASSERT_EQ(armJacobian(m, d, m.tool_frame, Ja), Status::Ok);
       const Vec3 p_ve = d.oMf[m.tool_frame].p - d.oMf[m.vehicle_frame].p;
       Mat6 Vv = Mat6::Identity();
@@ -155,7 +155,7 @@ TEST(Jacobian, BadIndicesAndSizesGiveAStatus) {
   const Model m = test::allTestRobots().front().model;
   Data d(m);
   Matrix6X J(6, m.nv), Jwrong(6, m.nv - 1);
-  forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   EXPECT_EQ(frameJacobian(m, d, -1, J), Status::UnknownIndex);
   EXPECT_EQ(frameJacobian(m, d, static_cast<int>(m.frames.size()), J), Status::UnknownIndex);
   EXPECT_EQ(frameJacobian(m, d, m.tool_frame, Jwrong), Status::InvalidSize);

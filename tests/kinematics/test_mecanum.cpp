@@ -1,7 +1,7 @@
 // Mecanum wheel kinematics (eqs. 2.25-2.30) on the shipped RB-KAIROS+ base.
 #include <gtest/gtest.h>
 
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
 #include "support/test_robots.hpp"
 
@@ -24,10 +24,10 @@ TEST(Mecanum, PureTwistsGiveTheWheelPatternsOfEq230) {
   ASSERT_EQ(wheelSpeedsFromBodyTwist(m, {1, 0, 0}, s), Status::Ok);
   EXPECT_TRUE(s.isApprox(Eigen::Vector4d::Constant(1 / r)));
   // y: wheels 1 and 3 backward, 2 and 4 forward.
-  wheelSpeedsFromBodyTwist(m, {0, 1, 0}, s);
+  EXPECT_EQ(wheelSpeedsFromBodyTwist(m, {0, 1, 0}, s), Status::Ok);
   EXPECT_TRUE(s.isApprox(Eigen::Vector4d(-1, 1, -1, 1) / r));
   // yaw: wheels 1 and 4 one way, 2 and 3 the other.
-  wheelSpeedsFromBodyTwist(m, {0, 0, 1}, s);
+  EXPECT_EQ(wheelSpeedsFromBodyTwist(m, {0, 0, 1}, s), Status::Ok);
   EXPECT_TRUE(s.isApprox(Eigen::Vector4d(-1, 1, 1, -1) * (l + w) / r));
 }
 
@@ -39,7 +39,7 @@ TEST(Mecanum, RoundTripIsExact) {
   for (int i = 0; i < 100; ++i) {
     const Eigen::Vector3d t(u(rng), u(rng), u(rng));
     Eigen::Vector3d back;
-    wheelSpeedsFromBodyTwist(m, t, s);
+    EXPECT_EQ(wheelSpeedsFromBodyTwist(m, t, s), Status::Ok);
     ASSERT_EQ(bodyTwistFromWheelSpeeds(m, s, back), Status::Ok);
     EXPECT_LT((back - t).norm(), 1e-12);
   }
@@ -49,7 +49,7 @@ TEST(Mecanum, LeastSquaresTwistMinimisesTheWheelResidual) {
   const Model m = loadDefaultRobot();
   const Eigen::Vector4d s(3.0, 2.5, 3.1, 2.0);  // inconsistent wheel speeds (slip)
   Eigen::Vector3d t;
-  bodyTwistFromWheelSpeeds(m, s, t);
+  EXPECT_EQ(bodyTwistFromWheelSpeeds(m, s, t), Status::Ok);
   const Eigen::Vector4d residual = m.wheel_matrix * t - s;
   // Normal equations: the residual is orthogonal to the columns of H.
   EXPECT_LT((m.wheel_matrix.transpose() * residual).norm(), 1e-12);
@@ -71,7 +71,7 @@ TEST(Mecanum, SpaceFrameFormIsEq229) {
     ASSERT_EQ(wheelSpeedsFromBaseRates(m, phi, qd, s), Status::Ok);
     EXPECT_LT((s - H * qd / r).norm(), 1e-12);
     Eigen::Vector3d t;
-    bodyTwistFromWheelSpeeds(m, s, t);
+    EXPECT_EQ(bodyTwistFromWheelSpeeds(m, s, t), Status::Ok);
     EXPECT_LT((baseRatesFromBodyTwist(phi, t) - qd).norm(), 1e-12);
   }
 }
@@ -85,7 +85,7 @@ TEST(Mecanum, ContactVelocityIsDrivePlusRollerSlip) {
   Eigen::VectorXd s(4);
   for (int i = 0; i < 50; ++i) {
     const Eigen::Vector3d t(u(rng), u(rng), u(rng));
-    wheelSpeedsFromBodyTwist(m, t, s);
+    EXPECT_EQ(wheelSpeedsFromBodyTwist(m, t, s), Status::Ok);
     for (int k = 0; k < 4; ++k) {
       const auto& wh = m.wheels[k];
       const Eigen::Vector2d vc(t.x() - t.z() * wh.position.y(), t.y() + t.z() * wh.position.x());

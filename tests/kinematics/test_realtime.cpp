@@ -21,15 +21,15 @@ TEST(Realtime, KinematicsAllocateNothing) {
     Eigen::Vector3d tw;
     const test::AllocationScope scope;
     for (int i = 0; i < 10; ++i) {
-      forwardKinematics(m, d, q, qd);
-      frameJacobian(m, d, m.tool_frame, J);
-      frameJacobian(m, d, m.tool_frame, J, Expressed::InLocal);
-      frameJdotQd(m, d, m.tool_frame, qd, a);
-      pointJacobianDerivative(m, d, m.parent.size() - 1, Vec3(0.1, 0, 0), Jd);
-      armJacobian(m, d, m.tool_frame, Ja);
+      EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, d, m.tool_frame, J), Status::Ok);
+      EXPECT_EQ(frameJacobian(m, d, m.tool_frame, J, Expressed::InLocal), Status::Ok);
+      EXPECT_EQ(frameJdotQd(m, d, m.tool_frame, qd, a), Status::Ok);
+      EXPECT_EQ(pointJacobianDerivative(m, d, m.parent.size() - 1, Vec3(0.1, 0, 0), Jd), Status::Ok);
+      EXPECT_EQ(armJacobian(m, d, m.tool_frame, Ja), Status::Ok);
       if (!m.wheels.empty()) {
-        wheelSpeedsFromBaseRates(m, q[2], qd.head<3>(), w);
-        bodyTwistFromWheelSpeeds(m, w, tw);
+        EXPECT_EQ(wheelSpeedsFromBaseRates(m, q[2], qd.head<3>(), w), Status::Ok);
+        EXPECT_EQ(bodyTwistFromWheelSpeeds(m, w, tw), Status::Ok);
       }
     }
     EXPECT_EQ(scope.count(), 0u) << label;

@@ -5,8 +5,9 @@
 
 #include <random>
 
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
@@ -24,7 +25,7 @@ Scenario wholeBody() {
 TEST(MujocoModel, TotalMassAndArmMassMatrixAgreeWithOmniwbc) {
   const Model model = loadDefaultRobot();
   const Scenario s = wholeBody();
-  MujocoEngine engine(model, s);
+  MujocoEngine engine(shareModel(model), s);
   const mjModel* m = engine.mjModelPtr();
   double total = 0, expected = 0;
   for (int b = 0; b < m->nbody; ++b) total += m->body_mass[b];
@@ -44,7 +45,7 @@ TEST(MujocoModel, TotalMassAndArmMassMatrixAgreeWithOmniwbc) {
       d->qpos[m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, model.joint_names[j].c_str())]] = q[j];
     mj_forward(m, d);
     mj_fullM(m, dense.data(), d->qM);
-    crba(model, data, q);
+    EXPECT_EQ(crba(model, data, q), Status::Ok);
     const Eigen::MatrixXd M = data.M.selfadjointView<Eigen::Upper>();
     for (int r = model.n_base; r < model.nv; ++r)
       for (int c = model.n_base; c < model.nv; ++c) {
@@ -63,10 +64,10 @@ TEST(MujocoModel, RollersRealiseTheMecanumKinematics) {
   const Scenario s = wholeBody();
   for (const Eigen::Vector3d twist : {Eigen::Vector3d(0.3, 0, 0), Eigen::Vector3d(0, 0.3, 0),
                                       Eigen::Vector3d(0, 0, 0.5), Eigen::Vector3d(0.2, -0.2, 0.3)}) {
-    MujocoEngine engine(model, s);
+    MujocoEngine engine(shareModel(model), s);
     ASSERT_EQ(engine.reset(s.q0, s.qd0), Status::Ok) << engine.faultMessage();
     Eigen::VectorXd w(model.wheels.size());
-    wheelSpeedsFromBodyTwist(model, twist, w);
+    EXPECT_EQ(wheelSpeedsFromBodyTwist(model, twist, w), Status::Ok);
     Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv);
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(model.nv);
     const Eigen::Vector3d none = Eigen::Vector3d::Zero();
@@ -76,7 +77,7 @@ TEST(MujocoModel, RollersRealiseTheMecanumKinematics) {
       tau = zero;
       tau.tail(model.armDofs()) = 200.0 * (s.q0 - engine.q()).tail(model.armDofs()) -
                                   20.0 * engine.qd().tail(model.armDofs());
-      const EngineInput in{tau, none, w, zero, {}};
+      const EngineInput in{tau, none, w, zero, nullptr, 0};
       ASSERT_EQ(engine.step(in), Status::Ok) << engine.faultMessage();
       if (k >= 1000) mean += bodyTwistFromBaseRates(engine.q()[2], engine.qd().head<3>()) / 1000.0;
     }
@@ -93,7 +94,7 @@ TEST(MujocoEngine, StepIsAllocationFree) {
   const Model model = loadDefaultRobot();
   Scenario s = wholeBody();
   s.mujoco.base_pose = ScenarioMujoco::BasePose::Odometry;
-  MujocoEngine engine(model, s);
+  MujocoEngine engine(shareModel(model), s);
   ASSERT_EQ(engine.reset(s.q0, s.qd0), Status::Ok);
   Eigen::VectorXd tau = Eigen::VectorXd::Zero(model.nv), zero = tau;
   Eigen::VectorXd w = Eigen::VectorXd::Constant(static_cast<Eigen::Index>(model.wheels.size()), 1.0);
@@ -102,7 +103,7 @@ TEST(MujocoEngine, StepIsAllocationFree) {
   const test::AllocationScope scope;
   for (int k = 0; k < 200; ++k) {
     tau.tail(model.armDofs()) = 100.0 * (s.q0 - engine.q()).tail(model.armDofs());
-    const EngineInput in{tau, none, w, zero, push};
+    const EngineInput in{tau, none, w, zero, push, 1};
     ASSERT_EQ(engine.step(in), Status::Ok);
   }
   EXPECT_EQ(scope.count(), 0u);

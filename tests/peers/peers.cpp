@@ -6,7 +6,7 @@
 
 #include <unistd.h>
 
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc::peers {
 

@@ -6,8 +6,9 @@
 
 #include <cmath>
 
+#include "omniwbc/io/safety_files.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
@@ -34,14 +35,14 @@ PointOfInterest poiOn(const Model& m, const std::string& frame, const Vec3& p, c
   poi.body = f.body;
   poi.point = f.placement.act(p);
   poi.direction = f.placement.R * u.normalized();
-  poi.region = "chest";
+  poi.region = BodyRegion::Chest;
   return poi;
 }
 
 double reflected(const Model& m, const Eigen::VectorXd& q, const PointOfInterest& poi, Bodies moving, SmuRow* row) {
   Data d(m);
-  forwardKinematics(m, d, q);
-  crba(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
+  EXPECT_EQ(crba(m, d, q), Status::Ok);
   *row = smuRow(m, poi.body, moving);
   TaskSpace ts(m, smuSelection(*row));
   double mass = 0;
@@ -57,20 +58,20 @@ double impulseResponse(const Model& m, const Eigen::VectorXd& q, const PointOfIn
   pc.base_drive = drive;
   pc.torque_limits = false;
   Data d(m);
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   const Vec3 u = d.oMi[poi.body].R * poi.direction;
   Vec6 F = Vec6::Zero();
   F.head<3>() = 1000.0 * u;  // 1000 N for 1 us: an impulse of 1e-3 N s
   Eigen::VectorXd tau_ext(m.nv);
-  wrenchTorques(m, d, poi.body, poi.point, F, tau_ext);
+  EXPECT_EQ(wrenchTorques(m, d, poi.body, poi.point, F, tau_ext), Status::Ok);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
-  Plant pushed(m, pc), free(m, pc);
-  pushed.reset(q, zero);
-  free.reset(q, zero);
+  Plant pushed(shareModel(m), pc), free(shareModel(m), pc);
+  EXPECT_EQ(pushed.reset(q, zero), Status::Ok);
+  EXPECT_EQ(free.reset(q, zero), Status::Ok);
   EXPECT_EQ(pushed.step(zero, Eigen::Vector3d::Zero(), tau_ext), Status::Ok);
   EXPECT_EQ(free.step(zero, Eigen::Vector3d::Zero(), zero), Status::Ok);
   Matrix6X J(6, m.nv);
-  pointJacobian(m, d, poi.body, poi.point, J);
+  EXPECT_EQ(pointJacobian(m, d, poi.body, poi.point, J), Status::Ok);
   return u.dot(J.topRows<3>() * (pushed.qd() - free.qd()));
 }
 
@@ -118,7 +119,7 @@ TEST(ReflectedMass, VehicleRowsAreTheWholeRobotAsOneRigidBodyOnThePlanarBase) {
   const Model m = loadDefaultRobot();
   const Eigen::VectorXd q = ready(m);
   Data d(m);
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   const Eigen::Matrix3d Mp = planarRigidBody(m, d);
   for (const auto& [frame, p, u, moving, expected] :
        {std::tuple{"rbkairos_chassis", Vec3(0.34, 0.31, 0), Vec3(1, 0, 0), Bodies::Base, SmuRow::VehiclePoiVehicleMoves},
@@ -145,15 +146,18 @@ TEST(SafetyCurves, IsoCurvesAreFOverTheRootOfReducedMassTimesStiffness) {
   // Hand-computed: chest, m = 10 kg: mu = 1 / (1/40 + 1/10) = 8 kg,
   // v = 140 / sqrt(8 * 25000) = 0.31305 m/s; hand, m = 1 kg: mu = 0.375 kg,
   // v = 140 / sqrt(0.375 * 75000) = 140 / 167.705 = 0.83480 m/s.
-  EXPECT_NEAR(SafetyCurve::iso("chest").speed(10.0), 0.31305, 1e-5);
-  EXPECT_NEAR(SafetyCurve::iso("hand").speed(1.0), 0.83480, 1e-5);
-  EXPECT_NEAR(SafetyCurve::iso("chest", 2.0).speed(10.0), 2 * 0.31305, 2e-5);  // transient: twice the force
-  EXPECT_EQ(SafetyCurve::iso("chest").speed(0.0), 0.0);
-  EXPECT_EQ(SafetyCurve::iso("chest").speed(NAN), 0.0);
-  EXPECT_THROW(SafetyCurve::iso("elbow"), Error);
+  EXPECT_NEAR(SafetyCurve::iso(BodyRegion::Chest).speed(10.0), 0.31305, 1e-5);
+  EXPECT_NEAR(SafetyCurve::iso(BodyRegion::Hand).speed(1.0), 0.83480, 1e-5);
+  EXPECT_NEAR(SafetyCurve::iso(BodyRegion::Chest, 2.0).speed(10.0), 2 * 0.31305, 2e-5);  // transient: twice the force
+  EXPECT_EQ(SafetyCurve::iso(BodyRegion::Chest).speed(0.0), 0.0);
+  EXPECT_EQ(SafetyCurve::iso(BodyRegion::Chest).speed(NAN), 0.0);
+  EXPECT_THROW(SafetyCurve::iso(BodyRegion::Chest, 2.5), Error);  // transient factor outside [1, 2]
+  EXPECT_FALSE(bodyRegionFromName("elbow"));
+  for (int i = 0; i < kBodyRegionCount; ++i)  // every region has its ISO row and its name reads back
+    EXPECT_EQ(bodyRegionFromName(toString(static_cast<BodyRegion>(i))), static_cast<BodyRegion>(i));
   const SafetyCurveSet set = isoTs15066Curves();
   EXPECT_EQ(set.curves().size(), 12u);
-  ASSERT_NE(set.find(ContactPrimitive::Edge, "lower_leg"), nullptr);  // Any matches every primitive
+  ASSERT_NE(set.find(ContactPrimitive::Edge, BodyRegion::LowerLeg), nullptr);  // Any matches every primitive
   for (const SafetyCurve& c : set.curves())
     for (double mass = 0.5; mass < 500; mass *= 1.3) EXPECT_LE(c.speed(mass * 1.3), c.speed(mass)) << c.name;
 }
@@ -194,8 +198,8 @@ TEST(SafetyCurves, TablesInterpolateMonotonicallyAndBadTablesAreRefused) {
   }
   const SafetyCurveSet set = loadSafetyCurvesYaml(
       "iso_default: true\ncurves:\n  - {name: c, region: hand, primitive: edge, points: [[1, 0.7], [2, 0.5]]}\n", "c.yaml");
-  EXPECT_NEAR(set.find(ContactPrimitive::Edge, "hand")->speed(1.5), 0.6, 0.05);
-  EXPECT_EQ(set.find(ContactPrimitive::Sphere, "hand")->name, "iso_ts_15066/hand");  // falls back on ISO
+  EXPECT_NEAR(set.find(ContactPrimitive::Edge, BodyRegion::Hand)->speed(1.5), 0.6, 0.05);
+  EXPECT_EQ(set.find(ContactPrimitive::Sphere, BodyRegion::Hand)->name, "iso_ts_15066/hand");  // falls back on ISO
 }
 
 struct Unit {
@@ -204,7 +208,7 @@ struct Unit {
   SafetyResponse res;
   SafetyRequest req;
   explicit Unit(SafetyConfig cfg = {}) {
-    smu = std::make_unique<SafeMotionUnit>(model, model.points_of_interest, isoTs15066Curves(), cfg);
+    smu = std::make_unique<SafeMotionUnit>(shareModel(model), model.points_of_interest, isoTs15066Curves(), cfg);
     res = smu->makeResponse();
     req.q = ready(model);
     req.moving = Bodies::Whole;
@@ -226,7 +230,7 @@ TEST(SafeMotionUnit, ScalesToTheMostConservativeActivePoi) {
   // Next to the tool: every POI within reach is active; the scaling brings the
   // worst one exactly to its safe speed and no active POI above it.
   Data d(u.model);
-  forwardKinematics(u.model, d, u.req.q);
+  EXPECT_EQ(forwardKinematics(u.model, d, u.req.q), Status::Ok);
   const Vec3 tool = d.oMf[u.model.tool_frame].p;
   u.personAt(tool.x() + 0.3, tool.y());
   ASSERT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
@@ -255,11 +259,11 @@ TEST(SafeMotionUnit, ActivationHasALookAheadAndAHysteresis) {
   Unit u(cfg);
   EXPECT_DOUBLE_EQ(u.smu->config().lookahead(), 0.5);
   Data d(u.model);
-  forwardKinematics(u.model, d, u.req.q);
+  EXPECT_EQ(forwardKinematics(u.model, d, u.req.q), Status::Ok);
   const Vec3 tool = d.oMf[u.model.tool_frame].p;
   auto activeAt = [&](double dist) {
     u.personAt(tool.x(), tool.y() + dist);
-    u.smu->evaluate(u.req, u.res);
+    EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
     return u.res.pois[0].active;
   };
   EXPECT_FALSE(activeAt(1.6));
@@ -292,28 +296,30 @@ TEST(SafeMotionUnit, NoSmuRowAndBadInput) {
   const Model& m = u.model;
   PointOfInterest bad = m.points_of_interest[0];
   bad.body = 99;
-  EXPECT_THROW(SafeMotionUnit(m, {bad}, isoTs15066Curves()), Error);
+  EXPECT_THROW(SafeMotionUnit(shareModel(m), {bad}, isoTs15066Curves()), Error);
   bad = m.points_of_interest[0];
   bad.along_motion = false;
   bad.direction.setZero();
   try {
-    SafeMotionUnit(m, {bad}, isoTs15066Curves());
+    SafeMotionUnit(shareModel(m), {bad}, isoTs15066Curves());
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("point of interest 'tool'"), std::string::npos) << e.what();
   }
   SafetyCurveSet only;
-  only.add(SafetyCurve::iso("hand"));
-  EXPECT_THROW(SafeMotionUnit(m, {m.points_of_interest[0]}, only), Error);  // no chest curve
+  only.add(SafetyCurve::iso(BodyRegion::Hand));
+  EXPECT_THROW(SafeMotionUnit(shareModel(m), {m.points_of_interest[0]}, only), Error);  // no chest curve
 }
 
 TEST(SafeMotionUnit, EvaluateIsAllocationFree) {
   Unit u;
   u.personAt(0.2, 0.4);
-  u.smu->evaluate(u.req, u.res);
+  EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
   test::AllocationScope scope;
-  for (int k = 0; k < 100; ++k) u.smu->evaluate(u.req, u.res);
+  int refused = 0;
+  for (int k = 0; k < 100; ++k) refused += u.smu->evaluate(u.req, u.res) != Status::Ok;
   EXPECT_EQ(scope.count(), 0u);
+  EXPECT_EQ(refused, 0);
 }
 
 TEST(RobotFilePois, AreReadAndCheckedLikeTheRestOfTheFile) {

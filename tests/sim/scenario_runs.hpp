@@ -5,13 +5,13 @@
 #include <memory>
 #include <string>
 
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/sim/metrics.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc::test {
 
 struct VariantRun {
-  std::unique_ptr<Model> model;
   std::unique_ptr<Simulator> sim;
   SimResult result;
   SimMetrics metrics;
@@ -21,8 +21,7 @@ inline std::map<std::string, VariantRun> runScenarioFile(const std::string& rela
   std::map<std::string, VariantRun> out;
   for (const Scenario& s : loadScenarios(sourcePath(relative_path))) {
     VariantRun r;
-    r.model = std::make_unique<Model>(scenarioModel(s));
-    r.sim = std::make_unique<Simulator>(*r.model, s);
+    r.sim = std::make_unique<Simulator>(s);
     r.result = r.sim->run();
     r.metrics = computeMetrics(*r.sim, r.result);
     out.emplace(s.label(), std::move(r));

@@ -4,8 +4,9 @@
 
 #include <cmath>
 
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/sim/metrics.hpp"
@@ -200,7 +201,7 @@ trajectory:
 
 /// Total energy of the passive arm on a locked base: kinetic plus potential.
 double energy(const Model& m, Data& d, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
-  forwardKinematics(m, d, q, qd);
+  EXPECT_EQ(forwardKinematics(m, d, q, qd), Status::Ok);
   double potential = 0;
   for (int b = 0; b < m.nv; ++b)
     potential -= m.body_inertia[b].mass * m.gravity.dot(d.oMi[b].act(m.body_inertia[b].com));
@@ -217,10 +218,10 @@ Drift energyDrift(double dt) {
   pc.dt = dt;
   pc.base_drive = BaseDrive::Locked;
   pc.velocity_limits = false;  // a free fall, not the drives' speed limit
-  Plant plant(m, pc);
+  Plant plant(shareModel(m), pc);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
   q.tail(7) << 0, -0.3, 0, -1.8, 0, 1.2, 0;
-  plant.reset(q, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(plant.reset(q, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   Data d(m);
   const double e0 = energy(m, d, plant.q(), plant.qd());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
@@ -249,8 +250,7 @@ trajectory:
     - {offset: [0.1, 0, 0], law: quintic, duration: 0.6}
 )";
   const Scenario s = load(text)[0];
-  const Model m = scenarioModel(s);
-  Simulator sim(m, s);
+  Simulator sim(scenarioModel(s), s);
   const SimResult r = sim.run();
   ASSERT_TRUE(r.completed()) << r.message;
   const SimLog& log = sim.log();
@@ -271,8 +271,7 @@ TEST(Simulator, ExternalWrenchIsLoggedAndMovesTheRobot) {
                            "disturbances:\n  - {shape: constant, frame: panda_tcp, force: [0, 0, -30], start: 0.2}\n";
   // (the run lasts 1 s: long enough to settle at K = 1500 with the arm's inertia)
   const Scenario s = load(text)[0];
-  const Model m = scenarioModel(s);
-  Simulator sim(m, s);
+  Simulator sim(scenarioModel(s), s);
   ASSERT_TRUE(sim.run().completed());
   const SimLog& log = sim.log();
   EXPECT_EQ(log.at(100, log.wrench, 2), 0.0);
@@ -288,10 +287,10 @@ TEST(Plant, ArmJointSpeedsSaturateAtTheirLimits) {
   const Model m = loadDefaultRobot();
   PlantConfig pc;
   pc.base_drive = BaseDrive::Locked;
-  Plant plant(m, pc);
+  Plant plant(shareModel(m), pc);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
   q[4] = 0.3;  // joint 2 tilted: the arm topples
-  plant.reset(q, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(plant.reset(q, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
   double fastest = 0;
   for (int k = 0; k < 1500; ++k) {
@@ -313,11 +312,11 @@ TEST(DecoupleBase, PutsTheChassisComAndTheArmMountOnTheAxisOfV) {
   // At q = 0 only the arm's own COM offsets still couple x, y and yaw.
   Data d(m);
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
-  crba(m, d, q);
+  EXPECT_EQ(crba(m, d, q), Status::Ok);
   const double decoupled = std::abs(d.M(0, 2)) + std::abs(d.M(1, 2));
   const Model coupled = loadDefaultRobot();
   Data dc(coupled);
-  crba(coupled, dc, q);
+  EXPECT_EQ(crba(coupled, dc, q), Status::Ok);
   EXPECT_GT(std::abs(dc.M(0, 2)) + std::abs(dc.M(1, 2)), 10 * decoupled);  // what is left: the arm's link COMs
 }
 

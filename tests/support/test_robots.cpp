@@ -5,7 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 
 namespace omniwbc::test {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "run_files.hpp"
+#include "omniwbc/io/run_files.hpp"
 
 namespace omniwbc::report {
 

@@ -120,12 +120,12 @@ nlohmann::json animationJson(const RunRecord& run) {
   for (int r = 0; r < n; ++r) {
     if (m.n_base > 0 && !m.wheels.empty()) {
       const Eigen::VectorXd qd = log.block(r, log.qd);
-      wheelSpeedsFromBaseRates(m, log.at(r, log.q, 2), qd.head<3>(), w_speed);
-      wheel_angle += dt * w_speed;
+      if (wheelSpeedsFromBaseRates(m, log.at(r, log.q, 2), qd.head<3>(), w_speed) == Status::Ok)
+        wheel_angle += dt * w_speed;
     }
     if (r % every != 0 && r != n - 1) continue;
     const Eigen::VectorXd q = log.block(r, log.q);
-    forwardKinematics(m, data, q);
+    if (forwardKinematics(m, data, q) != Status::Ok) continue;  // a row of a diverged run: no frame
     nlohmann::json f;
     f["t"] = std::round(log.at(r, log.t) * 1e3) / 1e3;
     if (m.n_base > 0) f["base"] = point(q.head<3>());

@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "run_files.hpp"
+#include "omniwbc/io/run_files.hpp"
 
 namespace omniwbc::report {
 

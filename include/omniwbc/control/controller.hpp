@@ -28,6 +28,10 @@ struct ControllerOutput {
   Eigen::VectorXd arm_velocity, arm_position;  ///< n_a, for ArmInterface Velocity/Position
   PoseError error;
   Status status = Status::Ok;
+  /// With a status other than Ok: the stage that failed ("input q", "task space",
+  /// "impedance law", ...) and, for an input, the index of the offending entry (-1 if none).
+  const char* fault = "";
+  int fault_index = -1;
   std::uint32_t limits = 0;         ///< LimitFlag bits that clipped this cycle
   double condition = 0;             ///< conditioning of Lambda^-1
   bool safe_output = false;         ///< the safe output replaced the law
@@ -36,7 +40,7 @@ struct ControllerOutput {
 class Controller {
  public:
   /// Throws omniwbc::Error for a configuration that does not fit the model.
-  Controller(const Model& model, ControllerConfig config);
+  Controller(ModelPtr model, ControllerConfig config);
 
   /// One control cycle from the measured state (nv each) and the set point.
   /// wrench_ext: the measured external wrench at the task point ([force; moment]
@@ -62,14 +66,29 @@ class Controller {
   const Mat6& damping() const noexcept { return D_; }  ///< D_d of the last cycle, D axes
 
  private:
+  Status checkInput(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                    const Vec6* wrench_ext) noexcept;
   Status runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                 const DesiredPose& desired, const Vec6* wrench_ext) noexcept;
+  // The stages of runLaw, in order.
+  Status modelTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                    const DesiredPose& desired) noexcept;
+  Status feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool admittance_now, Vec6& mu_v, bool& have_cv) noexcept;
+  Status primaryTask(const Vec6* wrench_ext, const Vec6& mu_v) noexcept;
+  Status secondaryTask(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                       const DesiredPose& desired) noexcept;
+  void assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+  Status baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now, bool have_cv) noexcept;
+  void armInterface() noexcept;
+  Status fail(Status s, const char* stage, int index = -1) noexcept;
+  Controller(const Model& model, ModelPtr owner, ControllerConfig config);
   void safeOutput(Status why) noexcept;
   void limitArmTorques() noexcept;
-  void postureChanged() noexcept;
+  Status postureChanged() noexcept;
   void baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept;
   void planarBaseReference(const DesiredPose& desired, Vec3& p_V, double& yaw, Eigen::Vector3d& rate) const noexcept;
 
+  ModelPtr owner_;
   const Model& model_;
   ControllerConfig cfg_;
   Data data_;

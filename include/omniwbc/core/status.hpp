@@ -4,7 +4,7 @@
 
 namespace omniwbc {
 
-enum class Status : std::uint8_t {
+enum class [[nodiscard]] Status : std::uint8_t {
   Ok = 0,
   InvalidSize,        ///< a vector or matrix argument has the wrong dimension
   NonFinite,          ///< a NaN or Inf in an input

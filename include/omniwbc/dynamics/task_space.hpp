@@ -19,7 +19,6 @@ struct TaskSpaceOptions {
   bool with_mu = true;  ///< compute mu (needs data.C and J-dot)
   bool with_jdot = false;  ///< compute J-dot (implied by with_mu), for taskCoriolisProduct
   bool with_nullspace = true;  ///< form N (n x n); without it, use nullspaceProject
-  bool jacobian_ready = false; ///< data.J already holds the frame's Jacobian (computeAllTerms)
 };
 
 /// Workspace and results for one selection (allocate once, reuse every cycle).
@@ -55,8 +54,13 @@ struct TaskSpace {
 /// Task-space quantities of the frame. Needs computeAllTerms (M and the spatial
 /// velocities), and coriolisMatrix when options.with_mu. Returns Singular
 /// (and zero outputs) if Lambda^-1 is singular and damping is off.
+/// UnknownIndex for a frame out of range.
 Status computeTaskSpace(const Model& model, Data& data, int frame, TaskSpace& ts,
                         const TaskSpaceOptions& options = {}) noexcept;
+/// The same with the frame's 6 x nv Jacobian given (e.g. data.J as
+/// computeAllTerms left it), so it is not computed again.
+Status computeTaskSpace(const Model& model, Data& data, int frame, const Eigen::Ref<const Matrix6X>& J,
+                        TaskSpace& ts, const TaskSpaceOptions& options = {}) noexcept;
 
 /// mu v without forming C or mu (eq. 2.53c applied to a vector):
 /// mu v = J-bar^T C (J-bar v) - Lambda J-dot (J-bar v), with C y from coriolisProduct.

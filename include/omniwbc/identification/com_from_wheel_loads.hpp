@@ -72,8 +72,5 @@ ComEstimate estimateCom(const WheelLoadExperiment& experiment);
 /// Estimate and the three propagations (a) worst case, (b) GUM first order, (c) Monte Carlo.
 ComResult identifyCom(const WheelLoadExperiment& experiment);
 
-/// Reads and validates the documented YAML format (docs/identification.md).
-WheelLoadExperiment loadWheelLoadExperiment(const std::string& path);
-WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std::string& source);
 
 }  // namespace omniwbc

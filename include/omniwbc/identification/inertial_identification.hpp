@@ -61,8 +61,4 @@ struct InertiaEstimate {
 InertiaEstimate identifyInertia(const Model& model, InertiaTarget target, int frame,
                                 const std::vector<MotionSample>& log);
 
-/// Reads a CSV log (header: t, q0.., qd0.., qdd0.., tau0.. or, for the base,
-/// w0..w(n_w-1) wheel torques instead of tau0..tau2). Throws omniwbc::Error.
-std::vector<MotionSample> loadMotionLog(const Model& model, const std::string& path);
-
 }  // namespace omniwbc

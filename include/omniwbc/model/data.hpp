@@ -5,6 +5,7 @@
 
 #include <Eigen/Cholesky>
 
+#include "omniwbc/core/status.hpp"
 #include "omniwbc/model/model.hpp"
 #include "omniwbc/spatial/motion.hpp"
 
@@ -42,5 +43,11 @@ struct Data {
   Eigen::VectorXd M_inv_diag;         ///< forwardDynamics: 1 / diag(L)
   Vec6 jdot_qd = Vec6::Zero();        ///< computeAllTerms: J-dot q-dot of the frame
 };
+
+/// Entry check (Pinocchio's model.check(data)): Ok when `data` was made for a
+/// model of this size (every workspace sized for nv bodies and the model's
+/// frames) and the model's own arrays agree with nv; InvalidSize otherwise.
+/// The algorithms assume it; call it once after building the pair.
+Status check(const Model& model, const Data& data) noexcept;
 
 }  // namespace omniwbc

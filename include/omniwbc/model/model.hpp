@@ -7,6 +7,7 @@
 // velocity index. Bodies 0 and 1 are the massless carriers of the base's
 // prismatic x and y joints, body 2 is the chassis whose frame is V (eq. 2.32).
 #include <limits>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -87,5 +88,12 @@ struct Model {
   /// Names of all frames, comma separated (for error messages).
   std::string frameNames() const;
 };
+
+/// Loaded models are shared, read-only, by everything that runs on them
+/// (Controller, SafeMotionUnit, Plant, Simulator, engines).
+using ModelPtr = std::shared_ptr<const Model>;
+inline ModelPtr shareModel(Model model) { return std::make_shared<const Model>(std::move(model)); }
+/// *model; throws omniwbc::Error naming `who` for a null pointer.
+const Model& modelOf(const ModelPtr& model, const char* who);
 
 }  // namespace omniwbc

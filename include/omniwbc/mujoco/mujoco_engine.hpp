@@ -18,13 +18,23 @@
 
 namespace omniwbc {
 
+/// Owning handles of MuJoCo's model and data (mj_deleteModel / mj_deleteData).
+struct MjModelDeleter {
+  void operator()(mjModel* m) const noexcept { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const noexcept { mj_deleteData(d); }
+};
+using MjModelHandle = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataHandle = std::unique_ptr<mjData, MjDataDeleter>;
+
 /// MJCF text loaded into MuJoCo from memory; throws omniwbc::Error with MuJoCo's message.
-mjModel* loadMjcfText(const std::string& xml, const std::string& name);
+MjModelHandle loadMjcfText(const std::string& xml, const std::string& name);
 
 class MujocoEngine final : public Engine {
  public:
   /// Generates and loads the model; throws omniwbc::Error.
-  MujocoEngine(const Model& model, const Scenario& scenario);
+  MujocoEngine(ModelPtr model, const Scenario& scenario);
   ~MujocoEngine() override;
   MujocoEngine(const MujocoEngine&) = delete;
   MujocoEngine& operator=(const MujocoEngine&) = delete;
@@ -38,8 +48,8 @@ class MujocoEngine final : public Engine {
   const Eigen::VectorXd& sensedQd() const noexcept override { return odometry_ ? qd_odo_ : qd_; }
   std::string faultMessage() const override { return fault_; }
 
-  const mjModel* mjModelPtr() const noexcept { return m_; }
-  const mjData* mjDataPtr() const noexcept { return d_; }
+  const mjModel* mjModelPtr() const noexcept { return m_.get(); }
+  const mjData* mjDataPtr() const noexcept { return d_.get(); }
   const std::string& mjcf() const noexcept { return xml_; }
   /// Measured wheel speeds, rad/s.
   const Eigen::VectorXd& wheelSpeeds() const noexcept { return wheel_speed_; }
@@ -51,13 +61,15 @@ class MujocoEngine final : public Engine {
   bool stepPhysics(int steps) noexcept;
   void placeBase(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double z, const double* tilt_quat) noexcept;
 
+  MujocoEngine(const Model& model, ModelPtr owner, const Scenario& scenario);
+  ModelPtr owner_;
   const Model& model_;
   ScenarioMujoco cfg_;
   double dt_, divergence_speed_;
   bool odometry_;
   std::string xml_, fault_;
-  mjModel* m_ = nullptr;
-  mjData* d_ = nullptr;
+  MjModelHandle m_;
+  MjDataHandle d_;
   int free_qpos_ = 0, free_dof_ = 0;
   std::vector<int> arm_qpos_, arm_dof_, arm_act_;  // per arm joint
   std::vector<int> wheel_dof_, wheel_act_;         // per wheel
@@ -68,6 +80,6 @@ class MujocoEngine final : public Engine {
 };
 
 /// The factory for Simulator: a MujocoEngine for the scenario.
-std::unique_ptr<Engine> makeMujocoEngine(const Model& model, const Scenario& scenario);
+std::unique_ptr<Engine> makeMujocoEngine(const ModelPtr& model, const Scenario& scenario);
 
 }  // namespace omniwbc

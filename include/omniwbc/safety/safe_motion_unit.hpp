@@ -82,7 +82,7 @@ class SafeMotionUnit {
  public:
   /// Throws omniwbc::Error for a POI on an unknown body, a zero direction or
   /// a POI with no safety curve for its primitive and region.
-  SafeMotionUnit(const Model& model, std::vector<PointOfInterest> pois, SafetyCurveSet curves, SafetyConfig config = {});
+  SafeMotionUnit(ModelPtr model, std::vector<PointOfInterest> pois, SafetyCurveSet curves, SafetyConfig config = {});
 
   /// Algorithm 1. Bad input (wrong size, NaN) gives status != Ok and scaling 0.
   Status evaluate(const SafetyRequest& request, SafetyResponse& response) noexcept;
@@ -95,6 +95,9 @@ class SafeMotionUnit {
   const SafetyConfig& config() const noexcept { return cfg_; }
 
  private:
+  SafeMotionUnit(const Model& model, ModelPtr owner, std::vector<PointOfInterest> pois, SafetyCurveSet curves,
+                 SafetyConfig config);
+  ModelPtr owner_;
   const Model& model_;
   std::vector<PointOfInterest> pois_;
   SafetyCurveSet curves_;

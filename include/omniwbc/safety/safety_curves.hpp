@@ -16,17 +16,16 @@ namespace omniwbc {
 
 /// The ISO/TS 15066 body regions (robot-facts.md): F_max (N), k (N/m), m_H (kg).
 struct BodyRegionLimits {
-  const char* name;
+  BodyRegion region;
   double F_max, k, m_H;
 };
+/// One row per BodyRegion, in the enum's order.
 const std::vector<BodyRegionLimits>& isoTs15066Regions();
-bool isBodyRegion(const std::string& name);
-std::string bodyRegionNames();  ///< comma separated
 
 class SafetyCurve {
  public:
-  /// ISO/TS 15066 for a region (throws omniwbc::Error for an unknown region).
-  static SafetyCurve iso(const std::string& region, double transient_factor = 1.0);
+  /// ISO/TS 15066 for a region (throws omniwbc::Error for a transient factor outside [1, 2]).
+  static SafetyCurve iso(BodyRegion region, double transient_factor = 1.0);
   /// Tabulated: masses strictly increasing and positive, speeds positive and
   /// non-increasing; monotone cubic (Fritsch-Carlson) between the points; below
   /// the first mass the first speed; above the last, v_last sqrt(m_last / m)
@@ -36,7 +35,8 @@ class SafetyCurve {
   /// v_max in m/s for a reflected mass in kg (m <= 0 or NaN: 0, the safe answer).
   double speed(double mass) const noexcept;
 
-  std::string name, region, source;
+  std::string name, source;
+  BodyRegion region = BodyRegion::Chest;
   ContactPrimitive primitive = ContactPrimitive::Any;
 
  private:
@@ -50,7 +50,7 @@ class SafetyCurveSet {
  public:
   void add(SafetyCurve curve) { curves_.push_back(std::move(curve)); }
   /// nullptr if there is none.
-  const SafetyCurve* find(ContactPrimitive primitive, const std::string& region) const noexcept;
+  const SafetyCurve* find(ContactPrimitive primitive, BodyRegion region) const noexcept;
   const std::vector<SafetyCurve>& curves() const noexcept { return curves_; }
 
  private:
@@ -59,8 +59,5 @@ class SafetyCurveSet {
 
 /// Every ISO region as a curve for any primitive.
 SafetyCurveSet isoTs15066Curves(double transient_factor = 1.0);
-/// A curve file (YAML, docs/safety.md); `iso_default: true` in it adds the ISO curves under the file's.
-SafetyCurveSet loadSafetyCurves(const std::string& path);
-SafetyCurveSet loadSafetyCurvesYaml(const std::string& text, const std::string& source_name);
 
 }  // namespace omniwbc

@@ -1,6 +1,6 @@
 #pragma once
-// What a Safe Motion Unit is built from, as read from a file section
-// (docs/safety.md): the points of interest, the safety curves and the settings.
+// What a Safe Motion Unit is built from (docs/safety.md): the points of
+// interest, the safety curves and the settings; io/safety_files.hpp reads it.
 #include <optional>
 #include <string>
 #include <string_view>
@@ -19,15 +19,5 @@ struct SafetySetup {
 /// or "both" (the whole body); nullopt for anything else.
 std::optional<Bodies> movingBodiesFromName(std::string_view name) noexcept;
 inline constexpr const char* kMovingBodiesNames = "base, arm, both";
-
-/// A request file of `omniwbc safety check` (docs/safety.md): the setup plus
-/// one request. Throws omniwbc::Error "file:line:col: field 'a.b': problem".
-struct SafetyCheck {
-  Model model;  ///< the file's robot (keep the SafetyCheck alive while a unit uses it)
-  SafetySetup setup;
-  SafetyRequest request;
-};
-SafetyCheck loadSafetyCheck(const std::string& path);
-SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& source_name, const std::string& base_dir);
 
 }  // namespace omniwbc

@@ -7,7 +7,7 @@ namespace omniwbc {
 
 class BuiltinEngine final : public Engine {
  public:
-  BuiltinEngine(const Model& model, const PlantConfig& config) : plant_(model, config) {}
+  BuiltinEngine(ModelPtr model, const PlantConfig& config) : plant_(std::move(model), config) {}
   const char* name() const noexcept override { return "builtin"; }
   Status reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) noexcept override { return plant_.reset(q, qd); }
   Status step(const EngineInput& in) noexcept override { return plant_.step(in.tau, in.base_velocity, in.tau_ext); }

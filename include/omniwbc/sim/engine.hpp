@@ -3,8 +3,8 @@
 // built-in Plant, or MuJoCo with mecanum rollers (omniwbc_mujoco). The state
 // it reports is in omniwbc's coordinates q = [x_v, y_v, phi_v, q_a] whatever
 // the engine's own are.
+#include <cstddef>
 #include <memory>
-#include <span>
 #include <string>
 
 #include "omniwbc/core/status.hpp"
@@ -26,7 +26,8 @@ struct EngineInput {
   const Eigen::Vector3d& base_velocity;  ///< commanded base rates in S (the built-in base loop)
   const Eigen::VectorXd& wheel_speeds;   ///< commanded wheel speeds, rad/s (MuJoCo's wheel servos)
   const Eigen::VectorXd& tau_ext;        ///< nv: the disturbances as J^T F on omniwbc's model of the truth
-  std::span<const AppliedWrench> wrenches;  ///< the same disturbances as wrenches (engines with their own bodies)
+  const AppliedWrench* wrenches = nullptr;  ///< the same disturbances as wrenches (engines with their own bodies)
+  std::size_t n_wrenches = 0;              ///< entries of wrenches
 };
 
 class Engine {

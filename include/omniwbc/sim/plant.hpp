@@ -26,7 +26,7 @@ struct PlantConfig {
 class Plant {
  public:
   /// Throws omniwbc::Error for a non-positive dt or time constant.
-  Plant(const Model& model, PlantConfig config = {});
+  Plant(ModelPtr model, PlantConfig config = {});
 
   /// Sets the state (nv each); InvalidSize / NonFinite otherwise.
   Status reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
@@ -49,6 +49,8 @@ class Plant {
   Data& data() noexcept { return data_; }
 
  private:
+  Plant(const Model& model, ModelPtr owner, PlantConfig config);
+  ModelPtr owner_;
   const Model& model_;
   PlantConfig cfg_;
   Data data_;

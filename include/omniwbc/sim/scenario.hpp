@@ -11,9 +11,9 @@
 
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/control/trajectory.hpp"
-#include "omniwbc/description/robot_export.hpp"
 #include "omniwbc/safety/safety_setup.hpp"
 #include "omniwbc/sim/plant.hpp"
+#include "omniwbc/sim/roller_model.hpp"
 
 namespace omniwbc {
 
@@ -77,7 +77,7 @@ struct ScenarioOutputs {
 
 /// The MuJoCo engine's settings (docs/mujoco.md); used with --engine mujoco.
 struct ScenarioMujoco {
-  MecanumMjcfOptions model;              ///< rollers, friction, wheel servos (timestep = plant.dt / substeps)
+  RollerModelOptions model;              ///< rollers, friction, wheel servos (timestep = plant.dt / substeps)
   int substeps = 1;                      ///< mj_step calls per plant step
   enum class BasePose { GroundTruth, Odometry } base_pose = BasePose::GroundTruth;
   double base_rate_hz = 100.0;           ///< base commands, unless controller.base.rate_hz is given
@@ -95,6 +95,7 @@ struct Scenario {
   std::string description;
   std::string source;                    ///< file it was read from
   std::string robot_path;                ///< "" = the embedded default robot
+  ModelPtr model;                        ///< the robot it runs on (loaded once per file and robot by the loader)
   bool decouple_base = false;            ///< thesis 5.2.1 footnote 2: no base couplings
   double duration = 0.0;                 ///< simulated s
   Eigen::VectorXd q0, qd0;               ///< nv each
@@ -119,17 +120,6 @@ struct Scenario {
 Scenario forEngine(Scenario scenario, EngineKind engine);
 const char* toString(EngineKind engine) noexcept;
 
-/// Reads a scenario file: one Scenario per variant (one if it lists none).
-/// Throws omniwbc::Error "file:line:col: field 'a.b': problem" on anything
-/// malformed, unknown or out of range. The robot is loaded to check the
-/// frame, link and vector sizes.
-std::vector<Scenario> loadScenarios(const std::string& path);
-/// The same from text; relative robot paths are taken from base_dir.
-std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::string& source_name,
-                                        const std::string& base_dir);
-
-/// The model a scenario runs on (its robot file, with decouple_base applied).
-Model scenarioModel(const Scenario& scenario);
 /// Removes the base couplings: the chassis COM onto the z axis of V, no
 /// products of inertia, the arm mounted on that axis (thesis 5.2.1, footnote 2).
 void decoupleBase(Model& model);

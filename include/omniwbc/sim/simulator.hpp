@@ -21,25 +21,33 @@
 namespace omniwbc {
 
 struct SimResult {
-  enum class End { Completed, Diverged, ControllerFault } end = End::Completed;
+  /// Completed; Diverged: the engine's state blew up during the run;
+  /// ControllerFault: the controller gave its safe output at least once;
+  /// StartRefused: the engine did not accept the start state (nothing ran);
+  /// ModelFault: the model refused the true state (kinematics of the log,
+  /// wrenches or the safety record; the message names the stage).
+  enum class End { Completed, Diverged, ControllerFault, StartRefused, ModelFault } end = End::Completed;
   double end_time = 0;           ///< simulated s reached
   std::string message;           ///< why it ended early: the time, the status and the state
   int safe_output_cycles = 0;    ///< controller cycles that gave the safe output
   std::uint32_t limits = 0;      ///< every LimitFlag raised during the run
   long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
+  int safety_faults = 0;         ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
   double wall_seconds = 0;
   bool completed() const { return end == End::Completed; }
 };
 
 /// Makes the physics for a scenario (omniwbc_mujoco provides makeMujocoEngine).
-using EngineFactory = std::function<std::unique_ptr<Engine>(const Model&, const Scenario&)>;
+using EngineFactory = std::function<std::unique_ptr<Engine>(const ModelPtr&, const Scenario&)>;
 
 class Simulator {
  public:
   /// Builds the engine (the built-in Plant unless a factory is given), the
   /// controller and the trajectory; throws omniwbc::Error if the scenario does
   /// not fit the model or the engine cannot be built.
-  Simulator(const Model& model, const Scenario& scenario, const EngineFactory& engine = {});
+  Simulator(ModelPtr model, const Scenario& scenario, const EngineFactory& engine = {});
+  /// The same on the scenario's own model (Scenario::model, set by the loader).
+  explicit Simulator(const Scenario& scenario, const EngineFactory& engine = {});
 
   /// Runs the whole scenario. progress(fraction) is called about every 1 %.
   /// record = false skips the log (for benchmarks).
@@ -48,6 +56,7 @@ class Simulator {
   const SimLog& log() const { return log_; }
   const Scenario& scenario() const { return scenario_; }
   const Model& model() const { return model_; }
+  const ModelPtr& modelPtr() const { return owner_; }
   int taskFrame() const { return controller_.config().frame; }
   const ScenarioTrajectory& trajectory() const { return *trajectory_; }
   Engine& engine() { return *engine_; }
@@ -59,6 +68,8 @@ class Simulator {
   void externalTorques(double t);
   void recordRow(double t, const DesiredPose& desired);
 
+  Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine);
+  ModelPtr owner_;
   const Model& model_;
   Scenario scenario_;
   Controller controller_;
@@ -70,6 +81,16 @@ class Simulator {
   Data truth_;  // kinematics of the true state (poses, wrench Jacobians): call updateTruth() first
   bool truth_current_ = false;
   void updateTruth();  // truth_ at the engine's present state, once per step
+  // The first failure of a model algorithm on the true state (ends the run).
+  Status fault_ = Status::Ok;
+  const char* fault_stage_ = "";
+  bool check(Status s, const char* stage) noexcept {
+    if (s != Status::Ok && fault_ == Status::Ok) {
+      fault_ = s;
+      fault_stage_ = stage;
+    }
+    return s == Status::Ok;
+  }
   SimLog log_;
   Eigen::VectorXd tau_ext_, tau_one_, tau_hold_;
   Matrix6X J_;
@@ -83,6 +104,7 @@ class Simulator {
   SafetyResponse smu_response_;
   TimeScaling clock_;
   double desired_speed_scale_ = 1.0;
+  int safety_faults_ = 0;
   void safetyStep(double t, const DesiredPose& nominal);
   void recordSafety(double* row, double t);
   void clampWithinThreshold();

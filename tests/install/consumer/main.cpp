@@ -1,7 +1,7 @@
 // A program outside the omniwbc tree, built against the installed package.
 #include <cstdio>
 
-#include <omniwbc/description/robot_loader.hpp>
+#include <omniwbc/io/robot_loader.hpp>
 #include <omniwbc/kinematics/forward_kinematics.hpp>
 
 int main(int argc, char** argv) {

@@ -5,9 +5,9 @@
 
 #include <fmt/format.h>
 
-#include "../description/yaml_reader.hpp"
+#include "yaml_reader.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/identification/com_from_wheel_loads.hpp"
+#include "omniwbc/io/wheel_load_file.hpp"
 
 namespace omniwbc {
 

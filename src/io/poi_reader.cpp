@@ -3,7 +3,6 @@
 
 #include <fmt/format.h>
 
-#include "omniwbc/safety/safety_curves.hpp"
 #include "yaml_reader.hpp"
 
 namespace omniwbc::detail {
@@ -38,9 +37,7 @@ std::vector<PointOfInterest> readPointsOfInterest(const YamlReader& r, const YAM
       poi.size = r.number(n["size"], p + ".size");
       if (poi.size < 0) r.fail(n["size"], p + ".size", "must not be negative");
     }
-    if (n["region"]) poi.region = r.text(n["region"], p + ".region");
-    if (!isBodyRegion(poi.region))
-      r.fail(n["region"] ? n["region"] : n, p + ".region", "unknown body region '" + poi.region + "' (" + bodyRegionNames() + ")");
+    if (n["region"]) poi.region = r.region(n["region"], p + ".region");
     out.push_back(poi);
   }
   return out;

@@ -4,7 +4,7 @@
 #include <ostream>
 #include <string>
 
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc::mjcf {
 

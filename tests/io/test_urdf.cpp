@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "support/test_robots.hpp"
 
@@ -30,8 +30,8 @@ TEST(Urdf, SameRobotAsYamlGivesTheSameModel) {
   std::mt19937 rng(6);
   for (int s = 0; s < 100; ++s) {
     const Eigen::VectorXd q = test::randomConfiguration(yaml, rng);
-    forwardKinematics(yaml, dy, q);
-    forwardKinematics(urdf, du, q);
+    EXPECT_EQ(forwardKinematics(yaml, dy, q), Status::Ok);
+    EXPECT_EQ(forwardKinematics(urdf, du, q), Status::Ok);
     for (const char* f : {"panda_link1", "panda_link4", "panda_link7", "panda_flange", "panda_hand", "panda_tcp",
                           "wheel_rear_left"}) {
       const SE3 &a = dy.oMf[yaml.frameId(f)], &b = du.oMf[urdf.frameId(f)];
@@ -61,7 +61,7 @@ TEST(Urdf, GeneralRobotMergesFixedLinksAndKeepsEveryInertial) {
   EXPECT_LT((c.com - (80 * chassis_com + 5 * deck_com) / 85).norm(), 1e-12);
   // Tip position at q = 0 from the URDF origins, composed by hand.
   Data d(m);
-  forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv));
+  EXPECT_EQ(forwardKinematics(m, d, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
   SE3 X(Mat3::Identity(), Vec3(0.1, -0.2, 0.3));
   X = X * SE3(Mat3::Identity(), Vec3(0, 0, 0.05)) * SE3(rpyToRotation(Vec3(0, 0, 0.4)), Vec3::Zero());
   X = X * SE3(rpyToRotation(Vec3(0, 0, 0.5)), Vec3(0.2, 0.1, 0.3));
@@ -75,7 +75,7 @@ TEST(Urdf, GeneralRobotMergesFixedLinksAndKeepsEveryInertial) {
   // The prismatic joint j3 translates the tip by q along its normalised axis (1, 0, 1)/sqrt 2.
   Eigen::VectorXd q = Eigen::VectorXd::Zero(m.nv);
   q[5] = 0.1;
-  forwardKinematics(m, d, q);
+  EXPECT_EQ(forwardKinematics(m, d, q), Status::Ok);
   EXPECT_NEAR((d.oMf[m.tool_frame].p - X.p).norm(), 0.1, 1e-12);
 }
 

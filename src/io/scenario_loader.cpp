@@ -4,14 +4,15 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include <fmt/format.h>
 
-#include "../description/yaml_reader.hpp"
-#include "../safety/safety_reader.hpp"
+#include "yaml_reader.hpp"
+#include "safety_reader.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
-#include "omniwbc/sim/scenario.hpp"
+#include "omniwbc/io/robot_loader.hpp"
+#include "omniwbc/io/scenario_loader.hpp"
 
 namespace omniwbc {
 namespace {
@@ -49,16 +50,8 @@ class ScenarioReader {
       }
     }
     if (root["decouple_base"]) s.decouple_base = flag(root["decouple_base"], "decouple_base");
-    Model model = [&] {
-      try {
-        Scenario probe;
-        probe.robot_path = s.robot_path;
-        probe.decouple_base = s.decouple_base;
-        return scenarioModel(probe);
-      } catch (const Error& e) {
-        r_.fail(root["robot"], "robot", e.what());
-      }
-    }();
+    s.model = robotModel(root, s.robot_path, s.decouple_base);
+    const Model& model = *s.model;
     s.duration = positive(r_.require(root, "duration", ""), "duration");
     readStart(r_.require(root, "start", ""), model, s);
     readPlant(root["plant"], s);
@@ -78,6 +71,22 @@ class ScenarioReader {
   }
 
  private:
+  /// Each (robot file, decouple_base) is loaded once for all the variants.
+  ModelPtr robotModel(const YAML::Node& root, const std::string& path, bool decouple) {
+    for (const auto& [p, d, m] : models_)
+      if (p == path && d == decouple) return m;
+    try {
+      Scenario probe;
+      probe.robot_path = path;
+      probe.decouple_base = decouple;
+      models_.emplace_back(path, decouple, scenarioModel(probe));
+    } catch (const Error& e) {
+      r_.fail(root["robot"], "robot", e.what());
+    }
+    return std::get<2>(models_.back());
+  }
+  std::vector<std::tuple<std::string, bool, ModelPtr>> models_;
+
   bool flag(const YAML::Node& n, const std::string& path) const { return r_.boolean(n, path); }
   double positive(const YAML::Node& n, const std::string& path) const {
     const double v = r_.number(n, path);
@@ -399,9 +408,9 @@ class ScenarioReader {
                                "wheel_time_constant", "wheel_torque_max", "link_radius", "substeps", "base_pose",
                                "base_rate_hz", "settle_time", "frames", "frames_fps", "video", "image_size", "integrator"});
     if (n["integrator"])
-      s.mujoco.model.integrator = choice<MecanumMjcfOptions::Integrator>(
+      s.mujoco.model.integrator = choice<RollerModelOptions::Integrator>(
           n["integrator"], "mujoco.integrator",
-          {{"implicit", MecanumMjcfOptions::Integrator::Implicit}, {"euler", MecanumMjcfOptions::Integrator::Euler}});
+          {{"implicit", RollerModelOptions::Integrator::Implicit}, {"euler", RollerModelOptions::Integrator::Euler}});
     ScenarioMujoco& m = s.mujoco;
     auto whole = [&](const char* key, int lo, int hi) {
       const double v = r_.number(n[key], std::string("mujoco.") + key);
@@ -454,30 +463,11 @@ class ScenarioReader {
 
 }  // namespace
 
-void decoupleBase(Model& model) {
-  if (model.n_base == 0) return;
-  Inertia& chassis = model.body_inertia[Model::kChassisBody];
-  chassis.com.head<2>().setZero();
-  chassis.I_com = Mat3(chassis.I_com.diagonal().asDiagonal());
-  for (int b = Model::kChassisBody + 1; b < model.nv; ++b)
-    if (model.parent[b] == Model::kChassisBody) model.joint_placement[b].p.head<2>().setZero();
-}
-
-const char* toString(EngineKind engine) noexcept { return engine == EngineKind::Mujoco ? "mujoco" : "builtin"; }
-
-Scenario forEngine(Scenario s, EngineKind engine) {
-  s.engine = engine;
-  if (engine == EngineKind::Mujoco) {
-    if (!s.base_rate_given)
-      s.controller.base_decimation = std::max(1, static_cast<int>(std::lround(s.controller_rate_hz / s.mujoco.base_rate_hz)));
-  }
-  return s;
-}
-
-Model scenarioModel(const Scenario& scenario) {
+ModelPtr scenarioModel(const Scenario& scenario) {
+  if (scenario.model) return scenario.model;
   Model m = scenario.robot_path.empty() ? loadDefaultRobot() : loadRobot(scenario.robot_path);
   if (scenario.decouple_base) decoupleBase(m);
-  return m;
+  return shareModel(std::move(m));
 }
 
 std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::string& source_name,

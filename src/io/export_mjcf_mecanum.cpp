@@ -20,7 +20,7 @@
 
 #include "mjcf_writer.hpp"
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc {
 namespace {

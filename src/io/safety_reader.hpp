@@ -1,6 +1,6 @@
 #pragma once
 // Reading a `safety` section (docs/safety.md) in scenario and request files.
-#include "../description/yaml_reader.hpp"
+#include "yaml_reader.hpp"
 #include "omniwbc/safety/safety_setup.hpp"
 
 namespace omniwbc::detail {

@@ -31,6 +31,8 @@ class YamlReader {
   bool boolean(const YAML::Node& node, const std::string& path) const;
   /// any, sphere, edge, wedge or flat.
   ContactPrimitive primitive(const YAML::Node& node, const std::string& path) const;
+  /// An ISO/TS 15066 body region by its file name ("chest", "upper_arm", ...).
+  BodyRegion region(const YAML::Node& node, const std::string& path) const;
   Vec3 vec3(const YAML::Node& node, const std::string& path) const;
   /// {mass, com [3], inertia [ixx, ixy, ixz, iyy, iyz, izz]}, validated.
   Inertia inertial(const YAML::Node& node, const std::string& path) const;

@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/model/model_builder.hpp"
 #include "yaml_reader.hpp"
 

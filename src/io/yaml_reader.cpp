@@ -9,7 +9,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/inertia_check.hpp"
+#include "omniwbc/model/inertia_check.hpp"
 
 namespace omniwbc::detail {
 
@@ -129,10 +129,14 @@ bool YamlReader::boolean(const YAML::Node& node, const std::string& path) const 
 
 ContactPrimitive YamlReader::primitive(const YAML::Node& node, const std::string& path) const {
   const std::string v = text(node, path);
-  for (ContactPrimitive c : {ContactPrimitive::Any, ContactPrimitive::Sphere, ContactPrimitive::Edge,
-                             ContactPrimitive::Wedge, ContactPrimitive::Flat})
-    if (v == toString(c)) return c;
-  fail(node, path, "'" + v + "' is not one of: any, sphere, edge, wedge, flat");
+  if (const std::optional<ContactPrimitive> c = contactPrimitiveFromName(v)) return *c;
+  fail(node, path, "'" + v + "' is not one of: " + kContactPrimitiveNames);
+}
+
+BodyRegion YamlReader::region(const YAML::Node& node, const std::string& path) const {
+  const std::string v = text(node, path);
+  if (const std::optional<BodyRegion> b = bodyRegionFromName(v)) return *b;
+  fail(node, path, "unknown body region '" + v + "' (" + bodyRegionNames() + ")");
 }
 
 Vec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {

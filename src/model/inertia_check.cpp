@@ -1,7 +1,7 @@
-#include "omniwbc/description/inertia_check.hpp"
+#include "omniwbc/model/inertia_check.hpp"
 
 #include <Eigen/Eigenvalues>
-#include <fmt/format.h>
+#include "omniwbc/core/text.hpp"
 
 #include "omniwbc/core/error.hpp"
 
@@ -9,7 +9,7 @@ namespace omniwbc {
 
 void checkInertia(const Inertia& in, const std::string& where) {
   if (!std::isfinite(in.mass)) throw Error(where, "mass is not finite");
-  if (in.mass < 0) throw Error(where, fmt::format("negative mass ({} kg)", in.mass));
+  if (in.mass < 0) throw Error(where, cat("negative mass (", in.mass, " kg)"));
   if (!in.com.allFinite()) throw Error(where, "centre of mass is not finite");
   if (!in.I_com.allFinite()) throw Error(where, "inertia is not finite");
   const double scale = std::max(1e-12, in.I_com.cwiseAbs().maxCoeff());
@@ -19,12 +19,11 @@ void checkInertia(const Inertia& in, const std::string& where) {
   const Eigen::SelfAdjointEigenSolver<Mat3> es(in.I_com);
   const Vec3 l = es.eigenvalues();  // ascending
   if (!(l(0) > 0.0))
-    throw Error(where, fmt::format("inertia is not positive definite (principal moments {:.6g}, {:.6g}, {:.6g})",
-                                   l(0), l(1), l(2)));
+    throw Error(where, cat("inertia is not positive definite (principal moments ", general(l(0), 6), ", ",
+                                   general(l(1), 6), ", ", general(l(2), 6), ")"));
   if (l(0) + l(1) < l(2) * (1.0 - 1e-9))
-    throw Error(where, fmt::format("inertia violates the triangle inequality (principal moments {:.6g} + {:.6g} < "
-                                   "{:.6g})",
-                                   l(0), l(1), l(2)));
+    throw Error(where, cat("inertia violates the triangle inequality (principal moments ", general(l(0), 6), " + ",
+                                   general(l(1), 6), " < ", general(l(2), 6), ")"));
   if (in.mass == 0.0) throw Error(where, "a body with zero mass must have zero inertia");
 }
 

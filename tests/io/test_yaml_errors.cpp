@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc {

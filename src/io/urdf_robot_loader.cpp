@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/description/inertia_check.hpp"
-#include "omniwbc/description/robot_loader.hpp"
+#include "omniwbc/model/inertia_check.hpp"
+#include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/model/model_builder.hpp"
 
 namespace omniwbc {

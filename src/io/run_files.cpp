@@ -1,4 +1,4 @@
-#include "run_files.hpp"
+#include "omniwbc/io/run_files.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "mjcf_writer.hpp"
-#include "omniwbc/description/robot_export.hpp"
+#include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc {
 
