@@ -181,6 +181,15 @@ if(OMNIWBC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+# The Python bindings (docs/python.md), for Debian's /usr/bin/python3.
+option(OMNIWBC_WITH_PYTHON "Build the Python module omniwbc (pybind11)" ON)
+if(OMNIWBC_WITH_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python the bindings are built for")
+  endif()
+  add_subdirectory(python)
+endif()
+
 # What each library links, for the architecture.layers test (scripts/check_architecture.py).
 set(OMNIWBC_TARGET_LINKS "")
 foreach(t omniwbc_core omniwbc_io omniwbc_mujoco)

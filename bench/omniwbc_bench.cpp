@@ -219,7 +219,7 @@ void omniwbcSafety8Poi(benchmark::State& st, std::string name) {
 // The whole-body scenario (scenarios/thesis/whole_body.yaml, the default
 // variant) with the controller in the loop at 1 kHz: simulated seconds per
 // wall second (counter real_time_factor), without and with the log; and the
-// same closed around MuJoCo with mecanum rollers (issue 8): one controller
+// same closed around MuJoCo with mecanum rollers: one controller
 // cycle and one mj_step of the 65-dof roller model per millisecond, base
 // commands at 100 Hz, no frames rendered.
 void simWholeBody(benchmark::State& st, bool record, EngineKind engine, bool euler) {

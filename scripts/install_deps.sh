@@ -24,6 +24,8 @@ PKGS=(
   libegl-dev libegl-mesa0 libgl1-mesa-dri  # MuJoCo's offscreen rendering (EGL, Mesa's software renderer)
   libpng-dev             # the MuJoCo frames as PNG
   ffmpeg                 # the MuJoCo frames as a video in the report
+  python3-dev pybind11-dev   # the Python bindings (for Debian's /usr/bin/python3)
+  python3-numpy python3-pytest python3-matplotlib  # their arrays, tests and examples
 )
 missing=()
 for p in "${PKGS[@]}"; do

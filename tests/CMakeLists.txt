@@ -48,7 +48,7 @@ add_test(NAME report.browser_headless_chromium
           ${CMAKE_CURRENT_BINARY_DIR}/browser_check)
 set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)
 
-# The MuJoCo engine (issue 8).
+# The MuJoCo engine: its generated model against omniwbc's, the rollers, the error routing.
 omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
 target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
 

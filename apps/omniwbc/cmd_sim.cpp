@@ -60,32 +60,104 @@ class Progress {
   int last_ = -1;
 };
 
-/// Runs a scenario file; returns the process exit status (0 ok, 3 a run diverged).
-int runScenarioFile(const SimOptions& opt, bool print_summary) {
-  const std::vector<EngineKind> engines = enginesOf(opt.engine);
+/// The scenario file's variants, or those --variant names, in the order asked.
+std::vector<Scenario> selectVariants(const SimOptions& opt) {
   std::vector<Scenario> scenarios;
   try {
     scenarios = loadScenarios(opt.scenario);
   } catch (const Error& e) {
     throw UsageError(e.what());
   }
-  if (!opt.variants.empty()) {
-    std::vector<Scenario> picked;
-    for (const std::string& v : opt.variants) {
-      bool found = false;
-      for (const Scenario& s : scenarios)
-        if (s.label() == v) {
-          picked.push_back(s);
-          found = true;
-        }
-      if (!found) {
-        std::string names;
-        for (const Scenario& s : scenarios) names += (names.empty() ? "" : ", ") + s.label();
-        throw UsageError(fmt::format("{}: no variant '{}' (the file has: {})", opt.scenario, v, names));
+  if (opt.variants.empty()) return scenarios;
+  std::vector<Scenario> picked;
+  for (const std::string& v : opt.variants) {
+    bool found = false;
+    for (const Scenario& s : scenarios)
+      if (s.label() == v) {
+        picked.push_back(s);
+        found = true;
       }
+    if (!found) {
+      std::string names;
+      for (const Scenario& s : scenarios) names += (names.empty() ? "" : ", ") + s.label();
+      throw UsageError(fmt::format("{}: no variant '{}' (the file has: {})", opt.scenario, v, names));
     }
-    scenarios = picked;
   }
+  return picked;
+}
+
+/// Runs one variant on one engine (with MuJoCo's pictures) and computes its
+/// metrics; the simulator is kept in sims, which the record points into.
+report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenario, EngineKind kind, int n_engines,
+                             bool show_progress, std::vector<std::unique_ptr<Simulator>>& sims) {
+  Scenario s = forEngine(file_scenario, kind);
+  if (!opt.frames) s.mujoco.frames = false;
+  const bool mujoco = kind == EngineKind::Mujoco;
+  report::RunRecord run;
+  run.engine = toString(kind);
+  run.label = n_engines > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
+  run.file_stem = report::fileStem(s.label()) + (mujoco && n_engines > 1 ? "_mujoco" : "");
+  try {
+    sims.push_back(std::make_unique<Simulator>(s, mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory()));
+  } catch (const Error& e) {
+    throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
+  }
+  Progress progress(show_progress, run.label);
+  std::unique_ptr<report::SceneFrames> scene;
+  if (mujoco) {
+    scene = std::make_unique<report::SceneFrames>(*sims.back(), opt.out, run.file_stem);
+    if (!scene->warning().empty() && !opt.quiet) std::cerr << "omniwbc sim: no MuJoCo frames: " << scene->warning() << "\n";
+  }
+  run.sim = sims.back().get();
+  run.result = sims.back()->run([&](double f) { progress(f); });
+  if (scene) {
+    scene->finish();
+    run.frames = scene->frames();
+    run.video = scene->video();
+    if (run.video.empty() && !run.frames.empty() && !scene->warning().empty() && !opt.quiet)
+      std::cerr << "omniwbc sim: " << scene->warning() << "\n";
+  }
+  run.metrics = computeMetrics(*sims.back(), run.result);
+  return run;
+}
+
+/// The run's CSV log, at the scenario's log rate.
+void writeRunLog(const SimOptions& opt, const report::RunRecord& run) {
+  report::writeFileAtomically((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(),
+                              report::csvLog(*run.sim, run.sim->scenario().outputs.log_rate_hz));
+}
+
+/// The plots (if wanted), metrics.json and report.html of all runs.
+void writeReport(const SimOptions& opt, const std::vector<report::RunRecord>& runs, bool want_plots) {
+  std::vector<std::string> plots;
+  if (want_plots) plots = report::renderPlots(runs, opt.out);
+  report::writeFileAtomically((std::filesystem::path(opt.out) / "metrics.json").string(),
+                              report::scenarioJson(runs).dump(2) + "\n");
+  report::writeFileAtomically((std::filesystem::path(opt.out) / "report.html").string(),
+                              report::reportHtml(runs, plots));
+}
+
+/// The table of the main metrics on stdout, one line per run.
+void printSummary(const SimOptions& opt, const std::vector<report::RunRecord>& runs) {
+  std::cout << fmt::format("{:<30} {:>7} {:>12} {:>12} {:>10} {:>10} {:>9} {:>8}\n", "variant", "stable",
+                           "final e [m]", "max e [m]", "overshoot", "settle [s]", "max tau", "RTF");
+  for (const report::RunRecord& r : runs) {
+    const SimMetrics& m = r.metrics;
+    std::cout << fmt::format("{:<30} {:>7} {:>12.3e} {:>12.3e} {:>10.4f} {:>10} {:>9.1f} {:>8.0f}\n",
+                             r.label, m.stable ? "yes" : "NO", m.final_position_error_m,
+                             m.max_position_error_m, m.overshoot_ratio,
+                             m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
+                             m.max_abs_joint_torque_nm, m.real_time_factor);
+  }
+  std::cout << fmt::format("report: {}\n", (std::filesystem::absolute(opt.out) / "report.html").string());
+}
+
+/// Runs a scenario file: selects the variants, runs each on each engine
+/// (writing its log as it ends), writes the report and prints the summary.
+/// Returns the process exit status (0 ok, 3 a run diverged).
+int runScenarioFile(const SimOptions& opt, bool print_summary) {
+  const std::vector<EngineKind> engines = enginesOf(opt.engine);
+  const std::vector<Scenario> scenarios = selectVariants(opt);
   const bool want_plots = opt.plots && scenarios.front().outputs.plots;
   if (want_plots && !report::gnuplotAvailable())
     throw UsageError("gnuplot is not installed (apt-get install gnuplot-nox, or pass --no-plots)");
@@ -98,62 +170,18 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
   std::vector<report::RunRecord> runs;
   int status = 0;
   for (const Scenario& file_scenario : scenarios)
-  for (const EngineKind kind : engines) {
-    Scenario s = forEngine(file_scenario, kind);
-    if (!opt.frames) s.mujoco.frames = false;
-    const bool mujoco = kind == EngineKind::Mujoco;
-    report::RunRecord run;
-    run.engine = toString(kind);
-    run.label = engines.size() > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
-    run.file_stem = report::fileStem(s.label()) + (mujoco && engines.size() > 1 ? "_mujoco" : "");
-    try {
-      sims.push_back(std::make_unique<Simulator>(s, mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory()));
-    } catch (const Error& e) {
-      throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
+    for (const EngineKind kind : engines) {
+      report::RunRecord run =
+          runVariant(opt, file_scenario, kind, static_cast<int>(engines.size()), show_progress, sims);
+      if (!run.result.completed()) {
+        std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
+        status = 3;
+      }
+      writeRunLog(opt, run);
+      runs.push_back(std::move(run));
     }
-    Progress progress(show_progress, run.label);
-    std::unique_ptr<report::SceneFrames> scene;
-    if (mujoco) {
-      scene = std::make_unique<report::SceneFrames>(*sims.back(), opt.out, run.file_stem);
-      if (!scene->warning().empty() && !opt.quiet) std::cerr << "omniwbc sim: no MuJoCo frames: " << scene->warning() << "\n";
-    }
-    run.sim = sims.back().get();
-    run.result = sims.back()->run([&](double f) { progress(f); });
-    if (scene) {
-      scene->finish();
-      run.frames = scene->frames();
-      run.video = scene->video();
-      if (run.video.empty() && !run.frames.empty() && !scene->warning().empty() && !opt.quiet)
-        std::cerr << "omniwbc sim: " << scene->warning() << "\n";
-    }
-    run.metrics = computeMetrics(*sims.back(), run.result);
-    if (!run.result.completed()) {
-      std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
-      status = 3;
-    }
-    report::writeFileAtomically((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(),
-                                report::csvLog(*run.sim, s.outputs.log_rate_hz));
-    runs.push_back(std::move(run));
-  }
-  std::vector<std::string> plots;
-  if (want_plots) plots = report::renderPlots(runs, opt.out);
-  report::writeFileAtomically((std::filesystem::path(opt.out) / "metrics.json").string(),
-                              report::scenarioJson(runs).dump(2) + "\n");
-  report::writeFileAtomically((std::filesystem::path(opt.out) / "report.html").string(),
-                              report::reportHtml(runs, plots));
-  if (print_summary || !opt.quiet) {
-    std::cout << fmt::format("{:<30} {:>7} {:>12} {:>12} {:>10} {:>10} {:>9} {:>8}\n", "variant", "stable",
-                             "final e [m]", "max e [m]", "overshoot", "settle [s]", "max tau", "RTF");
-    for (const report::RunRecord& r : runs) {
-      const SimMetrics& m = r.metrics;
-      std::cout << fmt::format("{:<30} {:>7} {:>12.3e} {:>12.3e} {:>10.4f} {:>10} {:>9.1f} {:>8.0f}\n",
-                               r.label, m.stable ? "yes" : "NO", m.final_position_error_m,
-                               m.max_position_error_m, m.overshoot_ratio,
-                               m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
-                               m.max_abs_joint_torque_nm, m.real_time_factor);
-    }
-    std::cout << fmt::format("report: {}\n", (std::filesystem::absolute(opt.out) / "report.html").string());
-  }
+  writeReport(opt, runs, want_plots);
+  if (print_summary || !opt.quiet) printSummary(opt, runs);
   return status;
 }
 

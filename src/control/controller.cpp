@@ -15,11 +15,9 @@ namespace omniwbc {
 
 namespace {
 /// Relative off-diagonal residual at which the Jacobi sweeps on Lambda stop
-/// (per pair, beside the diagonal): from the last cycle's eigenvectors one sweep
-/// gets there. sqrtMatrix() corrects for the residual to second order, so
-/// Lambda^1/2 is exact to about 1e-12 of each entry (measured 9e-13 on the
-/// benchmark's fast 1 kHz sine sequence, 5e-14 on a slower one; cond(Lambda)
-/// ~ 1600-1900; 1.02 sweeps a cycle).
+/// (per pair, beside the diagonal): from the last cycle's eigenvectors about one
+/// sweep gets there, and sqrtMatrix() corrects for the residual to second order
+/// (accuracy and sweeps measured: docs/control.md, "Lambda^1/2 in the 1 kHz loop").
 constexpr double kLambdaRootTolerance = 1e-5;
 }  // namespace
 

@@ -49,7 +49,7 @@ Status factorAndProject(const Data& data, TaskSpace& ts) {
   Eigen::Map<Eigen::Matrix<double, 6, N>> W(ts.JMinv.data(), 6, n);
   W = J;
   // Column i is copied out before it updates the others: through the maps the
-  // compiler cannot tell that it is not among them (measured 30 % faster).
+  // compiler cannot tell that it is not among them (docs/dynamics.md, task space).
   for (int i = 0; i < n; ++i) {  // W <- W L^-T
     const Vec6 wi = W.col(i) * inv[i];
     W.col(i) = wi;

@@ -12,35 +12,43 @@ Eigen::Quaterniond quat(const SimLog& log, int r, const SimLog::Block& b) {
   return {log.at(r, b, 0), log.at(r, b, 1), log.at(r, b, 2), log.at(r, b, 3)};
 }
 
-}  // namespace
+/// What every stage reads: the record of a run that has at least one row.
+struct Run {
+  const SimLog& log;
+  const Model& model;
+  const Scenario& sc;
+  const ScenarioTrajectory& traj;
+  const SimResult& result;
+  int n = 0, last = 0;  ///< rows, the last row
+  double t_end = 0;     ///< the time of the last row
+};
 
-SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
-  SimMetrics m;
-  const SimLog& log = sim.log();
-  const int n = log.rows();
-  const Model& model = sim.model();
-  const Scenario& sc = sim.scenario();
-  m.real_time_factor = result.wall_seconds > 0 ? result.end_time / result.wall_seconds : 0.0;
-  if (n == 0) return m;
-  const int last = n - 1;
-  const double t_end = log.at(last, log.t);
-
-  // Errors along the run.
+/// Position and orientation errors: largest, rms, final.
+void trackingErrors(const Run& run, SimMetrics& m) {
+  const SimLog& log = run.log;
   double sum_sq = 0;
-  for (int r = 0; r < n; ++r) {
+  for (int r = 0; r < run.n; ++r) {
     const double ep = log.vec<3>(r, log.error).norm();
     m.max_position_error_m = std::max(m.max_position_error_m, ep);
     m.max_orientation_error_rad = std::max(m.max_orientation_error_rad, angleOf(log.vec<3>(r, log.error, 3)));
     sum_sq += ep * ep;
-    for (int j = model.n_base; j < model.nv; ++j)
-      m.max_abs_joint_torque_nm = std::max(m.max_abs_joint_torque_nm, std::abs(log.at(r, log.tau, j)));
   }
-  m.rms_position_error_m = std::sqrt(sum_sq / n);
-  m.final_position_error_m = log.vec<3>(last, log.error).norm();
-  m.final_orientation_error_rad = angleOf(log.vec<3>(last, log.error, 3));
+  m.rms_position_error_m = std::sqrt(sum_sq / run.n);
+  m.final_position_error_m = log.vec<3>(run.last, log.error).norm();
+  m.final_orientation_error_rad = angleOf(log.vec<3>(run.last, log.error, 3));
+}
 
-  // Overshoot and oscillation along the whole motion, settling after the last leg.
-  const ScenarioTrajectory& traj = sim.trajectory();
+/// The largest applied arm joint torque.
+void jointTorques(const Run& run, SimMetrics& m) {
+  for (int r = 0; r < run.n; ++r)
+    for (int j = run.model.n_base; j < run.model.nv; ++j)
+      m.max_abs_joint_torque_nm = std::max(m.max_abs_joint_torque_nm, std::abs(run.log.at(r, run.log.tau, j)));
+}
+
+/// Overshoot along the whole motion; settling time and oscillations after the last leg.
+void settlingAndOvershoot(const Run& run, SimMetrics& m) {
+  const SimLog& log = run.log;
+  const ScenarioTrajectory& traj = run.traj;
   const Vec3 p0 = log.vec<3>(0, log.pose_p);
   const Eigen::Quaterniond q0 = quat(log, 0, log.pose_q);
   const Vec3 dp = traj.finalPosition() - p0;
@@ -57,7 +65,7 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
   int sign = 0;
   std::optional<double> last_outside;
   bool outside_after = false;
-  for (int r = 0; r < n; ++r) {
+  for (int r = 0; r < run.n; ++r) {
     const double t = log.at(r, log.t);
     double along = 0;  // progress towards the goal, and the error in the same measure
     if (translational) {
@@ -84,18 +92,24 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
     }
   }
   m.overshoot_ratio = std::max(0.0, over);
-  if (result.completed()) {
+  if (run.result.completed()) {
     if (!outside_after) m.settling_time_s = 0.0;
-    else if (*last_outside < t_end - 1e-9) m.settling_time_s = *last_outside - t_motion_end;
+    else if (*last_outside < run.t_end - 1e-9) m.settling_time_s = *last_outside - t_motion_end;
   }
+}
 
-  // Rest at the end, base and arm motion.
+/// Rest at the end, base travel and tracking, arm posture and motion after the trajectory.
+void restAndMotion(const Run& run, SimMetrics& m) {
+  const SimLog& log = run.log;
+  const Model& model = run.model;
+  const int n = run.n, last = run.last;
   for (int r = 0; r < n; ++r) {
     const double t = log.at(r, log.t);
-    if (t >= t_end - 0.5) m.final_speed = std::max(m.final_speed, log.block(r, log.qd).cwiseAbs().maxCoeff());
+    if (t >= run.t_end - 0.5) m.final_speed = std::max(m.final_speed, log.block(r, log.qd).cwiseAbs().maxCoeff());
   }
   if (model.n_base > 0) m.base_travel_m = (log.vec<2>(last, log.q) - log.vec<2>(0, log.q)).norm();
   const int na = model.armDofs();
+  const double t_motion_end = run.traj.endTime();
   int r_motion_end = last;
   for (int r = 0; r < n; ++r)
     if (log.at(r, log.t) >= t_motion_end) {
@@ -109,20 +123,23 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
   }
   m.arm_motion_after_trajectory_rad =
       (log.block(last, log.q).tail(na) - log.block(r_motion_end, log.q).tail(na)).cwiseAbs().maxCoeff();
-  if (model.n_base > 0 && sc.controller.mode != Bodies::Arm) {
+  if (model.n_base > 0 && run.sc.controller.mode != Bodies::Arm) {
     double s2 = 0;
     for (int r = 0; r < n; ++r) s2 += (log.vec<3>(r, log.base_cmd) - log.vec<3>(r, log.qd)).squaredNorm();
     m.base_velocity_tracking_rms = std::sqrt(s2 / n);
   }
+}
 
-  // Deflection under the first push with a plateau.
-  for (const WrenchProfile& w : sc.disturbances) {
+/// Deflection under the first push with a plateau.
+void disturbanceDeflection(const Run& run, SimMetrics& m) {
+  const SimLog& log = run.log;
+  for (const WrenchProfile& w : run.sc.disturbances) {
     if (w.shape != WrenchProfile::Shape::Constant && w.shape != WrenchProfile::Shape::Trapezoid) continue;
-    const double a = w.start + w.ramp, b = std::min(w.end - w.ramp, t_end);
+    const double a = w.start + w.ramp, b = std::min(w.end - w.ramp, run.t_end);
     if (!(b > a)) continue;
     Vec3 sum = Vec3::Zero();
     int count = 0;
-    for (int r = 0; r < n; ++r) {
+    for (int r = 0; r < run.n; ++r) {
       const double t = log.at(r, log.t);
       if (t >= 0.5 * (a + b) && t <= b) {
         sum += log.vec<3>(r, log.error);
@@ -132,26 +149,47 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
     if (count > 0) m.disturbance_deflection_m = (sum / count).norm();
     break;
   }
-  // The Safe Motion Unit.
-  if (log.safety.size > 0) {
-    const double dt = sc.plant.dt;
-    const int n_poi = log.poi.size / SimLog::kPoiColumns;
-    for (int r = 0; r < n; ++r) {
-      m.min_safety_scaling = std::min(m.min_safety_scaling, log.at(r, log.safety, 0));
-      m.min_time_rate = std::min(m.min_time_rate, log.at(r, log.safety, 1));
-      bool near = false;
-      for (int i = 0; i < n_poi; ++i) {
-        const int c = SimLog::kPoiColumns * i;
-        if (log.at(r, log.poi, c + 6) < 1.5) continue;  // not within the threshold
-        near = true;
-        const double v_safe = log.at(r, log.poi, c + 1);
-        if (!(v_safe > 0)) continue;
-        m.max_poi_command_ratio = std::max(m.max_poi_command_ratio, log.at(r, log.poi, c + 3) / v_safe);
-        m.max_poi_actual_ratio = std::max(m.max_poi_actual_ratio, log.at(r, log.poi, c + 4) / v_safe);
-      }
-      if (near) m.time_within_threshold_s += dt;
+}
+
+/// The Safe Motion Unit: the smallest scaling and clock rate, the time some
+/// person is within a POI's threshold, and the POIs' speeds there against their limits.
+void safetyMetrics(const Run& run, SimMetrics& m) {
+  using C = SimLog::PoiColumn;
+  const SimLog& log = run.log;
+  if (log.safety.size == 0) return;
+  const double dt = run.sc.plant.dt;
+  const int n_poi = log.poiCount();
+  for (int r = 0; r < run.n; ++r) {
+    m.min_safety_scaling = std::min(m.min_safety_scaling, log.safetyValue(r, SimLog::SafetyColumn::Scaling));
+    m.min_time_rate = std::min(m.min_time_rate, log.safetyValue(r, SimLog::SafetyColumn::TimeRate));
+    bool near = false;
+    for (int i = 0; i < n_poi; ++i) {
+      if (log.poiState(r, i) != SimLog::PoiState::WithinThreshold) continue;
+      near = true;
+      const double v_safe = log.poiValue(r, i, C::VSafe);
+      if (!(v_safe > 0)) continue;
+      m.max_poi_command_ratio = std::max(m.max_poi_command_ratio, log.poiValue(r, i, C::VCommand) / v_safe);
+      m.max_poi_actual_ratio = std::max(m.max_poi_actual_ratio, log.poiValue(r, i, C::VActual) / v_safe);
     }
+    if (near) m.time_within_threshold_s += dt;
   }
+}
+
+}  // namespace
+
+SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
+  SimMetrics m;
+  const SimLog& log = sim.log();
+  m.real_time_factor = result.wall_seconds > 0 ? result.end_time / result.wall_seconds : 0.0;
+  const int n = log.rows();
+  if (n == 0) return m;
+  const Run run{log, sim.model(), sim.scenario(), sim.trajectory(), result, n, n - 1, log.at(n - 1, log.t)};
+  trackingErrors(run, m);
+  jointTorques(run, m);
+  settlingAndOvershoot(run, m);
+  restAndMotion(run, m);
+  disturbanceDeflection(run, m);
+  safetyMetrics(run, m);
   m.stable = result.completed() && m.final_speed < 0.05;
   return m;
 }

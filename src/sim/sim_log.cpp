@@ -37,11 +37,11 @@ void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, c
   add(wrench, each("wrench_", wrench6));
   add(limits, {"limit_flags"});
   add(safe, {"safe_output"});
-  add(safety, poi_names.empty() ? std::vector<std::string>{} : std::vector<std::string>{"safety_scaling", "time_rate"});
+  add(safety, poi_names.empty() ? std::vector<std::string>{}
+                                 : std::vector<std::string>(kSafetyColumnNames.begin(), kSafetyColumnNames.end()));
   std::vector<std::string> poi_cols;
   for (const auto& n : poi_names)
-    for (const char* c : {"_mass", "_v_safe", "_v_desired", "_v_command", "_v_actual", "_distance", "_active"})
-      poi_cols.push_back("poi_" + n + c);
+    for (const char* c : kPoiColumnSuffixes) poi_cols.push_back("poi_" + n + c);
   add(poi, poi_cols);
 }
 

@@ -116,21 +116,26 @@ void Simulator::clampWithinThreshold() {
 
 void Simulator::recordSafety(double* row, double t) {
   (void)t;
-  row[log_.safety.at] = smu_response_.scaling;
-  row[log_.safety.at + 1] = clock_.rate();
+  using C = SimLog::PoiColumn;
+  using State = SimLog::PoiState;
+  row[log_.safetyColumn(SimLog::SafetyColumn::Scaling)] = smu_response_.scaling;
+  row[log_.safetyColumn(SimLog::SafetyColumn::TimeRate)] = clock_.rate();
   for (std::size_t i = 0; i < smu_response_.pois.size(); ++i) {
     const PoiReport& r = smu_response_.pois[i];
     const PointOfInterest& p = smu_->pois()[i];
-    double* c = row + log_.poi.at + SimLog::kPoiColumns * static_cast<int>(i);
+    const int k = static_cast<int>(i);
+    auto put = [&](C c, double v) { row[log_.poiColumn(k, c)] = v; };
     if (!check(pointJacobian(model_, truth_, p.body, p.point, J_), "POI Jacobian of the safety record")) J_.setZero();
     const Vec3 v_actual = J_.topRows<3>() * engine_->qd();
-    c[0] = r.reflected_mass;
-    c[1] = std::isfinite(r.v_safe) ? r.v_safe : 0.0;
-    c[2] = r.v_u;                  // along u at the nominal time law
-    c[3] = r.v_u * clock_.rate();  // what the relaxed time law asks for
-    c[4] = std::abs(v_actual.dot(r.direction));
-    c[5] = std::isfinite(r.distance) ? r.distance : 1e9;
-    c[6] = r.within_threshold ? 2.0 : r.active ? 1.0 : 0.0;
+    put(C::Mass, r.reflected_mass);
+    put(C::VSafe, std::isfinite(r.v_safe) ? r.v_safe : 0.0);
+    put(C::VDesired, r.v_u);                  // along u at the nominal time law
+    put(C::VCommand, r.v_u * clock_.rate());  // what the relaxed time law asks for
+    put(C::VActual, std::abs(v_actual.dot(r.direction)));
+    put(C::Distance, std::isfinite(r.distance) ? r.distance : 1e9);
+    put(C::State, SimLog::poiStateCode(r.within_threshold ? State::WithinThreshold
+                                       : r.active         ? State::Active
+                                                          : State::Inactive));
   }
 }
 

@@ -1,4 +1,4 @@
-// omniwbc sim --engine mujoco as a user runs it (issue 8): the thesis'
+// omniwbc sim --engine mujoco as a user runs it: the thesis'
 // whole-body push is stable on the MuJoCo model with rollers, the two engines
 // side by side in one report with MuJoCo's pictures, the Gazebo-instability
 // study shows each cause, and a diverging MuJoCo run ends with status 3.
@@ -35,7 +35,7 @@ CliResult runMujocoPushK5000(const std::string& out, const std::string& name, co
   return run("sim " + file + " --engine mujoco --variant K=5000 --no-plots --no-frames --out " + out);
 }
 
-// Issue 8's acceptance run: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
+// The whole-body push on MuJoCo: K_t = 500 and 5000 N/m with 100 Nm/rad on the 3 m
 // path, a 100 N push from 3 to 7 s, the base at 100 Hz through the rollers;
 // then the same K = 5000 run with the Euler integrator against it.
 TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {

@@ -45,8 +45,8 @@ TEST(ComIdentification, ReproducesTheThesisNumbers) {
     EXPECT_NEAR(r.uncertainty[2].value[c], r.uncertainty[1].value[c], 0.05 * r.uncertainty[1].value[c]) << c;
 }
 
-// The default robot's base uses the identified height of the COM (issue: the
-// shipped base parameters use what the identification supports).
+// The default robot's base uses the identified height of the COM: the shipped
+// base parameters are what the identification supports.
 TEST(ComIdentification, DefaultRobotUsesTheIdentifiedComHeight) {
   const Model m = loadDefaultRobot();
   const Inertia& base = m.body_inertia[Model::kChassisBody];  // chassis + wheels, as weighed

@@ -36,7 +36,7 @@ else
   [ "$size" -gt 40000 ] || { echo "FAIL: the screenshot is $size bytes (blank?)"; fail=1; }
   echo "screenshot: $work/shot.png ($size bytes)"
 fi
-# The two-engine report (issue 8): MuJoCo's frames and video beside the replay.
+# The two-engine report (--engine both): MuJoCo's frames and video beside the replay.
 sed -e 's/^duration: 14/duration: 2/' -e '/^variants:/,$d' "$src/scenarios/thesis/whole_body.yaml" > "$work/short.yaml"
 echo "mujoco: {frames_fps: 5, image_size: [320, 240]}" >> "$work/short.yaml"
 "$cli" sim "$work/short.yaml" --engine both --out "$work/both" --quiet --no-plots

@@ -360,7 +360,7 @@ TEST(SafetyScenarios, Thesis5_3_ThePoiStaysUnderItsCurveOnceThePersonIsClose) {
   // Smooth: the clock's rate never jumps by more than max_rate_change * dt outside the threshold.
   double worst_jump = 0;
   for (int k = 1; k < log.rows(); ++k) {
-    const bool near = log.at(k, log.poi, 6) > 1.5 || log.at(k - 1, log.poi, 6) > 1.5;
+    const bool near = log.poiState(k, 0) == SimLog::PoiState::WithinThreshold || log.at(k - 1, log.poi, 6) > 1.5;
     if (!near) worst_jump = std::max(worst_jump, std::abs(log.at(k, log.safety, 1) - log.at(k - 1, log.safety, 1)));
   }
   EXPECT_LE(worst_jump, 2.0 * 1e-3 + 1e-12);

@@ -110,7 +110,11 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
   if (log.safety.size > 0) {
     // The Safe Motion Unit: the clock's rate and s, then each POI's speed along u
     // (desired at the nominal time law, commanded, achieved) against its limit.
-    const int n_poi = log.poi.size / SimLog::kPoiColumns;
+    using C = SimLog::PoiColumn;
+    const int n_poi = log.poiCount();
+    auto column = [&](int k, C c) { return log.poiColumn(k, c) + 1; };  // gnuplot counts from 1
+    // The red points: rows whose state column reads WithinThreshold.
+    const double within = SimLog::poiStateFloor(SimLog::PoiState::WithinThreshold);
     const auto& pois = first.scenario().safety.setup.pois;
     for (const RunRecord& r : runs) {
       const std::string f = quoted(r.file_stem + ".csv");
@@ -121,17 +125,18 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
       g.text += fmt::format("set ylabel 's, rate'\nset yrange [0:1.05]\nplot {} skip 1 using 1:{} with lines lw 1.5 "
                             "title 's requested', {} skip 1 using 1:{} with lines lw 1.5 title 'time rate'\n"
                             "set autoscale y\n",
-                            f, log.safety.at + 1, f, log.safety.at + 2);
+                            f, log.safetyColumn(SimLog::SafetyColumn::Scaling) + 1, f,
+                            log.safetyColumn(SimLog::SafetyColumn::TimeRate) + 1);
       for (int i = 0; i < n_poi; ++i) {
-        const int c = log.poi.at + SimLog::kPoiColumns * i + 1;  // 1-based first column of this POI
         g.text += fmt::format("set ylabel '{} [m/s]'\n", pois[i].name);
         g.text += fmt::format("plot {0} skip 1 using 1:{1} with lines lc rgb 'black' lw 2 title 'v_safe', "
                               "{0} skip 1 using 1:{2} with lines dt 3 lc 1 title 'desired', "
                               "{0} skip 1 using 1:{3} with lines dt 2 lc 2 title 'commanded', "
                               "{0} skip 1 using 1:{4} with lines lc 3 title 'achieved', "
-                              "{0} skip 1 using 1:(${5} > 1.5 ? 0 : 1/0) with points pt 7 ps 0.3 lc rgb 'red' "
+                              "{0} skip 1 using 1:(${5} > {6} ? 0 : 1/0) with points pt 7 ps 0.3 lc rgb 'red' "
                               "title 'person within threshold'\n",
-                              f, c + 1, c + 2, c + 3, c + 4, c + 6);
+                              f, column(i, C::VSafe), column(i, C::VDesired), column(i, C::VCommand),
+                              column(i, C::VActual), column(i, C::State), within);
       }
       g.text += "unset multiplot\n";
     }
@@ -141,7 +146,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
                           runs.front().label);
     for (int i = 0; i < n_poi; ++i)
       g.text += fmt::format("{}{} skip 1 using 1:{} with lines lw 1.5 title {}", i ? ", " : "",
-                            quoted(runs.front().file_stem + ".csv"), log.poi.at + SimLog::kPoiColumns * i + 1,
+                            quoted(runs.front().file_stem + ".csv"), column(i, C::Mass),
                             quoted(pois[i].name));
     g.text += "\nunset logscale y\nunset title\n";
   }

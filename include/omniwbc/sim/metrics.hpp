@@ -33,8 +33,8 @@ struct SimMetrics {
   double max_poi_command_ratio = 0, max_poi_actual_ratio = 0;
 };
 
-/// Computes the metrics from a recorded run; settle_band_m: the settling band
-/// (default: 2 % of the motion, at least 1 mm).
+/// Computes the metrics from a recorded run (the settling band: 2 % of the
+/// motion, at least 1 mm or 1 mrad).
 SimMetrics computeMetrics(const Simulator& sim, const SimResult& result);
 
 }  // namespace omniwbc

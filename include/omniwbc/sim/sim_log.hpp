@@ -2,6 +2,7 @@
 // The simulator's record, one row per plant step, as named column blocks of
 // one flat array (time, q, q-dot, torques, base and wheel commands, task-frame
 // and desired poses, errors, the external wrench, status).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -16,10 +17,50 @@ struct SimLog {
   };
   Block t, q, qd, tau, base_cmd, base_twist_cmd, wheel_cmd, pose_p, pose_q, desired_p, desired_q, error, error_rate,
       wrench, limits, safe;
-  /// With the Safe Motion Unit: {safety_scaling, time_rate}, then per POI
-  /// {mass, v_safe, v_desired, v_command, v_actual, distance, active} (kPoiColumns).
+  /// With the Safe Motion Unit: `safety` holds the SafetyColumn columns, then
+  /// `poi` the PoiColumn columns of each POI in turn (kPoiColumns per POI).
   Block safety, poi;
-  static constexpr int kPoiColumns = 7;
+
+  /// The columns of `safety`.
+  enum class SafetyColumn : int {
+    Scaling,   ///< the scaling s the Safe Motion Unit requests
+    TimeRate,  ///< the rate of the set point's clock
+    Count
+  };
+  static constexpr int kSafetyColumns = static_cast<int>(SafetyColumn::Count);
+  /// CSV name per SafetyColumn.
+  static constexpr std::array<const char*, kSafetyColumns> kSafetyColumnNames{"safety_scaling", "time_rate"};
+
+  /// The columns of one POI in `poi`, in this order.
+  enum class PoiColumn : int {
+    Mass,      ///< reflected mass along u [kg]
+    VSafe,     ///< safe speed along u [m/s] (0 when unlimited)
+    VDesired,  ///< speed along u at the nominal time law
+    VCommand,  ///< speed along u the relaxed time law asks for
+    VActual,   ///< achieved speed along u
+    Distance,  ///< distance to the nearest person [m] (1e9 when none)
+    State,     ///< a PoiState code
+    Count
+  };
+  static constexpr int kPoiColumns = static_cast<int>(PoiColumn::Count);
+  /// CSV name suffix per PoiColumn (the column is "poi_" + POI name + suffix).
+  static constexpr std::array<const char*, kPoiColumns> kPoiColumnSuffixes{
+      "_mass", "_v_safe", "_v_desired", "_v_command", "_v_actual", "_distance", "_active"};
+
+  /// What PoiColumn::State records: whether a person activates the POI, and
+  /// whether one is within its threshold (the hard limit).
+  enum class PoiState : int { Inactive = 0, Active = 1, WithinThreshold = 2 };
+  /// The value stored for a state.
+  static constexpr double poiStateCode(PoiState s) { return static_cast<double>(static_cast<int>(s)); }
+  /// The lowest stored value read as state s (halfway from the code below).
+  static constexpr double poiStateFloor(PoiState s) { return poiStateCode(s) - 0.5; }
+  /// The state of a stored value: the nearest code.
+  static constexpr PoiState poiStateOf(double v) {
+    if (v >= poiStateFloor(PoiState::WithinThreshold)) return PoiState::WithinThreshold;
+    if (v >= poiStateFloor(PoiState::Active)) return PoiState::Active;
+    return PoiState::Inactive;
+  }
+
   int width = 0;
   std::vector<std::string> names;  ///< one per column
   std::vector<double> values;      ///< rows x width
@@ -36,6 +77,19 @@ struct SimLog {
   Eigen::Map<const Eigen::VectorXd> block(int row, const Block& b) const {
     return {&values[static_cast<std::size_t>(row) * width + b.at], b.size};
   }
+
+  /// The number of POIs recorded (0 without the Safe Motion Unit).
+  int poiCount() const { return poi.size / kPoiColumns; }
+  /// The index in a row (0-based) of a column of `safety`.
+  int safetyColumn(SafetyColumn c) const { return safety.at + static_cast<int>(c); }
+  /// The index in a row (0-based) of column c of POI poi_index.
+  int poiColumn(int poi_index, PoiColumn c) const { return poi.at + kPoiColumns * poi_index + static_cast<int>(c); }
+  double safetyValue(int row, SafetyColumn c) const { return values[static_cast<std::size_t>(row) * width + safetyColumn(c)]; }
+  /// Column c of POI poi_index at a row (the member `poi` is the block, hence the name).
+  double poiValue(int row, int poi_index, PoiColumn c) const {
+    return values[static_cast<std::size_t>(row) * width + poiColumn(poi_index, c)];
+  }
+  PoiState poiState(int row, int poi_index) const { return poiStateOf(poiValue(row, poi_index, PoiColumn::State)); }
 };
 
 }  // namespace omniwbc
