@@ -38,3 +38,15 @@ if(OMNIWBC_BUILD_TESTS)
   set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMNIWBC_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMNIWBC_CLI=$<TARGET_FILE:omniwbc_cli>")
 endif()
+
+if(OMNIWBC_BUILD_TESTS)
+  # The examples run as they are documented (docs/python.md), writing their plots to a scratch folder.
+  foreach(example run_demo tuning)
+    add_test(NAME python.example_${example}
+      COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/${example}.py
+              ${CMAKE_CURRENT_BINARY_DIR}/example_${example}.png)
+    set_tests_properties(python.example_${example} PROPERTIES TIMEOUT 300
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mpl"
+      PASS_REGULAR_EXPRESSION "wrote ")
+  endforeach()
+endif()

@@ -4,5 +4,6 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
-cmake --build build -j"$(nproc)" --target omniwbc_cli
+cmake --build build -j"$(nproc)" --target omniwbc_cli omniwbc_python
+bash scripts/install_python.sh
 ./build/omniwbc demo "$@"

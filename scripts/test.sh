@@ -5,4 +5,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
+bash scripts/install_python.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
