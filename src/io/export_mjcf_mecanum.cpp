@@ -103,27 +103,64 @@ void checkOptions(const Model& m, const MecanumMjcfOptions& o) {
     throw Error(w, "a torque-limited wheel servo needs the implicit integrator");
 }
 
-}  // namespace
+/// One roller body k of a wheel: its hinge along the roller axis, inertia and capsule.
+void writeRoller(std::ostream& out, const MecanumWheel& w, const RollerSet& rs, int k) {
+  const Vec3& a = rs.axis[k];
+  out << fmt::format("        <body name=\"{}\" pos=\"{}\">\n", MecanumMjcfNames::roller(w.name, k), v3(rs.centre[k]));
+  out << fmt::format("          <joint class=\"roller\" name=\"{}\" axis=\"{}\"/>\n",
+                     MecanumMjcfNames::roller(w.name, k), v3(a));
+  out << fmt::format("          <inertial pos=\"0 0 0\" mass=\"{:.17g}\" fullinertia=\"{}\"/>\n", rs.mass,
+                     full(rollerInertia(rs, a)));
+  out << fmt::format("          <geom class=\"roller\" size=\"{:.17g}\" fromto=\"{} {}\"/>\n", rs.r_r,
+                     v3(-rs.half_length * a), v3(rs.half_length * a));
+  out << "        </body>\n";
+}
 
-std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
-  checkOptions(m, o);
+// The stages of exportMjcfMecanum, in the order of the file they write.
+
+/// The robot's masses as the physics model needs them.
+struct MecanumInertias {
+  std::vector<Inertia> wheels;  ///< each about its hub, axle along y
+  Inertia chassis;              ///< the lumped chassis body without the wheels
+  double total_mass = 0;        ///< of the whole robot
+};
+
+/// omniwbc lumps the wheels into the chassis (section 3.1.2); here they are bodies of their own.
+MecanumInertias splitWheelsFromChassis(const Model& m) {
   const int C = Model::kChassisBody;
   const std::string where = m.source + ": chassis '" + m.body_names[C] + "'";
-  // omniwbc lumps the wheels into the chassis (section 3.1.2); here they are bodies of their own.
-  std::vector<Inertia> wheel_in;
+  MecanumInertias in;
   Inertia wheels_total;
   const double lumped_mass = m.body_inertia[C].mass;
   for (const MecanumWheel& w : m.wheels) {
     Inertia wi = w.inertia.mass > 0 ? w.inertia : disc(0.02 * lumped_mass, w.radius, 0.3 * w.radius);
-    wheel_in.push_back(wi);
+    in.wheels.push_back(wi);
     wheels_total = wheels_total + wi.expressedIn(SE3(Mat3::Identity(), w.position));
   }
-  const Inertia chassis = minus(m.body_inertia[C], wheels_total, where, "chassis", "wheels");
+  in.chassis = minus(m.body_inertia[C], wheels_total, where, "chassis", "wheels");
   // Wheels of unknown mass were taken out of the chassis, so the total is the model's.
-  double total_mass = 0;
-  for (int i = 0; i < m.nv; ++i) total_mass += m.body_inertia[i].mass;
+  for (int i = 0; i < m.nv; ++i) in.total_mass += m.body_inertia[i].mass;
+  return in;
+}
 
-  std::ostringstream out;
+/// The wheel servos: tau = kv (w_cmd - w), kv = J / T with J the wheel's share
+/// of the robot's translational inertia seen at the axle plus its own.
+std::vector<double> wheelServoGains(const Model& m, const MecanumMjcfOptions& o, const MecanumInertias& in) {
+  std::vector<double> kv;
+  for (std::size_t wi = 0; wi < m.wheels.size(); ++wi)
+    kv.push_back((in.total_mass * m.wheels[wi].radius * m.wheels[wi].radius / static_cast<double>(m.wheels.size()) +
+                  in.wheels[wi].I_com(1, 1)) /
+                 o.wheel_time_constant);
+  return kv;
+}
+
+/// Without a torque limit a servo is written as joint damping kv (which both
+/// integrators treat implicitly) plus a motor whose control is kv w_cmd; with
+/// one, as a velocity actuator with that force range.
+bool servoAsDamping(const MecanumMjcfOptions& o) { return o.wheel_torque_max == 0; }
+
+/// <mujoco>, compiler, options, visual, assets and the default classes.
+void writeHeaderAndAssets(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
   out << fmt::format("<mujoco model=\"{}_mecanum\">\n", m.name);
   out << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n";
   out << fmt::format("  <option timestep=\"{}\" gravity=\"{}\" integrator=\"{}\" cone=\"elliptic\" impratio=\"10\"/>\n",
@@ -145,15 +182,28 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
          "    <default class=\"link\"><geom contype=\"2\" conaffinity=\"1\" rgba=\".93 .93 .95 1\"/></default>\n"
          "    <default class=\"shell\"><geom rgba=\".78 .12 .12 1\"/></default>\n"
          "  </default>\n";
+}
+
+/// Opens the world: a light and the floor plane.
+void writeFloor(std::ostream& out) {
   out << "  <worldbody>\n";
   out << "    <light directional=\"true\" pos=\"0 0 5\" dir=\"-0.3 -0.3 -1\" diffuse=\".8 .8 .8\" castshadow=\"true\"/>\n";
   out << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 0.05\" material=\"grid\" contype=\"1\" conaffinity=\"1\" "
          "condim=\"3\"/>\n";
+}
+
+/// Opens the chassis body on its free joint, with its inertia and frames as sites.
+void writeChassis(std::ostream& out, const Model& m, const Inertia& chassis) {
+  const int C = Model::kChassisBody;
   out << fmt::format("    <body name=\"{}\" pos=\"0 0 {:.17g}\">\n", m.body_names[C], m.base_height);
   out << fmt::format("      <freejoint name=\"{}\"/>\n", MecanumMjcfNames::kFreeJoint);
   mjcf::inertial(out, "      ", chassis);
   mjcf::sites(out, "      ", m, C);
-  // The shell: a box over the wheel layout (visual only).
+}
+
+/// The shell: a box over the wheel layout, from the wheel axles up to the arm mount (visual only).
+void writeShell(std::ostream& out, const Model& m) {
+  const int C = Model::kChassisBody;
   double xw = 0, yw = 0, zw = 0, rw = 0;
   for (const MecanumWheel& w : m.wheels) {
     xw = std::max(xw, std::abs(w.position.x()));
@@ -167,61 +217,54 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
                          : zw + 2 * rw;
   out << fmt::format("      <geom class=\"shell\" type=\"box\" size=\"{:.4f} {:.4f} {:.4f}\" pos=\"0 0 {:.4f}\"/>\n",
                      xw + rw, std::max(0.05, yw - 0.35 * rw), (top - zw) / 2, (top + zw) / 2);
-  // The arm's pedestal: from the arm base frame A to the first arm joint.
+}
+
+/// The arm's pedestal: from the arm base frame A to the first arm joint.
+void writePedestal(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
+  const int C = Model::kChassisBody;
   if (m.arm_base_frame >= 0 && m.frames[m.arm_base_frame].body == C)
     for (int c = 0; c < m.nv; ++c)
       if (m.parent[c] == C)
         out << fmt::format("      <geom class=\"link\" type=\"capsule\" size=\"{}\" fromto=\"{} {}\"/>\n",
                            o.link_radius * 1.3, v3(m.frames[m.arm_base_frame].placement.p), v3(m.joint_placement[c].p));
-  // The wheel servos: tau = kv (w_cmd - w), kv = J / T with J the wheel's share
-  // of the robot's translational inertia seen at the axle plus its own. Without
-  // a torque limit it is written as joint damping kv (which both integrators
-  // treat implicitly) plus a motor whose control is kv w_cmd; with one, as a
-  // velocity actuator with that force range.
-  std::vector<double> kv;
-  for (std::size_t wi = 0; wi < m.wheels.size(); ++wi)
-    kv.push_back((total_mass * m.wheels[wi].radius * m.wheels[wi].radius / static_cast<double>(m.wheels.size()) +
-                  wheel_in[wi].I_com(1, 1)) /
-                 o.wheel_time_constant);
-  const bool servo_as_damping = o.wheel_torque_max == 0;
-  for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
-    const MecanumWheel& w = m.wheels[wi];
-    const RollerSet rs = rollers(w, o, wheel_in[wi].mass);
-    // The hub takes what the rollers do not carry, so wheel = hub + rollers exactly.
-    Inertia wheel = wheel_in[wi], all_rollers;
-    wheel.com.setZero();
-    for (int k = 0; k < o.rollers_per_wheel; ++k)
-      all_rollers = all_rollers + Inertia{rs.mass, rs.centre[k], rollerInertia(rs, rs.axis[k])};
-    Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'", "wheel", "rollers");
-    hub.com.setZero();  // the rollers sit symmetrically: only rounding is removed
-    out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", w.name, v3(w.position));
-    out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", w.name,
-                       servo_as_damping ? kv[wi] : 0.0);
-    mjcf::inertial(out, "        ", hub);
-    out << fmt::format("        <geom type=\"cylinder\" size=\"{:.4f} {:.4f}\" quat=\"0.70710678 0.70710678 0 0\" "
-                       "rgba=\".55 .56 .6 1\"/>\n",
-                       rs.r_c * 0.95, 0.35 * w.radius);
-    for (int k = 0; k < o.rollers_per_wheel; ++k) {
-      const Vec3& a = rs.axis[k];
-      out << fmt::format("        <body name=\"{}\" pos=\"{}\">\n", MecanumMjcfNames::roller(w.name, k),
-                         v3(rs.centre[k]));
-      out << fmt::format("          <joint class=\"roller\" name=\"{}\" axis=\"{}\"/>\n",
-                         MecanumMjcfNames::roller(w.name, k), v3(a));
-      out << fmt::format("          <inertial pos=\"0 0 0\" mass=\"{:.17g}\" fullinertia=\"{}\"/>\n", rs.mass,
-                         full(rollerInertia(rs, a)));
-      out << fmt::format("          <geom class=\"roller\" size=\"{:.17g}\" fromto=\"{} {}\"/>\n", rs.r_r,
-                         v3(-rs.half_length * a), v3(rs.half_length * a));
-      out << "        </body>\n";
-    }
-    out << "      </body>\n";
-  }
+}
+
+/// A wheel body: the hub on its hinge (`hinge_damping`: the servo gain when written as damping)
+/// and its rollers, placed as the geometry at the top of this file derives (eq. 2.28's wheel row).
+void writeWheel(std::ostream& out, const Model& m, const MecanumWheel& w, const Inertia& wheel_inertia,
+                const MecanumMjcfOptions& o, double hinge_damping) {
+  const RollerSet rs = rollers(w, o, wheel_inertia.mass);
+  // The hub takes what the rollers do not carry, so wheel = hub + rollers exactly.
+  Inertia wheel = wheel_inertia, all_rollers;
+  wheel.com.setZero();
+  for (int k = 0; k < o.rollers_per_wheel; ++k)
+    all_rollers = all_rollers + Inertia{rs.mass, rs.centre[k], rollerInertia(rs, rs.axis[k])};
+  Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'", "wheel", "rollers");
+  hub.com.setZero();  // the rollers sit symmetrically: only rounding is removed
+  out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", w.name, v3(w.position));
+  out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", w.name,
+                     hinge_damping);
+  mjcf::inertial(out, "        ", hub);
+  out << fmt::format("        <geom type=\"cylinder\" size=\"{:.4f} {:.4f}\" quat=\"0.70710678 0.70710678 0 0\" "
+                     "rgba=\".55 .56 .6 1\"/>\n",
+                     rs.r_c * 0.95, 0.35 * w.radius);
+  for (int k = 0; k < o.rollers_per_wheel; ++k) writeRoller(out, w, rs, k);
+  out << "      </body>\n";
+}
+
+/// The arm's bodies below the chassis, then closes the chassis and the world.
+void writeArmAndClose(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
   for (int i = 0; i < m.nv; ++i)
-    if (m.parent[i] == C) mjcf::bodyTree(out, m, i, 3, o.joint_limits, o.link_radius);
+    if (m.parent[i] == Model::kChassisBody) mjcf::bodyTree(out, m, i, 3, o.joint_limits, o.link_radius);
   out << "    </body>\n  </worldbody>\n";
+}
+
+/// The wheel servos and the arm's torque motors, then closes the model.
+void writeActuators(std::ostream& out, const Model& m, const MecanumMjcfOptions& o, const std::vector<double>& kv) {
   out << "  <actuator>\n";
   for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
     const MecanumWheel& w = m.wheels[wi];
-    if (servo_as_damping)
+    if (servoAsDamping(o))
       out << fmt::format("    <motor name=\"{}\" joint=\"{}\"/>\n", w.name, w.name);
     else
       out << fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{:.17g}\" forcerange=\"{} {}\"/>\n", w.name,
@@ -233,6 +276,24 @@ std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
                        std::isfinite(t) ? fmt::format(" ctrlrange=\"{0} {1}\"", -t, t) : std::string());
   }
   out << "  </actuator>\n</mujoco>\n";
+}
+
+}  // namespace
+
+std::string exportMjcfMecanum(const Model& m, const MecanumMjcfOptions& o) {
+  checkOptions(m, o);
+  const MecanumInertias in = splitWheelsFromChassis(m);
+  const std::vector<double> kv = wheelServoGains(m, o, in);
+  std::ostringstream out;
+  writeHeaderAndAssets(out, m, o);
+  writeFloor(out);
+  writeChassis(out, m, in.chassis);
+  writeShell(out, m);
+  writePedestal(out, m, o);
+  for (std::size_t wi = 0; wi < m.wheels.size(); ++wi)
+    writeWheel(out, m, m.wheels[wi], in.wheels[wi], o, servoAsDamping(o) ? kv[wi] : 0.0);
+  writeArmAndClose(out, m, o);
+  writeActuators(out, m, o, kv);
   return out.str();
 }
 

@@ -18,15 +18,7 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
   std::vector<const char*> keys{"points_of_interest", "curves", "transient_factor", "distance_threshold",
                                 "hysteresis", "approach_speed", "max_rate_change", "reference_frame", "speed_margin"};
   keys.insert(keys.end(), extra.begin(), extra.end());
-  r.requireMap(n, path);
-  for (const auto& kv : n) {
-    const std::string k = kv.first.as<std::string>();
-    if (std::find_if(keys.begin(), keys.end(), [&](const char* a) { return k == a; }) == keys.end()) {
-      std::string list;
-      for (const char* a : keys) list += (list.empty() ? "" : ", ") + std::string(a);
-      r.fail(kv.first, YamlReader::join(path, k), "unknown key (expected one of: " + list + ")");
-    }
-  }
+  r.allowOnly(n, path, keys);
   SafetySetup s;
   const YAML::Node pois = n["points_of_interest"];
   if (!pois || (pois.IsScalar() && pois.Scalar() == "robot")) {
@@ -36,11 +28,8 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
   } else {
     s.pois = readPointsOfInterest(r, pois, YamlReader::join(path, "points_of_interest"), model);
   }
-  double factor = 1.0;
-  if (n["transient_factor"]) {
-    factor = r.number(n["transient_factor"], YamlReader::join(path, "transient_factor"));
-    if (factor < 1.0 || factor > 2.0) r.fail(n["transient_factor"], YamlReader::join(path, "transient_factor"), "must be in [1, 2]");
-  }
+  const std::string factor_path = YamlReader::join(path, "transient_factor");
+  const double factor = n["transient_factor"] ? r.inRange(n["transient_factor"], factor_path, 1, 2, "[]") : 1.0;
   const std::string curves = n["curves"] ? r.text(n["curves"], YamlReader::join(path, "curves")) : "iso";
   if (curves == "iso") {
     s.curves = isoTs15066Curves(factor);
@@ -53,19 +42,14 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
     }
   }
   auto nonneg = [&](const char* key, double& out) {
-    if (!n[key]) return;
-    out = r.number(n[key], YamlReader::join(path, key));
-    if (out < 0) r.fail(n[key], YamlReader::join(path, key), "must not be negative");
+    if (n[key]) out = r.nonNegative(n[key], YamlReader::join(path, key));
   };
   nonneg("distance_threshold", s.config.distance_threshold);
   nonneg("hysteresis", s.config.hysteresis);
   nonneg("approach_speed", s.config.approach_speed);
   nonneg("max_rate_change", s.config.max_rate_change);
-  if (n["speed_margin"]) {
-    s.config.speed_margin = r.number(n["speed_margin"], YamlReader::join(path, "speed_margin"));
-    if (!(s.config.speed_margin > 0 && s.config.speed_margin <= 1))
-      r.fail(n["speed_margin"], YamlReader::join(path, "speed_margin"), "must be in (0, 1]");
-  }
+  if (n["speed_margin"])
+    s.config.speed_margin = r.inRange(n["speed_margin"], YamlReader::join(path, "speed_margin"), 0, 1, "(]");
   if (n["reference_frame"]) {
     const std::string f = r.text(n["reference_frame"], YamlReader::join(path, "reference_frame"));
     s.config.reference_frame = model.frameId(f);

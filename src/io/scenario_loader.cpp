@@ -52,7 +52,7 @@ class ScenarioReader {
     if (root["decouple_base"]) s.decouple_base = flag(root["decouple_base"], "decouple_base");
     s.model = robotModel(root, s.robot_path, s.decouple_base);
     const Model& model = *s.model;
-    s.duration = positive(r_.require(root, "duration", ""), "duration");
+    s.duration = r_.positive(r_.require(root, "duration", ""), "duration");
     readStart(r_.require(root, "start", ""), model, s);
     readPlant(root["plant"], s);
     readController(r_.require(root, "controller", ""), model, s);
@@ -88,16 +88,6 @@ class ScenarioReader {
   std::vector<std::tuple<std::string, bool, ModelPtr>> models_;
 
   bool flag(const YAML::Node& n, const std::string& path) const { return r_.boolean(n, path); }
-  double positive(const YAML::Node& n, const std::string& path) const {
-    const double v = r_.number(n, path);
-    if (!(v > 0)) r_.fail(n, path, "must be positive");
-    return v;
-  }
-  double nonNegative(const YAML::Node& n, const std::string& path) const {
-    const double v = r_.number(n, path);
-    if (v < 0) r_.fail(n, path, "must not be negative");
-    return v;
-  }
   Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
     if (!n.IsSequence() || static_cast<int>(n.size()) != size)
       r_.fail(n, path, fmt::format("must be a list of {} numbers", size));
@@ -109,17 +99,6 @@ class ScenarioReader {
   Eigen::VectorXd vectorOrScalar(const YAML::Node& n, const std::string& path, int size) const {
     if (n.IsScalar()) return Eigen::VectorXd::Constant(size, r_.number(n, path));
     return vector(n, path, size);
-  }
-  template <typename Enum>
-  Enum choice(const YAML::Node& n, const std::string& path,
-              std::initializer_list<std::pair<const char*, Enum>> options) const {
-    const std::string v = r_.text(n, path);
-    std::string list;
-    for (const auto& [key, value] : options) {
-      if (v == key) return value;
-      list += list.empty() ? key : std::string(", ") + key;
-    }
-    r_.fail(n, path, "'" + v + "' is not one of: " + list);
   }
   int frameOf(const Model& m, const YAML::Node& n, const std::string& path) const {
     const std::string name = r_.text(n, path);
@@ -144,17 +123,17 @@ class ScenarioReader {
     r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "velocity_limits",
                               "divergence_speed"});
     PlantConfig& p = s.plant;
-    if (n["dt"]) p.dt = positive(n["dt"], "plant.dt");
+    if (n["dt"]) p.dt = r_.positive(n["dt"], "plant.dt");
     if (p.dt > 0.01) r_.fail(n["dt"], "plant.dt", "must be at most 0.01 s");
     if (n["base_drive"])
-      p.base_drive = choice<BaseDrive>(n["base_drive"], "plant.base_drive",
-                                       {{"velocity", BaseDrive::Velocity},
-                                        {"torque", BaseDrive::Torque},
-                                        {"locked", BaseDrive::Locked}});
-    if (n["base_time_constant"]) p.base_time_constant = positive(n["base_time_constant"], "plant.base_time_constant");
+      p.base_drive = r_.choice<BaseDrive>(n["base_drive"], "plant.base_drive",
+                                          {{"velocity", BaseDrive::Velocity},
+                                           {"torque", BaseDrive::Torque},
+                                           {"locked", BaseDrive::Locked}});
+    if (n["base_time_constant"]) p.base_time_constant = r_.positive(n["base_time_constant"], "plant.base_time_constant");
     if (n["torque_limits"]) p.torque_limits = flag(n["torque_limits"], "plant.torque_limits");
     if (n["velocity_limits"]) p.velocity_limits = flag(n["velocity_limits"], "plant.velocity_limits");
-    if (n["divergence_speed"]) p.divergence_speed = positive(n["divergence_speed"], "plant.divergence_speed");
+    if (n["divergence_speed"]) p.divergence_speed = r_.positive(n["divergence_speed"], "plant.divergence_speed");
   }
 
   void readController(const YAML::Node& n, const Model& m, Scenario& s) const {
@@ -162,13 +141,12 @@ class ScenarioReader {
                                    "feed_forward", "posture", "inertia_shaping", "base", "arm_interface",
                                    "limits", "singularity_damping"});
     ControllerConfig& c = s.controller;
-    c.mode = choice<Bodies>(r_.require(n, "mode", "controller"), "controller.mode",
-                            {{"base", Bodies::Base}, {"arm", Bodies::Arm}, {"whole", Bodies::Whole}});
+    c.mode = r_.choice<Bodies>(r_.require(n, "mode", "controller"), "controller.mode",
+                               {{"base", Bodies::Base}, {"arm", Bodies::Arm}, {"whole", Bodies::Whole}});
     if (n["frame"]) c.frame = frameOf(m, n["frame"], "controller.frame");
-    if (n["rate_hz"]) s.controller_rate_hz = positive(n["rate_hz"], "controller.rate_hz");
-    const double steps = 1.0 / (s.controller_rate_hz * s.plant.dt);
-    if (std::abs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1)
-      r_.fail(n["rate_hz"], "controller.rate_hz", "must divide the plant rate 1/plant.dt into whole steps");
+    if (n["rate_hz"]) s.controller_rate_hz = r_.positive(n["rate_hz"], "controller.rate_hz");
+    r_.decimation(n["rate_hz"], "controller.rate_hz", s.controller_rate_hz, s.plant.dt,
+                  "must divide the plant rate 1/plant.dt into whole steps");
     c.dt = 1.0 / s.controller_rate_hz;
     if (n["stiffness"]) {
       const YAML::Node k = n["stiffness"];
@@ -181,11 +159,11 @@ class ScenarioReader {
     }
     if (n["damping_ratio"]) c.impedance.xi = vectorOrScalar(n["damping_ratio"], "controller.damping_ratio", 6);
     if (n["damping_design"])
-      c.impedance.design = choice<DampingDesign>(n["damping_design"], "controller.damping_design",
-                                                 {{"factorization", DampingDesign::Factorization},
-                                                  {"double_diagonalization", DampingDesign::DoubleDiagonalization}});
+      c.impedance.design = r_.choice<DampingDesign>(n["damping_design"], "controller.damping_design",
+                                                    {{"factorization", DampingDesign::Factorization},
+                                                     {"double_diagonalization", DampingDesign::DoubleDiagonalization}});
     if (n["feed_forward"]) c.feed_forward = flag(n["feed_forward"], "controller.feed_forward");
-    if (n["singularity_damping"]) c.task_space.damping = nonNegative(n["singularity_damping"], "controller.singularity_damping");
+    if (n["singularity_damping"]) c.task_space.damping = r_.nonNegative(n["singularity_damping"], "controller.singularity_damping");
     if (const YAML::Node p = n["posture"]) {
       r_.allowOnly(p, "controller.posture", {"enabled", "q", "kp", "kd", "base_follows_task"});
       if (p["base_follows_task"]) c.posture.base_follows_task = flag(p["base_follows_task"], "controller.posture.base_follows_task");
@@ -211,19 +189,17 @@ class ScenarioReader {
       if (b["a_max"]) c.base_limits.a_max = vector(b["a_max"], "controller.base.a_max", 3);
       if (b["virtual_damping"]) c.base_virtual_damping = vector(b["virtual_damping"], "controller.base.virtual_damping", 3);
       if (b["rate_hz"]) {
-        const double rate = positive(b["rate_hz"], "controller.base.rate_hz");
-        const double k = s.controller_rate_hz / rate;
-        if (std::abs(k - std::round(k)) > 1e-6 || std::round(k) < 1)
-          r_.fail(b["rate_hz"], "controller.base.rate_hz", "must divide controller.rate_hz into whole cycles");
-        c.base_decimation = static_cast<int>(std::round(k));
+        const double rate = r_.positive(b["rate_hz"], "controller.base.rate_hz");
+        c.base_decimation = r_.decimation(b["rate_hz"], "controller.base.rate_hz", rate, c.dt,
+                                          "must divide controller.rate_hz into whole cycles");
         s.base_rate_given = true;
       }
     }
     if (n["arm_interface"])
-      c.arm_interface = choice<ArmInterface>(n["arm_interface"], "controller.arm_interface",
-                                             {{"torque", ArmInterface::Torque},
-                                              {"velocity", ArmInterface::Velocity},
-                                              {"position", ArmInterface::Position}});
+      c.arm_interface = r_.choice<ArmInterface>(n["arm_interface"], "controller.arm_interface",
+                                                {{"torque", ArmInterface::Torque},
+                                                 {"velocity", ArmInterface::Velocity},
+                                                 {"position", ArmInterface::Position}});
     if (const YAML::Node l = n["limits"]) {
       r_.allowOnly(l, "controller.limits", {"torque", "torque_rate"});
       if (l["torque"]) c.limit_torque = flag(l["torque"], "controller.limits.torque");
@@ -233,7 +209,7 @@ class ScenarioReader {
 
   void readTrajectory(const YAML::Node& n, Scenario& s) const {
     r_.allowOnly(n, "trajectory", {"start", "segments"});
-    if (n["start"]) s.trajectory_start = nonNegative(n["start"], "trajectory.start");
+    if (n["start"]) s.trajectory_start = r_.nonNegative(n["start"], "trajectory.start");
     const YAML::Node segs = r_.require(n, "segments", "trajectory");
     r_.requireSequence(segs, "trajectory.segments");
     for (std::size_t i = 0; i < segs.size(); ++i) {
@@ -252,25 +228,22 @@ class ScenarioReader {
           r_.fail(rot["angle"], path + ".rotation.angle", "must be less than pi in magnitude (split the turn)");
       }
       if (g["law"])
-        seg.law = choice<TrajectorySegment::Law>(g["law"], path + ".law",
-                                                 {{"trapezoid", TrajectorySegment::Law::Trapezoid},
-                                                  {"quintic", TrajectorySegment::Law::Quintic},
-                                                  {"step", TrajectorySegment::Law::Step}});
-      if (g["duration"]) seg.duration = nonNegative(g["duration"], path + ".duration");
-      if (g["accel_fraction"]) {
-        seg.accel_fraction = r_.number(g["accel_fraction"], path + ".accel_fraction");
-        if (!(seg.accel_fraction > 0 && seg.accel_fraction <= 0.5))
-          r_.fail(g["accel_fraction"], path + ".accel_fraction", "must be in (0, 0.5]");
-      }
+        seg.law = r_.choice<TrajectorySegment::Law>(g["law"], path + ".law",
+                                                    {{"trapezoid", TrajectorySegment::Law::Trapezoid},
+                                                     {"quintic", TrajectorySegment::Law::Quintic},
+                                                     {"step", TrajectorySegment::Law::Step}});
+      if (g["duration"]) seg.duration = r_.nonNegative(g["duration"], path + ".duration");
+      if (g["accel_fraction"])
+        seg.accel_fraction = r_.inRange(g["accel_fraction"], path + ".accel_fraction", 0, 0.5, "(]");
       if (const YAML::Node l = g["limits"]) {
         const std::string lp = path + ".limits";
         r_.allowOnly(l, lp, {"v_max", "a_max", "w_max", "alpha_max"});
-        if (l["v_max"]) seg.limits.v_max = positive(l["v_max"], lp + ".v_max");
-        if (l["a_max"]) seg.limits.a_max = positive(l["a_max"], lp + ".a_max");
-        if (l["w_max"]) seg.limits.w_max = positive(l["w_max"], lp + ".w_max");
-        if (l["alpha_max"]) seg.limits.alpha_max = positive(l["alpha_max"], lp + ".alpha_max");
+        if (l["v_max"]) seg.limits.v_max = r_.positive(l["v_max"], lp + ".v_max");
+        if (l["a_max"]) seg.limits.a_max = r_.positive(l["a_max"], lp + ".a_max");
+        if (l["w_max"]) seg.limits.w_max = r_.positive(l["w_max"], lp + ".w_max");
+        if (l["alpha_max"]) seg.limits.alpha_max = r_.positive(l["alpha_max"], lp + ".alpha_max");
       }
-      if (g["pause"]) seg.pause = nonNegative(g["pause"], path + ".pause");
+      if (g["pause"]) seg.pause = r_.nonNegative(g["pause"], path + ".pause");
       s.trajectory.push_back(seg);
     }
   }
@@ -283,11 +256,11 @@ class ScenarioReader {
       r_.allowOnly(d, path, {"shape", "link", "frame", "point", "force", "moment", "start", "end", "width", "ramp",
                              "times", "forces", "moments"});
       WrenchProfile w;
-      w.shape = choice<WrenchProfile::Shape>(r_.require(d, "shape", path), path + ".shape",
-                                             {{"constant", WrenchProfile::Shape::Constant},
-                                              {"impulse", WrenchProfile::Shape::Impulse},
-                                              {"trapezoid", WrenchProfile::Shape::Trapezoid},
-                                              {"sampled", WrenchProfile::Shape::Sampled}});
+      w.shape = r_.choice<WrenchProfile::Shape>(r_.require(d, "shape", path), path + ".shape",
+                                                {{"constant", WrenchProfile::Shape::Constant},
+                                                 {"impulse", WrenchProfile::Shape::Impulse},
+                                                 {"trapezoid", WrenchProfile::Shape::Trapezoid},
+                                                 {"sampled", WrenchProfile::Shape::Sampled}});
       if (d["link"] && d["frame"]) r_.fail(d, path, "give either link or frame, not both");
       Vec3 offset = Vec3::Zero();
       Mat3 R = Mat3::Identity();
@@ -305,17 +278,17 @@ class ScenarioReader {
       w.point = offset + R * (d["point"] ? r_.vec3(d["point"], path + ".point") : Vec3::Zero());
       if (d["force"]) w.wrench.head<3>() = r_.vec3(d["force"], path + ".force");
       if (d["moment"]) w.wrench.tail<3>() = r_.vec3(d["moment"], path + ".moment");
-      if (d["start"]) w.start = nonNegative(d["start"], path + ".start");
+      if (d["start"]) w.start = r_.nonNegative(d["start"], path + ".start");
       switch (w.shape) {
         case WrenchProfile::Shape::Constant:
           w.end = d["end"] ? r_.number(d["end"], path + ".end") : 1e300;
           break;
         case WrenchProfile::Shape::Impulse:
-          w.end = w.start + positive(r_.require(d, "width", path), path + ".width");
+          w.end = w.start + r_.positive(r_.require(d, "width", path), path + ".width");
           break;
         case WrenchProfile::Shape::Trapezoid:
           w.end = r_.number(r_.require(d, "end", path), path + ".end");
-          w.ramp = d["ramp"] ? nonNegative(d["ramp"], path + ".ramp") : 0.0;
+          w.ramp = d["ramp"] ? r_.nonNegative(d["ramp"], path + ".ramp") : 0.0;
           if (2 * w.ramp > w.end - w.start) r_.fail(d["ramp"], path + ".ramp", "two ramps must fit between start and end");
           break;
         case WrenchProfile::Shape::Sampled: {
@@ -348,25 +321,25 @@ class ScenarioReader {
   void readSensors(const YAML::Node& n, Scenario& s) const {
     r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed", "velocity"});
     if (n["velocity"])
-      s.sensors.differentiate_qd = choice<bool>(n["velocity"], "sensors.velocity",
-                                                {{"measured", false}, {"differentiated", true}});
+      s.sensors.differentiate_qd = r_.choice<bool>(n["velocity"], "sensors.velocity",
+                                                   {{"measured", false}, {"differentiated", true}});
     if (const YAML::Node z = n["noise"]) {
       r_.allowOnly(z, "sensors.noise", {"q", "qd"});
-      if (z["q"]) s.sensors.noise_q = nonNegative(z["q"], "sensors.noise.q");
-      if (z["qd"]) s.sensors.noise_qd = nonNegative(z["qd"], "sensors.noise.qd");
+      if (z["q"]) s.sensors.noise_q = r_.nonNegative(z["q"], "sensors.noise.q");
+      if (z["qd"]) s.sensors.noise_qd = r_.nonNegative(z["qd"], "sensors.noise.qd");
     }
     if (const YAML::Node z = n["quantisation"]) {
       r_.allowOnly(z, "sensors.quantisation", {"q", "qd"});
-      if (z["q"]) s.sensors.quantum_q = nonNegative(z["q"], "sensors.quantisation.q");
-      if (z["qd"]) s.sensors.quantum_qd = nonNegative(z["qd"], "sensors.quantisation.qd");
+      if (z["q"]) s.sensors.quantum_q = r_.nonNegative(z["q"], "sensors.quantisation.q");
+      if (z["qd"]) s.sensors.quantum_qd = r_.nonNegative(z["qd"], "sensors.quantisation.qd");
     }
     if (n["delay"]) {
-      s.sensors.delay = nonNegative(n["delay"], "sensors.delay");
+      s.sensors.delay = r_.nonNegative(n["delay"], "sensors.delay");
       const double k = s.sensors.delay / s.plant.dt;
       if (std::abs(k - std::round(k)) > 1e-6) r_.fail(n["delay"], "sensors.delay", "must be a whole number of plant.dt");
       if (k > 1000) r_.fail(n["delay"], "sensors.delay", "must be at most 1000 plant steps");
     }
-    if (n["seed"]) s.sensors.seed = static_cast<unsigned>(nonNegative(n["seed"], "sensors.seed"));
+    if (n["seed"]) s.sensors.seed = static_cast<unsigned>(r_.nonNegative(n["seed"], "sensors.seed"));
   }
 
   void readSafety(const YAML::Node& n, const Model& m, Scenario& s) const {
@@ -397,10 +370,10 @@ class ScenarioReader {
 
   void readOutputs(const YAML::Node& n, Scenario& s) const {
     r_.allowOnly(n, "outputs", {"log_rate_hz", "plots", "animation", "animation_fps"});
-    if (n["log_rate_hz"]) s.outputs.log_rate_hz = positive(n["log_rate_hz"], "outputs.log_rate_hz");
+    if (n["log_rate_hz"]) s.outputs.log_rate_hz = r_.positive(n["log_rate_hz"], "outputs.log_rate_hz");
     if (n["plots"]) s.outputs.plots = flag(n["plots"], "outputs.plots");
     if (n["animation"]) s.outputs.animation = flag(n["animation"], "outputs.animation");
-    if (n["animation_fps"]) s.outputs.animation_fps = positive(n["animation_fps"], "outputs.animation_fps");
+    if (n["animation_fps"]) s.outputs.animation_fps = r_.positive(n["animation_fps"], "outputs.animation_fps");
   }
 
   void readMujoco(const YAML::Node& n, Scenario& s) const {
@@ -408,45 +381,34 @@ class ScenarioReader {
                                "wheel_time_constant", "wheel_torque_max", "link_radius", "substeps", "base_pose",
                                "base_rate_hz", "settle_time", "frames", "frames_fps", "video", "image_size", "integrator"});
     if (n["integrator"])
-      s.mujoco.model.integrator = choice<RollerModelOptions::Integrator>(
+      s.mujoco.model.integrator = r_.choice<RollerModelOptions::Integrator>(
           n["integrator"], "mujoco.integrator",
           {{"implicit", RollerModelOptions::Integrator::Implicit}, {"euler", RollerModelOptions::Integrator::Euler}});
     ScenarioMujoco& m = s.mujoco;
-    auto whole = [&](const char* key, int lo, int hi) {
-      const double v = r_.number(n[key], std::string("mujoco.") + key);
-      if (v != std::round(v) || v < lo || v > hi)
-        r_.fail(n[key], std::string("mujoco.") + key, fmt::format("must be a whole number in {}..{}", lo, hi));
-      return static_cast<int>(v);
-    };
-    if (n["rollers_per_wheel"]) m.model.rollers_per_wheel = whole("rollers_per_wheel", 6, 64);
-    if (n["roller_radius_fraction"]) {
-      m.model.roller_radius_fraction = positive(n["roller_radius_fraction"], "mujoco.roller_radius_fraction");
-      if (m.model.roller_radius_fraction >= 0.5)
-        r_.fail(n["roller_radius_fraction"], "mujoco.roller_radius_fraction", "must be below 0.5");
-    }
-    if (n["roller_mass_fraction"]) {
-      m.model.roller_mass_fraction = positive(n["roller_mass_fraction"], "mujoco.roller_mass_fraction");
-      if (m.model.roller_mass_fraction >= 1)
-        r_.fail(n["roller_mass_fraction"], "mujoco.roller_mass_fraction", "must be below 1");
-    }
-    if (n["friction"]) m.model.friction = positive(n["friction"], "mujoco.friction");
-    if (n["wheel_time_constant"]) m.model.wheel_time_constant = positive(n["wheel_time_constant"], "mujoco.wheel_time_constant");
-    if (n["wheel_torque_max"]) m.model.wheel_torque_max = nonNegative(n["wheel_torque_max"], "mujoco.wheel_torque_max");
-    if (n["link_radius"]) m.model.link_radius = positive(n["link_radius"], "mujoco.link_radius");
-    if (n["substeps"]) m.substeps = whole("substeps", 1, 100);
+    if (n["rollers_per_wheel"])
+      m.model.rollers_per_wheel = r_.wholeNumber(n["rollers_per_wheel"], "mujoco.rollers_per_wheel", 6, 64);
+    if (n["roller_radius_fraction"])
+      m.model.roller_radius_fraction =
+          r_.inRange(n["roller_radius_fraction"], "mujoco.roller_radius_fraction", 0, 0.5, "()");
+    if (n["roller_mass_fraction"])
+      m.model.roller_mass_fraction = r_.inRange(n["roller_mass_fraction"], "mujoco.roller_mass_fraction", 0, 1, "()");
+    if (n["friction"]) m.model.friction = r_.positive(n["friction"], "mujoco.friction");
+    if (n["wheel_time_constant"]) m.model.wheel_time_constant = r_.positive(n["wheel_time_constant"], "mujoco.wheel_time_constant");
+    if (n["wheel_torque_max"]) m.model.wheel_torque_max = r_.nonNegative(n["wheel_torque_max"], "mujoco.wheel_torque_max");
+    if (n["link_radius"]) m.model.link_radius = r_.positive(n["link_radius"], "mujoco.link_radius");
+    if (n["substeps"]) m.substeps = r_.wholeNumber(n["substeps"], "mujoco.substeps", 1, 100);
     if (n["base_pose"])
-      m.base_pose = choice<ScenarioMujoco::BasePose>(n["base_pose"], "mujoco.base_pose",
-                                                     {{"ground_truth", ScenarioMujoco::BasePose::GroundTruth},
-                                                      {"odometry", ScenarioMujoco::BasePose::Odometry}});
+      m.base_pose = r_.choice<ScenarioMujoco::BasePose>(n["base_pose"], "mujoco.base_pose",
+                                                        {{"ground_truth", ScenarioMujoco::BasePose::GroundTruth},
+                                                         {"odometry", ScenarioMujoco::BasePose::Odometry}});
     if (n["base_rate_hz"]) {
-      m.base_rate_hz = positive(n["base_rate_hz"], "mujoco.base_rate_hz");
-      const double k = s.controller_rate_hz / m.base_rate_hz;
-      if (std::abs(k - std::round(k)) > 1e-6 || std::round(k) < 1)
-        r_.fail(n["base_rate_hz"], "mujoco.base_rate_hz", "must divide controller.rate_hz into whole cycles");
+      m.base_rate_hz = r_.positive(n["base_rate_hz"], "mujoco.base_rate_hz");
+      r_.decimation(n["base_rate_hz"], "mujoco.base_rate_hz", m.base_rate_hz, 1.0 / s.controller_rate_hz,
+                    "must divide controller.rate_hz into whole cycles");
     }
-    if (n["settle_time"]) m.settle_time = nonNegative(n["settle_time"], "mujoco.settle_time");
+    if (n["settle_time"]) m.settle_time = r_.nonNegative(n["settle_time"], "mujoco.settle_time");
     if (n["frames"]) m.frames = flag(n["frames"], "mujoco.frames");
-    if (n["frames_fps"]) m.frames_fps = positive(n["frames_fps"], "mujoco.frames_fps");
+    if (n["frames_fps"]) m.frames_fps = r_.positive(n["frames_fps"], "mujoco.frames_fps");
     if (n["video"]) m.video = flag(n["video"], "mujoco.video");
     if (n["image_size"]) {
       const Eigen::VectorXd v = vector(n["image_size"], "mujoco.image_size", 2);

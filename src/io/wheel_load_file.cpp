@@ -33,10 +33,8 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
   if (e.contacts.size() < 3) rd.fail(wheels, "wheels", "at least three wheels are needed");
   const YAML::Node scale = rd.require(root, "scale", "");
   rd.allowOnly(scale, "scale", {"resolution", "deviation"});
-  e.scale_resolution = rd.number(rd.require(scale, "resolution", "scale"), "scale.resolution");
-  e.scale_deviation = rd.number(rd.require(scale, "deviation", "scale"), "scale.deviation");
-  if (e.scale_resolution < 0) rd.fail(scale["resolution"], "scale.resolution", "must be >= 0");
-  if (e.scale_deviation < 0) rd.fail(scale["deviation"], "scale.deviation", "must be >= 0");
+  e.scale_resolution = rd.nonNegative(rd.require(scale, "resolution", "scale"), "scale.resolution", "must be >= 0");
+  e.scale_deviation = rd.nonNegative(rd.require(scale, "deviation", "scale"), "scale.deviation", "must be >= 0");
 
   const YAML::Node phases = rd.require(root, "phases", "");
   rd.requireSequence(phases, "phases");
@@ -64,8 +62,7 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
         ph.tilt_angle = rd.number(t["angle"], tp + ".angle");
       } else {
         ph.elevation = rd.number(rd.require(t, "elevation", tp), tp + ".elevation");
-        ph.span = rd.number(rd.require(t, "span", tp), tp + ".span");
-        if (!(ph.span > 0)) rd.fail(t["span"], tp + ".span", "must be > 0");
+        ph.span = rd.positive(rd.require(t, "span", tp), tp + ".span", "must be > 0");
         if (std::abs(ph.elevation) >= ph.span) rd.fail(t["elevation"], tp + ".elevation", "must be smaller than the span");
         ph.tilt_angle = std::asin(ph.elevation / ph.span);
         if (t["resolution"]) ph.elevation_resolution = rd.number(t["resolution"], tp + ".resolution");
@@ -83,8 +80,7 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
       rd.requireSequence(kv.second, lp);
       if (kv.second.size() == 0) rd.fail(kv.second, lp, "needs at least one reading");
       for (std::size_t r = 0; r < kv.second.size(); ++r) {
-        const double v = rd.number(kv.second[r], fmt::format("{}[{}]", lp, r));
-        if (v < 0) rd.fail(kv.second[r], fmt::format("{}[{}]", lp, r), "negative load");
+        const double v = rd.nonNegative(kv.second[r], fmt::format("{}[{}]", lp, r), "negative load");
         ph.readings[static_cast<std::size_t>(it->second)].push_back(v);
       }
     }
@@ -108,8 +104,7 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
       rd.allowOnly(f, p, {"name", "mass", "com"});
       Fixture fx;
       fx.name = rd.text(rd.require(f, "name", p), p + ".name");
-      fx.mass = rd.number(rd.require(f, "mass", p), p + ".mass");
-      if (fx.mass < 0) rd.fail(f["mass"], p + ".mass", "negative mass");
+      fx.mass = rd.nonNegative(rd.require(f, "mass", p), p + ".mass", "negative mass");
       if (f["com"]) fx.com = rd.vec3(f["com"], p + ".com");
       fixtures[fx.name] = fx;
     }

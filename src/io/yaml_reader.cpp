@@ -93,6 +93,10 @@ YAML::Node YamlReader::require(const YAML::Node& map, const std::string& key, co
 
 void YamlReader::allowOnly(const YAML::Node& map, const std::string& path,
                            std::initializer_list<const char*> keys) const {
+  allowOnly(map, path, std::vector<const char*>(keys));
+}
+
+void YamlReader::allowOnly(const YAML::Node& map, const std::string& path, const std::vector<const char*>& keys) const {
   requireMap(map, path);
   for (const auto& kv : map) {
     const std::string k = kv.first.as<std::string>();
@@ -112,6 +116,41 @@ double YamlReader::number(const YAML::Node& node, const std::string& path, bool 
   if (!v) fail(node, path, "'" + node.Scalar() + "' is not a number");
   if (std::isnan(*v) || (!allow_inf && std::isinf(*v))) fail(node, path, "must be a finite number");
   return *v;
+}
+
+double YamlReader::positive(const YAML::Node& node, const std::string& path, const char* problem) const {
+  const double v = number(node, path);
+  if (!(v > 0)) fail(node, path, problem);
+  return v;
+}
+
+double YamlReader::nonNegative(const YAML::Node& node, const std::string& path, const char* problem) const {
+  const double v = number(node, path);
+  if (v < 0) fail(node, path, problem);
+  return v;
+}
+
+double YamlReader::inRange(const YAML::Node& node, const std::string& path, double lo, double hi,
+                           const char* ends) const {
+  const double v = number(node, path);
+  const bool lo_open = ends[0] == '(', hi_open = ends[1] == ')';
+  const bool above_lo = lo_open ? v > lo : v >= lo;
+  const bool below_hi = hi_open ? v < hi : v <= hi;
+  if (!(above_lo && below_hi)) fail(node, path, fmt::format("must be in {}{}, {}{}", ends[0], lo, hi, ends[1]));
+  return v;
+}
+
+int YamlReader::wholeNumber(const YAML::Node& node, const std::string& path, int lo, int hi) const {
+  const double v = number(node, path);
+  if (v != std::round(v) || v < lo || v > hi) fail(node, path, fmt::format("must be a whole number in {}..{}", lo, hi));
+  return static_cast<int>(v);
+}
+
+int YamlReader::decimation(const YAML::Node& node, const std::string& path, double rate_hz, double step_s,
+                           const std::string& problem) const {
+  const double steps = 1.0 / (rate_hz * step_s);
+  if (std::abs(steps - std::round(steps)) > 1e-6 || std::round(steps) < 1) fail(node, path, problem);
+  return static_cast<int>(std::round(steps));
 }
 
 std::string YamlReader::text(const YAML::Node& node, const std::string& path) const {

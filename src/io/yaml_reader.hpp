@@ -2,6 +2,8 @@
 // Strict YAML field access with error messages "file:line:col: field 'a.b[2].c': problem".
 #include <initializer_list>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <yaml-cpp/yaml.h>
 
@@ -21,11 +23,40 @@ class YamlReader {
   YAML::Node require(const YAML::Node& map, const std::string& key, const std::string& path) const;
   /// Fails on any key of the map that is not listed (catches typos).
   void allowOnly(const YAML::Node& map, const std::string& path, std::initializer_list<const char*> keys) const;
+  void allowOnly(const YAML::Node& map, const std::string& path, const std::vector<const char*>& keys) const;
   void requireMap(const YAML::Node& node, const std::string& path) const;
   void requireSequence(const YAML::Node& node, const std::string& path) const;
 
   /// A number: a literal, .inf, or a simple expression of pi such as -pi/2 or 0.5*pi.
   double number(const YAML::Node& node, const std::string& path, bool allow_inf = false) const;
+  /// A number > 0; `problem` is the message otherwise.
+  double positive(const YAML::Node& node, const std::string& path, const char* problem = "must be positive") const;
+  /// A number >= 0; `problem` is the message otherwise.
+  double nonNegative(const YAML::Node& node, const std::string& path,
+                     const char* problem = "must not be negative") const;
+  /// A number in the interval from lo to hi; `ends` gives its brackets, "[]", "(]", "[)" or "()" (open ends
+  /// excluded), and the message "must be in (lo, hi]".
+  double inRange(const YAML::Node& node, const std::string& path, double lo, double hi, const char* ends = "[]") const;
+  /// A whole number in lo..hi (written as a number: 12 or 12.0).
+  int wholeNumber(const YAML::Node& node, const std::string& path, int lo, int hi) const;
+  /// How many steps of `step_s` seconds make one period of `rate_hz`: the rate must
+  /// divide 1 / step_s into a whole number (>= 1) of steps, else `problem` is the
+  /// message at `node` (which may be absent: the rate is then a default).
+  int decimation(const YAML::Node& node, const std::string& path, double rate_hz, double step_s,
+                 const std::string& problem) const;
+  /// One of named values, e.g. choice<Bodies>(n, p, {{"base", Bodies::Base}, {"arm", Bodies::Arm}});
+  /// otherwise "'x' is not one of: base, arm".
+  template <class E>
+  E choice(const YAML::Node& node, const std::string& path,
+           std::initializer_list<std::pair<const char*, E>> options) const {
+    const std::string v = text(node, path);
+    std::string list;
+    for (const auto& [key, value] : options) {
+      if (v == key) return value;
+      list += list.empty() ? key : std::string(", ") + key;
+    }
+    fail(node, path, "'" + v + "' is not one of: " + list);
+  }
   std::string text(const YAML::Node& node, const std::string& path) const;
   /// true or false, nothing else.
   bool boolean(const YAML::Node& node, const std::string& path) const;

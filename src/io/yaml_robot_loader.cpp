@@ -108,25 +108,31 @@ void dhSplit(DhConvention c, const ArmRow& r, SE3& pre, SE3& post) {
     post = tx * rx;
   }
 }
-}  // namespace
 
-Model loadRobotYaml(const std::string& text, const std::string& source) {
-  YamlReader rd(source);
-  const YAML::Node root = rd.parse(text);
+// The stages of loadRobotYaml, in file order: each reads one section and adds it to the builder.
+
+/// The header: known top-level keys, the format tag and the robot's name.
+std::string readHeader(const YamlReader& rd, const YAML::Node& root) {
   rd.allowOnly(root, "", {"format", "name", "gravity", "base", "arm", "frames", "points_of_interest"});
   const std::string format = rd.text(rd.require(root, "format", ""), "format");
   if (format != "omniwbc-robot/1") rd.fail(root["format"], "format", "expected 'omniwbc-robot/1'");
-  const std::string name = rd.text(rd.require(root, "name", ""), "name");
+  return rd.text(rd.require(root, "name", ""), "name");
+}
 
-  // Base (section 2.2.2).
+/// The planar base (section 2.2.2, eq. 2.32) with its chassis inertia, and gravity; returns the chassis name.
+std::string readBase(const YamlReader& rd, const YAML::Node& root, ModelBuilder& b) {
   const YAML::Node base = rd.require(root, "base", "");
   rd.allowOnly(base, "base", {"name", "height", "inertial", "wheels"});
   const std::string chassis = rd.text(rd.require(base, "name", "base"), "base.name");
   const double h = rd.number(rd.require(base, "height", "base"), "base.height");
-  ModelBuilder b(name, source);
   b.addPlanarBase(h, chassis);
   b.setGravity(rd.vec3(rd.require(root, "gravity", ""), "gravity"));
   b.addInertia(Model::kChassisBody, rd.inertial(rd.require(base, "inertial", "base"), "base.inertial"));
+  return chassis;
+}
+
+/// The mecanum wheels (eq. 2.28), each with a frame of its name at its hub.
+void readWheels(const YamlReader& rd, const YAML::Node& base, ModelBuilder& b) {
   const YAML::Node wheels = rd.require(base, "wheels", "base");
   rd.requireSequence(wheels, "base.wheels");
   for (std::size_t i = 0; i < wheels.size(); ++i) {
@@ -136,63 +142,84 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
     MecanumWheel mw;
     mw.name = rd.text(rd.require(w, "name", p), p + ".name");
     mw.position = rd.vec3(rd.require(w, "position", p), p + ".position");
-    mw.radius = rd.number(rd.require(w, "radius", p), p + ".radius");
-    if (!(mw.radius > 0)) rd.fail(w["radius"], p + ".radius", "must be > 0");
+    mw.radius = rd.positive(rd.require(w, "radius", p), p + ".radius", "must be > 0");
     mw.roller_angle = rd.number(rd.require(w, "roller_angle", p), p + ".roller_angle");
     if (w["inertial"]) mw.inertia = rd.inertial(w["inertial"], p + ".inertial");
     b.addWheel(mw);
     b.addFrame(mw.name, Model::kChassisBody, SE3(Mat3::Identity(), mw.position));
   }
+}
 
-  // Arm (section 2.2.1).
-  const YAML::Node arm = rd.require(root, "arm", "");
-  rd.allowOnly(arm, "arm", {"name", "convention", "mount", "joints", "flange", "tool"});
-  const std::string arm_base = rd.text(rd.require(arm, "name", "arm"), "arm.name");
-  const std::string conv = rd.text(rd.require(arm, "convention", "arm"), "arm.convention");
+/// The arm's name, DH convention and mount on the chassis (frame A).
+struct ArmMount {
+  std::string name;
   DhConvention convention;
-  if (conv == "modified_dh") convention = DhConvention::Modified;
-  else if (conv == "standard_dh") convention = DhConvention::Standard;
-  else rd.fail(arm["convention"], "arm.convention", "must be 'modified_dh' or 'standard_dh', got '" + conv + "'");
+  SE3 mount;
+};
+
+/// The arm section's header (section 2.2.1): adds the arm base frame A on the chassis.
+ArmMount readArmMount(const YamlReader& rd, const YAML::Node& arm, ModelBuilder& b) {
+  rd.allowOnly(arm, "arm", {"name", "convention", "mount", "joints", "flange", "tool"});
+  ArmMount a;
+  a.name = rd.text(rd.require(arm, "name", "arm"), "arm.name");
+  a.convention = rd.choice<DhConvention>(rd.require(arm, "convention", "arm"), "arm.convention",
+                                         {{"modified_dh", DhConvention::Modified},
+                                          {"standard_dh", DhConvention::Standard}});
   const YAML::Node mount_node = rd.require(arm, "mount", "arm");
   rd.allowOnly(mount_node, "arm.mount", {"xyz", "rpy"});
-  const SE3 mount = readPose(rd, mount_node, "arm.mount");
-  b.addFrame(arm_base, Model::kChassisBody, mount);
+  a.mount = readPose(rd, mount_node, "arm.mount");
+  b.addFrame(a.name, Model::kChassisBody, a.mount);
+  return a;
+}
 
+/// One row of the DH table; its parent defaults to the previous row's link.
+ArmRow readArmRow(const YamlReader& rd, const YAML::Node& node, const std::string& path,
+                  const std::string& previous_link) {
+  ArmRow r;
+  r.path = path;
+  r.node = node;
+  rd.allowOnly(r.node, r.path, {"name", "link", "parent", "type", "dh", "limits", "inertial"});
+  r.joint = rd.text(rd.require(r.node, "name", r.path), r.path + ".name");
+  r.link = rd.text(rd.require(r.node, "link", r.path), r.path + ".link");
+  if (r.node["parent"]) r.parent = rd.text(r.node["parent"], r.path + ".parent");
+  else r.parent = previous_link;
+  r.type = rd.choice<JointType>(rd.require(r.node, "type", r.path), r.path + ".type",
+                                {{"revolute", JointType::Revolute}, {"prismatic", JointType::Prismatic}});
+  const YAML::Node dh = rd.require(r.node, "dh", r.path);
+  const std::string dp = r.path + ".dh";
+  rd.allowOnly(dh, dp, {"a", "d", "alpha", "theta"});
+  r.a = rd.number(rd.require(dh, "a", dp), dp + ".a");
+  r.d = rd.number(rd.require(dh, "d", dp), dp + ".d");
+  r.alpha = rd.number(rd.require(dh, "alpha", dp), dp + ".alpha");
+  r.theta = rd.number(rd.require(dh, "theta", dp), dp + ".theta");
+  r.limits = readLimits(rd, rd.require(r.node, "limits", r.path), r.path + ".limits");
+  r.inertia = rd.inertial(rd.require(r.node, "inertial", r.path), r.path + ".inertial");
+  return r;
+}
+
+/// The DH table (eq. 2.21), at least one row.
+std::vector<ArmRow> readArmRows(const YamlReader& rd, const YAML::Node& arm) {
   const YAML::Node joints = rd.require(arm, "joints", "arm");
   rd.requireSequence(joints, "arm.joints");
   if (joints.size() == 0) rd.fail(joints, "arm.joints", "must list at least one joint");
   std::vector<ArmRow> rows;
-  for (std::size_t i = 0; i < joints.size(); ++i) {
-    ArmRow r;
-    r.path = fmt::format("arm.joints[{}]", i);
-    r.node = joints[i];
-    rd.allowOnly(r.node, r.path, {"name", "link", "parent", "type", "dh", "limits", "inertial"});
-    r.joint = rd.text(rd.require(r.node, "name", r.path), r.path + ".name");
-    r.link = rd.text(rd.require(r.node, "link", r.path), r.path + ".link");
-    if (r.node["parent"]) r.parent = rd.text(r.node["parent"], r.path + ".parent");
-    else if (i > 0) r.parent = rows.back().link;
-    const std::string type = rd.text(rd.require(r.node, "type", r.path), r.path + ".type");
-    if (type == "revolute") r.type = JointType::Revolute;
-    else if (type == "prismatic") r.type = JointType::Prismatic;
-    else rd.fail(r.node["type"], r.path + ".type", "must be 'revolute' or 'prismatic', got '" + type + "'");
-    const YAML::Node dh = rd.require(r.node, "dh", r.path);
-    const std::string dp = r.path + ".dh";
-    rd.allowOnly(dh, dp, {"a", "d", "alpha", "theta"});
-    r.a = rd.number(rd.require(dh, "a", dp), dp + ".a");
-    r.d = rd.number(rd.require(dh, "d", dp), dp + ".d");
-    r.alpha = rd.number(rd.require(dh, "alpha", dp), dp + ".alpha");
-    r.theta = rd.number(rd.require(dh, "theta", dp), dp + ".theta");
-    r.limits = readLimits(rd, rd.require(r.node, "limits", r.path), r.path + ".limits");
-    r.inertia = rd.inertial(rd.require(r.node, "inertial", r.path), r.path + ".inertial");
-    rows.push_back(r);
-  }
-  std::map<std::string, std::pair<int, SE3>> link_body_post;  // link -> (body, post transform)
+  for (std::size_t i = 0; i < joints.size(); ++i)
+    rows.push_back(readArmRow(rd, joints[i], fmt::format("arm.joints[{}]", i), i > 0 ? rows.back().link : ""));
+  return rows;
+}
+
+using LinkPlacements = std::map<std::string, std::pair<int, SE3>>;  // link or frame -> (body, placement)
+
+/// Adds a joint and body per row, parents first; returns each link's body and link frame in it.
+LinkPlacements addArmBodies(const YamlReader& rd, const std::vector<ArmRow>& rows, const ArmMount& arm,
+                            ModelBuilder& b) {
+  LinkPlacements link_body_post;  // link -> (body, post transform)
   for (const int i : topologicalOrder(rd, rows)) {
     const ArmRow& r = rows[i];
     SE3 pre, post;
-    dhSplit(convention, r, pre, post);
+    dhSplit(arm.convention, r, pre, post);
     int parent_body = Model::kChassisBody;
-    SE3 parent_frame = mount;
+    SE3 parent_frame = arm.mount;
     if (!r.parent.empty()) {
       const auto& pb = link_body_post.at(r.parent);
       parent_body = pb.first;
@@ -206,39 +233,45 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
     b.addFrame(r.link, body, post);
     link_body_post[r.link] = {body, post};
   }
+  return link_body_post;
+}
 
-  // Flange and tool, then extra frames.
-  std::map<std::string, std::pair<int, SE3>> frames;  // name -> (body, placement)
-  for (const auto& [link, bp] : link_body_post) frames[link] = bp;
-  frames[arm_base] = {Model::kChassisBody, mount};
-  frames[chassis] = {Model::kChassisBody, SE3::Identity()};
-  // Frame specs are resolved in passes, so a frame may name any other as parent.
-  struct Spec {
-    YAML::Node node;
-    std::string path, default_parent;
-  };
-  std::vector<Spec> pending{{rd.require(arm, "flange", "arm"), "arm.flange", rows.back().link},
-                            {rd.require(arm, "tool", "arm"), "arm.tool", ""}};
+/// A frame to place: flange, tool or an entry of `frames`, with the parent it takes when it names none.
+struct FrameSpec {
+  YAML::Node node;
+  std::string path, default_parent;
+};
+
+/// The flange, the tool and the extra frames, with their names checked against the known frames.
+std::vector<FrameSpec> readFrameSpecs(const YamlReader& rd, const YAML::Node& root, const YAML::Node& arm,
+                                      const std::string& last_link, const LinkPlacements& frames,
+                                      std::vector<std::string>& names) {
+  std::vector<FrameSpec> pending{{rd.require(arm, "flange", "arm"), "arm.flange", last_link},
+                                 {rd.require(arm, "tool", "arm"), "arm.tool", ""}};
   if (root["frames"]) {
     rd.requireSequence(root["frames"], "frames");
     for (std::size_t i = 0; i < root["frames"].size(); ++i)
       pending.push_back({root["frames"][i], fmt::format("frames[{}]", i), ""});
   }
-  std::vector<std::string> names;
   for (auto& sp : pending) {
     rd.allowOnly(sp.node, sp.path, {"name", "parent", "xyz", "rpy", "inertial"});
     names.push_back(rd.text(rd.require(sp.node, "name", sp.path), sp.path + ".name"));
     if (frames.count(names.back()))
       rd.fail(sp.node["name"], sp.path + ".name", "duplicate frame name '" + names.back() + "'");
   }
-  const std::string flange = names[0], tool = names[1];
-  pending[1].default_parent = flange;
+  pending[1].default_parent = names[0];  // the tool sits on the flange unless it names a parent
+  return pending;
+}
+
+/// Places the frames in passes, so a frame may name any other as parent; returns which were placed.
+std::vector<bool> placeFrames(const YamlReader& rd, const std::vector<FrameSpec>& pending,
+                              const std::vector<std::string>& names, LinkPlacements& frames, ModelBuilder& b) {
   std::vector<bool> done(pending.size(), false);
   for (bool progress = true; progress;) {
     progress = false;
     for (std::size_t i = 0; i < pending.size(); ++i) {
       if (done[i]) continue;
-      const Spec& sp = pending[i];
+      const FrameSpec& sp = pending[i];
       const std::string parent = sp.node["parent"] ? rd.text(sp.node["parent"], sp.path + ".parent")
                                                    : sp.default_parent;
       if (parent.empty()) rd.fail(sp.node, sp.path + ".parent", "is missing");
@@ -253,8 +286,14 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
       done[i] = progress = true;
     }
   }
-  // Report a frame whose parent is truly unknown before those waiting on it.
-  auto parentOf = [&](const Spec& sp) {
+  return done;
+}
+
+/// Fails on the first frame left unplaced, reporting one whose parent is truly
+/// unknown before those waiting on it (a loop of frames).
+void checkAllFramesPlaced(const YamlReader& rd, const std::vector<FrameSpec>& pending,
+                          const std::vector<std::string>& names, const std::vector<bool>& done) {
+  auto parentOf = [&](const FrameSpec& sp) {
     return sp.node["parent"] ? sp.node["parent"].Scalar() : sp.default_parent;
   };
   for (int pass = 0; pass < 2; ++pass)
@@ -265,7 +304,37 @@ Model loadRobotYaml(const std::string& text, const std::string& source) {
       rd.fail(pending[i].node, pending[i].path + ".parent",
               "unknown link or frame '" + parentOf(pending[i]) + "'" + (waits_on_pending ? " (a loop of frames)" : ""));
     }
-  b.setSpecialFrames(arm_base, flange, tool);
+}
+
+/// Flange, tool and extra frames on the links, the arm base and the chassis; returns {flange, tool}.
+std::pair<std::string, std::string> readFrames(const YamlReader& rd, const YAML::Node& root, const YAML::Node& arm,
+                                               const std::vector<ArmRow>& rows, const ArmMount& mount,
+                                               const std::string& chassis, const LinkPlacements& links,
+                                               ModelBuilder& b) {
+  LinkPlacements frames = links;  // name -> (body, placement)
+  frames[mount.name] = {Model::kChassisBody, mount.mount};
+  frames[chassis] = {Model::kChassisBody, SE3::Identity()};
+  std::vector<std::string> names;
+  const std::vector<FrameSpec> pending = readFrameSpecs(rd, root, arm, rows.back().link, frames, names);
+  const std::vector<bool> done = placeFrames(rd, pending, names, frames, b);
+  checkAllFramesPlaced(rd, pending, names, done);
+  return {names[0], names[1]};
+}
+}  // namespace
+
+Model loadRobotYaml(const std::string& text, const std::string& source) {
+  YamlReader rd(source);
+  const YAML::Node root = rd.parse(text);
+  const std::string name = readHeader(rd, root);
+  ModelBuilder b(name, source);
+  const std::string chassis = readBase(rd, root, b);
+  readWheels(rd, root["base"], b);
+  const YAML::Node arm = rd.require(root, "arm", "");
+  const ArmMount mount = readArmMount(rd, arm, b);
+  const std::vector<ArmRow> rows = readArmRows(rd, arm);
+  const LinkPlacements links = addArmBodies(rd, rows, mount, b);
+  const auto [flange, tool] = readFrames(rd, root, arm, rows, mount, chassis, links, b);
+  b.setSpecialFrames(mount.name, flange, tool);
   Model model = b.build();
   if (root["points_of_interest"])
     model.points_of_interest = readPointsOfInterest(rd, root["points_of_interest"], "points_of_interest", model);
