@@ -181,6 +181,21 @@ if(OMNIWBC_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 
+# The ROS 1 nodes (docs/ros.md), from Debian's ROS packages: on when roscpp
+# is installed (scripts/install_deps.sh installs it), C++17 like ROS itself.
+find_package(PkgConfig QUIET)
+set(OMNIWBC_ROS_FOUND OFF)
+if(PkgConfig_FOUND)
+  pkg_check_modules(OMNIWBC_ROSCPP QUIET roscpp tf2_ros)
+  if(OMNIWBC_ROSCPP_FOUND AND EXISTS /usr/lib/gencpp/gen_cpp.py AND EXISTS /usr/lib/genpy/genmsg_py.py)
+    set(OMNIWBC_ROS_FOUND ON)
+  endif()
+endif()
+option(OMNIWBC_WITH_ROS "Build the ROS 1 nodes (ros/)" ${OMNIWBC_ROS_FOUND})
+if(OMNIWBC_WITH_ROS)
+  add_subdirectory(ros)
+endif()
+
 # The Python bindings (docs/python.md), for Debian's /usr/bin/python3.
 option(OMNIWBC_WITH_PYTHON "Build the Python module omniwbc (pybind11)" ON)
 if(OMNIWBC_WITH_PYTHON)

@@ -26,6 +26,12 @@ PKGS=(
   ffmpeg                 # the MuJoCo frames as a video in the report
   python3-dev pybind11-dev   # the Python bindings (for Debian's /usr/bin/python3)
   python3-numpy python3-pytest python3-matplotlib  # their arrays, tests and examples
+  # ROS 1 (Debian's own packages, docs/ros.md): roscpp, rospy, roslaunch, rostest,
+  # message generation, the standard messages for C++ and Python, tf2
+  ros-base catkin ros-message-generation libroscpp-dev python3-rostest libtf2-ros-dev
+  libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libstd-srvs-dev libvisualization-msgs-dev
+  ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-std-srvs ros-visualization-msgs
+  python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-std-srvs
 )
 missing=()
 for p in "${PKGS[@]}"; do

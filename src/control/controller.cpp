@@ -120,6 +120,14 @@ Status Controller::setStiffness(const Mat6& K) noexcept {
   return Status::Ok;
 }
 
+void Controller::holdSafe(const char* reason) noexcept {
+  out_.limits = 0;
+  safeOutput(Status::NotAvailable);
+  out_.status = Status::NotAvailable;
+  out_.fault = reason;
+  out_.fault_index = -1;
+}
+
 Status Controller::checkInput(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                               const Vec6* wrench_ext) noexcept {
   const int nv = model_.nv;

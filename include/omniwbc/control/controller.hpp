@@ -49,6 +49,12 @@ class Controller {
                 const DesiredPose& desired, const Vec6* wrench_ext = nullptr) noexcept;
   const ControllerOutput& output() const noexcept { return out_; }
 
+  /// The documented safe output without running the law, for a watchdog of the
+  /// caller (stale sensors, a lost command stream): base command 0, arm torque =
+  /// gravity at the last valid configuration (rate-limited); status NotAvailable
+  /// and output().fault = reason (a string that outlives the call).
+  void holdSafe(const char* reason) noexcept;
+
   /// Restarts the admittance integrators from a measured state (nv each).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   /// Run-time changes; InvalidSize / NonFinite leave the old values.

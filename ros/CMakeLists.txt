@@ -1,0 +1,82 @@
+# The ROS 1 layer (docs/ros.md), built by omniwbc's own CMake from Debian's
+# ROS packages without a catkin workspace:
+#   - omniwbc_msgs: C++ headers (gencpp) and Python modules (genpy) of its messages;
+#   - omniwbc_ros: the nodes, linked with omniwbc::core and omniwbc::io, at C++17
+#     (Debian's ROS message headers do not compile as C++20);
+#   - both laid out as ROS packages under build/ros/share, so that
+#     ROS_PACKAGE_PATH=build/ros/share finds them (roslaunch, rostest, rosrun);
+#     build/ros/setup.sh sets the environment.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp tf2_ros)
+
+set(OMNIWBC_ROS_SHARE ${PROJECT_BINARY_DIR}/ros/share)
+set(OMNIWBC_ROS_PY ${PROJECT_BINARY_DIR}/ros/python)
+set(MSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_msgs)
+set(MSG_INCLUDE ${PROJECT_BINARY_DIR}/ros/include)
+set(ROS_PY /usr/bin/python3)
+set(MSG_SEARCH -Iomniwbc_msgs:${MSG_PKG_DIR}/msg -Istd_msgs:/usr/share/std_msgs/msg
+               -Igeometry_msgs:/usr/share/geometry_msgs/msg)
+
+# Messages: C++ headers and Python modules.
+set(msg_headers "")
+set(msg_py "")
+foreach(kind msg srv)
+  file(GLOB defs ${MSG_PKG_DIR}/${kind}/*.${kind})
+  foreach(def ${defs})
+    get_filename_component(name ${def} NAME_WE)
+    set(h ${MSG_INCLUDE}/omniwbc_msgs/${name}.h)
+    add_custom_command(OUTPUT ${h}
+      COMMAND ${ROS_PY} /usr/lib/gencpp/gen_cpp.py ${def} ${MSG_SEARCH} -p omniwbc_msgs
+              -o ${MSG_INCLUDE}/omniwbc_msgs -e /usr/share/gencpp
+      DEPENDS ${def} VERBATIM)
+    list(APPEND msg_headers ${h})
+    if(kind STREQUAL "msg")
+      set(gen /usr/lib/genpy/genmsg_py.py)
+    else()
+      set(gen /usr/lib/genpy/gensrv_py.py)
+    endif()
+    set(p ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/_${name}.py)
+    add_custom_command(OUTPUT ${p}
+      COMMAND ${ROS_PY} ${gen} ${def} ${MSG_SEARCH} -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}
+      COMMAND ${ROS_PY} ${gen} --initpy -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}
+      DEPENDS ${def} VERBATIM)
+    list(APPEND msg_py ${p})
+  endforeach()
+endforeach()
+file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_msgs/__init__.py "")
+add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py})
+
+# The nodes.
+function(omniwbc_ros_node name)
+  add_executable(${name} ${ARGN})
+  add_dependencies(${name} omniwbc_msgs)
+  set_target_properties(${name} PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF
+    RUNTIME_OUTPUT_DIRECTORY ${OMNIWBC_ROS_SHARE}/omniwbc_ros/bin)
+  target_include_directories(${name} PRIVATE ${MSG_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/src)
+  target_link_libraries(${name} PRIVATE omniwbc_core omniwbc_io PkgConfig::ROSCPP)
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
+endfunction()
+omniwbc_ros_node(omniwbc_controller omniwbc_ros/src/controller_node.cpp omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_sim omniwbc_ros/src/sim_node.cpp omniwbc_ros/src/ros_conversions.cpp)
+
+# The packages as ROS finds them: package.xml, launch and test files, the
+# nodes in bin/, and the Python messages on PYTHONPATH (setup.sh).
+foreach(pkg omniwbc_msgs omniwbc_ros)
+  configure_file(${pkg}/package.xml ${OMNIWBC_ROS_SHARE}/${pkg}/package.xml COPYONLY)
+endforeach()
+foreach(dir launch test rviz scripts)
+  file(GLOB files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/${dir} ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/${dir}/*)
+  foreach(f ${files})
+    configure_file(omniwbc_ros/${dir}/${f} ${OMNIWBC_ROS_SHARE}/omniwbc_ros/${dir}/${f} COPYONLY)
+  endforeach()
+endforeach()
+configure_file(setup.sh.in ${PROJECT_BINARY_DIR}/ros/setup.sh @ONLY)
+
+if(OMNIWBC_BUILD_TESTS)
+  # End-to-end tests on loopback (rostest starts its own master on a free port).
+  foreach(t sim_equilibrium sim_push sim_watchdog sim_rate)
+    add_test(NAME ros.${t}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_rostest.sh ${PROJECT_BINARY_DIR}/ros/setup.sh ${t}.test)
+    set_tests_properties(ros.${t} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
+  endforeach()
+endif()

@@ -1,0 +1,17 @@
+<!-- The controller on a real RB-KAIROS+ (docs/ros.md): the base through Robotnik's
+     interface, the arm through an effort group controller (ros_control's
+     JointGroupEffortController takes std_msgs/Float64MultiArray on `command`). -->
+<launch>
+  <arg name="scenario" default="$(env OMNIWBC_SOURCE_DIR)/scenarios/thesis/whole_body.yaml"/>
+  <arg name="variant" default=""/>
+  <arg name="base_ns" default="/robot/robotnik_base_control"/>
+  <arg name="arm_controller" default="/robot/arm/effort_joint_group_controller"/>
+  <node pkg="omniwbc_ros" type="omniwbc_controller" name="omniwbc_controller" output="screen">
+    <param name="scenario" value="$(arg scenario)"/>
+    <param name="variant" value="$(arg variant)"/>
+    <remap from="odom" to="$(arg base_ns)/odom"/>
+    <remap from="joint_states" to="/robot/joint_states"/>
+    <remap from="omniwbc_controller/cmd_vel" to="$(arg base_ns)/cmd_vel"/>
+    <remap from="omniwbc_controller/arm_effort_command" to="$(arg arm_controller)/command"/>
+  </node>
+</launch>

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Runs one rostest file of omniwbc_ros on loopback only: ROS_HOSTNAME and the
+# master on 127.0.0.1, ROS_HOME in a temporary folder (rostest starts its own
+# master on a free port).
+set -euo pipefail
+setup=$1
+test_file=$2
+source "$setup"
+export PATH=/usr/bin:$PATH  # ROS tools run with Debian's python3 (hztest: #!/usr/bin/env python3)
+export ROS_HOSTNAME=127.0.0.1 ROS_IP=127.0.0.1
+export ROS_MASTER_URI=http://127.0.0.1:11311
+ROS_HOME=$(mktemp -d)
+export ROS_HOME
+trap 'rm -rf "$ROS_HOME"' EXIT
+exec /usr/bin/python3 /usr/bin/rostest omniwbc_ros "$test_file"
