@@ -46,7 +46,6 @@ if(OMNIWBC_BUILD_TESTS)
       COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/${example}.py
               ${CMAKE_CURRENT_BINARY_DIR}/example_${example}.png)
     set_tests_properties(python.example_${example} PROPERTIES TIMEOUT 300
-      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mpl"
-      PASS_REGULAR_EXPRESSION "wrote ")
+      ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;MPLCONFIGDIR=${CMAKE_CURRENT_BINARY_DIR}/mpl")
   endforeach()
 endif()

@@ -118,5 +118,5 @@ def test_python_loop_equals_the_cpp_simulator():
             traj_first = desired
         assert ctl.update(plant.q, plant.qd, desired) == ow.Status.Ok
         q_log = np.array([cols[n][k] for n in sim.log_names if n.startswith("q_")][: m.nv])
-        assert np.allclose(plant.q, q_log, atol=1e-9, rtol=0), (t, plant.q - q_log)
+        assert np.max(np.abs(plant.q - q_log)) <= 1e-12, (t, plant.q - q_log)
         plant.step(ctl.output.tau, ctl.output.base_velocity)
