@@ -33,10 +33,14 @@ install(FILES omniwbc/__init__.py omniwbc/__init__.pyi omniwbc/py.typed
   DESTINATION ${OMNIWBC_PYTHON_INSTALL_DIR}/omniwbc COMPONENT python)
 
 if(OMNIWBC_BUILD_TESTS)
+  # The library called from C++ for the same states (python/tests/test_reference.py).
+  add_executable(omniwbc_python_reference tests/reference.cpp)
+  target_link_libraries(omniwbc_python_reference PRIVATE omniwbc_core omniwbc_io nlohmann_json::nlohmann_json)
+  add_dependencies(omniwbc_python omniwbc_python_reference)
   add_test(NAME python.pytest
     COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
   set_tests_properties(python.pytest PROPERTIES TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMNIWBC_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMNIWBC_CLI=$<TARGET_FILE:omniwbc_cli>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;OMNIWBC_SOURCE_DIR=${PROJECT_SOURCE_DIR};OMNIWBC_CLI=$<TARGET_FILE:omniwbc_cli>;OMNIWBC_PYTHON_REFERENCE=$<TARGET_FILE:omniwbc_python_reference>")
 endif()
 
 if(OMNIWBC_BUILD_TESTS)

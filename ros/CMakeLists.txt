@@ -17,11 +17,19 @@ set(ROS_PY /usr/bin/python3)
 set(MSG_SEARCH -Iomniwbc_msgs:${MSG_PKG_DIR}/msg -Istd_msgs:/usr/share/std_msgs/msg
                -Igeometry_msgs:/usr/share/geometry_msgs/msg)
 
-# Messages: C++ headers and Python modules.
+# Messages: C++ headers (gencpp, one command per definition) and Python
+# modules (genpy: every definition, then each package's __init__ once, in one
+# command so a parallel build cannot write an __init__ that misses a module).
 set(msg_headers "")
 set(msg_py "")
+set(py_commands "")
 foreach(kind msg srv)
   file(GLOB defs ${MSG_PKG_DIR}/${kind}/*.${kind})
+  if(kind STREQUAL "msg")
+    set(gen /usr/lib/genpy/genmsg_py.py)
+  else()
+    set(gen /usr/lib/genpy/gensrv_py.py)
+  endif()
   foreach(def ${defs})
     get_filename_component(name ${def} NAME_WE)
     set(h ${MSG_INCLUDE}/omniwbc_msgs/${name}.h)
@@ -30,21 +38,17 @@ foreach(kind msg srv)
               -o ${MSG_INCLUDE}/omniwbc_msgs -e /usr/share/gencpp
       DEPENDS ${def} VERBATIM)
     list(APPEND msg_headers ${h})
-    if(kind STREQUAL "msg")
-      set(gen /usr/lib/genpy/genmsg_py.py)
-    else()
-      set(gen /usr/lib/genpy/gensrv_py.py)
-    endif()
-    set(p ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/_${name}.py)
-    add_custom_command(OUTPUT ${p}
-      COMMAND ${ROS_PY} ${gen} ${def} ${MSG_SEARCH} -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}
-      COMMAND ${ROS_PY} ${gen} --initpy -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}
-      DEPENDS ${def} VERBATIM)
-    list(APPEND msg_py ${p})
+    list(APPEND msg_py ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/_${name}.py)
+    list(APPEND py_commands COMMAND ${ROS_PY} ${gen} ${def} ${MSG_SEARCH} -p omniwbc_msgs
+                            -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind})
+    list(APPEND all_defs ${def})
   endforeach()
+  list(APPEND msg_py_init ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/__init__.py)
+  set(init_${kind} COMMAND ${ROS_PY} ${gen} --initpy -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind})
 endforeach()
+add_custom_command(OUTPUT ${msg_py} ${msg_py_init} ${py_commands} ${init_msg} ${init_srv} DEPENDS ${all_defs} VERBATIM)
 file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_msgs/__init__.py "")
-add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py})
+add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py} ${msg_py_init})
 
 # The nodes.
 function(omniwbc_ros_node name)
@@ -75,8 +79,12 @@ configure_file(setup.sh.in ${PROJECT_BINARY_DIR}/ros/setup.sh @ONLY)
 if(OMNIWBC_BUILD_TESTS)
   # End-to-end tests on loopback (rostest starts its own master on a free port).
   foreach(t sim_equilibrium sim_push sim_watchdog sim_rate)
+    set(tries 1)
+    if(t STREQUAL "sim_rate")
+      set(tries 2)  # wall-clock rate on a shared machine: a second try (docs/ros.md)
+    endif()
     add_test(NAME ros.${t}
-      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_rostest.sh ${PROJECT_BINARY_DIR}/ros/setup.sh ${t}.test)
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_rostest.sh ${PROJECT_BINARY_DIR}/ros/setup.sh ${t}.test ${tries})
     set_tests_properties(ros.${t} PROPERTIES TIMEOUT 240 RUN_SERIAL TRUE)
   endforeach()
 endif()

@@ -3,6 +3,8 @@
 // from Python).
 #include "common.hpp"
 
+#include <cmath>
+
 #include "omniwbc/control/controller.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/sim/plant.hpp"
@@ -10,9 +12,14 @@
 namespace omniwbc::python {
 namespace {
 
+/// A unit quaternion (w, x, y, z), normalised; ValueError for a non-finite or (near) zero one.
 Eigen::Quaterniond quaternion(const Array& wxyz, const char* name) {
   const Eigen::Map<const Eigen::VectorXd> v = vector(wxyz, 4, name);
-  return {v[0], v[1], v[2], v[3]};
+  Eigen::Quaterniond q(v[0], v[1], v[2], v[3]);
+  const double n = q.norm();
+  if (!std::isfinite(n) || n < 1e-6) throw py::value_error(std::string(name) + ": not a rotation (norm " + std::to_string(n) + ")");
+  q.coeffs() /= n;
+  return q;
 }
 Eigen::Vector4d wxyz(const Eigen::Quaterniond& q) { return {q.w(), q.x(), q.y(), q.z()}; }
 
@@ -40,6 +47,14 @@ void bindControl(py::module_& m) {
              return d;
            }),
            py::arg("p") = py::make_tuple(0.0, 0.0, 0.0), py::arg("q") = py::make_tuple(1.0, 0.0, 0.0, 0.0))
+      .def_static("from_matrix", [](const Array& X) {
+        const Eigen::MatrixXd T = matrix(X, 4, 4, "X");
+        DesiredPose d;
+        d.p = T.topRightCorner<3, 1>();
+        d.q = Eigen::Quaterniond(Mat3(T.topLeftCorner<3, 3>()));
+        d.q.normalize();
+        return d;
+      }, py::arg("X"), "The pose of a 4 x 4 transform (e.g. frame_pose), at rest")
       .def_readwrite("p", &DesiredPose::p)
       .def_property("q", [](const DesiredPose& d) { return wxyz(d.q); },
                     [](DesiredPose& d, const Array& q) { d.q = quaternion(q, "q"); }, "unit quaternion (w, x, y, z)")
@@ -49,11 +64,11 @@ void bindControl(py::module_& m) {
       .def_readwrite("alpha", &DesiredPose::alpha);
 
   py::class_<PoseError>(m, "PoseError")
-      .def_readonly("x", &PoseError::x, "x-tilde = [^D p_ed; 2 eps_ed] (eq. 3.5)")
-      .def_readonly("xd", &PoseError::xd, "x-tilde-dot (eq. 3.6)")
-      .def_readonly("v_t", &PoseError::v_t)
-      .def_readonly("vd_t", &PoseError::vd_t)
-      .def_readonly("R_SD", &PoseError::R_SD);
+      .def_property_readonly("x", [](const PoseError& e) { return Vec6(e.x); }, "x-tilde = [^D p_ed; 2 eps_ed] (eq. 3.5)")
+      .def_property_readonly("xd", [](const PoseError& e) { return Vec6(e.xd); }, "x-tilde-dot (eq. 3.6)")
+      .def_property_readonly("v_t", [](const PoseError& e) { return Vec6(e.v_t); })
+      .def_property_readonly("vd_t", [](const PoseError& e) { return Vec6(e.vd_t); })
+      .def_property_readonly("R_SD", [](const PoseError& e) { return Mat3(e.R_SD); });
 
   py::class_<ImpedanceGains>(m, "ImpedanceGains")
       .def(py::init<>())
@@ -104,14 +119,14 @@ void bindControl(py::module_& m) {
       .def_readwrite("limit_torque_rate", &ControllerConfig::limit_torque_rate);
 
   py::class_<ControllerOutput>(m, "ControllerOutput", "What one cycle commands (copies on access)")
-      .def_readonly("tau", &ControllerOutput::tau, "nv: arm rows the torques to send, base rows tau_v")
-      .def_readonly("base_acceleration", &ControllerOutput::base_acceleration)
-      .def_readonly("base_velocity", &ControllerOutput::base_velocity, "rates in S")
-      .def_readonly("base_twist", &ControllerOutput::base_twist, "(v_x, v_y, omega_z) in V")
-      .def_readonly("wheel_speeds", &ControllerOutput::wheel_speeds, "rad/s")
-      .def_readonly("arm_velocity", &ControllerOutput::arm_velocity)
-      .def_readonly("arm_position", &ControllerOutput::arm_position)
-      .def_readonly("error", &ControllerOutput::error)
+      .def_property_readonly("tau", [](const ControllerOutput& o) { return Eigen::VectorXd(o.tau); }, "nv: arm rows the torques to send, base rows tau_v")
+      .def_property_readonly("base_acceleration", [](const ControllerOutput& o) { return Eigen::VectorXd(o.base_acceleration); })
+      .def_property_readonly("base_velocity", [](const ControllerOutput& o) { return Eigen::VectorXd(o.base_velocity); }, "rates in S")
+      .def_property_readonly("base_twist", [](const ControllerOutput& o) { return Eigen::VectorXd(o.base_twist); }, "(v_x, v_y, omega_z) in V")
+      .def_property_readonly("wheel_speeds", [](const ControllerOutput& o) { return Eigen::VectorXd(o.wheel_speeds); }, "rad/s")
+      .def_property_readonly("arm_velocity", [](const ControllerOutput& o) { return Eigen::VectorXd(o.arm_velocity); })
+      .def_property_readonly("arm_position", [](const ControllerOutput& o) { return Eigen::VectorXd(o.arm_position); })
+      .def_property_readonly("error", [](const ControllerOutput& o) { return o.error; })
       .def_readonly("status", &ControllerOutput::status)
       .def_property_readonly("fault", [](const ControllerOutput& o) { return std::string(o.fault); },
                              "the stage that failed ('' when Ok)")
@@ -138,14 +153,17 @@ void bindControl(py::module_& m) {
            "One cycle; returns the Status (not Ok: the documented safe output, see output.fault)")
       .def_property_readonly("output", &Controller::output, py::return_value_policy::reference_internal)
       .def("reset", [](Controller& c, const Array& q, const Array& qd) {
-        c.reset(vector(q, c.model().nv, "q"), vector(qd, c.model().nv, "qd"));
+        const auto qv = vector(q, c.model().nv, "q"), qdv = vector(qd, c.model().nv, "qd");
+        if (!qv.allFinite() || !qdv.allFinite()) throw StatusError("Controller.reset", Status::NonFinite);
+        c.reset(qv, qdv);
       }, py::arg("q"), py::arg("qd"))
       .def("set_posture", [](Controller& c, const Array& q) { check(c.setPosture(vector(q, c.model().nv, "q")), "set_posture"); },
            py::arg("q_desired"))
       .def("set_stiffness", [](Controller& c, const Array& K) { check(c.setStiffness(matrix(K, 6, 6, "K")), "set_stiffness"); },
            py::arg("K"))
       .def("base_reference_rate", &Controller::baseReferenceRate, py::arg("desired"))
-      .def_property_readonly("config", &Controller::config, py::return_value_policy::copy)
+      .def_property_readonly("config", &Controller::config, py::return_value_policy::copy,
+                             "a copy of the configuration in use (set_stiffness / set_posture change it)")
       .def_property_readonly("damping", &Controller::damping, "D_d of the last cycle, D axes");
 
   py::class_<PathLimits>(m, "PathLimits")

@@ -90,8 +90,12 @@ void bindSafety(py::module_& m) {
       .def_readonly("source", &SafetyCurve::source);
   py::class_<SafetyCurveSet>(m, "SafetyCurveSet")
       .def(py::init<>())
-      .def("add", &SafetyCurveSet::add)
-      .def("find", &SafetyCurveSet::find, py::return_value_policy::reference_internal)
+      .def("add", &SafetyCurveSet::add, py::arg("curve"))
+      .def("find", [](const SafetyCurveSet& s, ContactPrimitive p, const py::object& r) -> std::optional<SafetyCurve> {
+        const SafetyCurve* c = s.find(p, regionOf(r));
+        if (!c) return std::nullopt;
+        return *c;  // a copy: the set's storage moves when curves are added
+      }, py::arg("primitive"), py::arg("region"), "a copy of the curve, or None")
       .def_property_readonly("curves", &SafetyCurveSet::curves);
   m.def("iso_ts_15066_curves", &isoTs15066Curves, py::arg("transient_factor") = 1.0);
   m.def("load_safety_curves", &loadSafetyCurves, py::arg("path"));
@@ -168,6 +172,43 @@ void bindSafety(py::module_& m) {
   m.def("identify_com_yaml", [](const std::string& text, const std::string& name) {
     return comResultDict(identifyCom(parseWheelLoadExperiment(text, name)));
   }, py::arg("text"), py::arg("source_name") = "<string>");
+  m.def("identify_com_arrays", [](const Array& contacts, const py::list& phases, double scale_resolution,
+                                  double scale_deviation, const py::list& subtract, int mc_samples, std::uint64_t seed) {
+    if (contacts.ndim() != 2 || contacts.shape(1) != 3)
+      throw py::value_error("contacts: expected shape (n_wheels, 3), got " + shapeText(contacts));
+    WheelLoadExperiment e;
+    e.source = "identify_com_arrays";
+    const Eigen::MatrixXd c = matrix(contacts, contacts.shape(0), 3, "contacts");
+    for (Eigen::Index w = 0; w < c.rows(); ++w) {
+      e.contacts.emplace_back(c.row(w).transpose());
+      e.wheel_names.push_back("wheel" + std::to_string(w));
+    }
+    for (const py::handle h : phases) {
+      const py::dict ph = h.cast<py::dict>();
+      WheelLoadPhase p;
+      p.name = ph.contains("name") ? ph["name"].cast<std::string>() : "phase" + std::to_string(e.phases.size());
+      p.readings = ph["readings"].cast<std::vector<std::vector<double>>>();
+      if (ph.contains("raised")) p.raised = ph["raised"].cast<std::vector<int>>();
+      if (ph.contains("tilt_angle")) p.tilt_angle = ph["tilt_angle"].cast<double>();
+      e.phases.push_back(std::move(p));
+    }
+    for (const py::handle h : subtract) {
+      const py::dict f = h.cast<py::dict>();
+      Fixture fx;
+      fx.name = f.contains("name") ? f["name"].cast<std::string>() : "fixture";
+      fx.mass = f["mass"].cast<double>();
+      if (f.contains("com") && !f["com"].is_none()) fx.com = fixedVector<3>(f["com"].cast<Array>(), "com");
+      e.subtract.push_back(std::move(fx));
+    }
+    e.scale_resolution = scale_resolution;
+    e.scale_deviation = scale_deviation;
+    e.mc_samples = mc_samples;
+    e.mc_seed = seed;
+    return comResultDict(identifyCom(e));
+  }, py::arg("contacts"), py::arg("phases"), py::arg("scale_resolution") = 0.0, py::arg("scale_deviation") = 0.0,
+     py::arg("subtract") = py::list(), py::arg("mc_samples") = 20000, py::arg("seed") = 1,
+     "From arrays: contacts (n_w x 3, chassis frame), phases [{name, readings: per wheel a list of kg, "
+     "raised: [wheel indices], tilt_angle: rad}], fixtures [{name, mass, com or None}]");
   m.def("inertial_regressor", [](const Model& mm, Data& d, const py::object& body, const Array& X, const Array& q,
                                  const Array& qd, const Array& qdd) {
     check(omniwbc::check(mm, d), "check(model, data)");

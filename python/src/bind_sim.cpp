@@ -68,6 +68,7 @@ py::dict logColumns(const SimLog& log) {
 
 py::object metricsDict(const PySimulator& s) {
   if (!s.result) throw py::value_error("metrics: run() the simulator first");
+  if (s.sim->log().rows() == 0) throw py::value_error("metrics: the last run was not recorded (run(record=True))");
   report::RunRecord run;
   run.sim = s.sim.get();
   run.result = *s.result;

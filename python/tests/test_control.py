@@ -34,7 +34,8 @@ def test_closed_loop_from_python_reaches_a_goal_5_cm_away(name, mode):
     q = start_state(m)
     ow.forward_kinematics(m, d, q)
     X = ow.frame_pose(m, d, m.tool_frame)
-    goal = ow.DesiredPose(X[:3, 3] + [0.05, -0.03, 0.02], quat_of(X[:3, :3]))
+    goal = ow.DesiredPose.from_matrix(X)
+    goal.p = X[:3, 3] + [0.05, -0.03, 0.02]
     cfg = ow.ControllerConfig(mode=mode)
     cfg.K = np.diag([800, 800, 800, 60, 60, 60])
     cfg.posture.kp = np.r_[0, 0, 0, np.full(m.nv - 3, 20.0)]
@@ -66,7 +67,7 @@ def test_bad_state_gives_the_documented_safe_output():
     d = ow.Data(m)
     ow.forward_kinematics(m, d, q)
     X = ow.frame_pose(m, d, m.tool_frame)
-    goal = ow.DesiredPose(X[:3, 3], quat_of(X[:3, :3]))
+    goal = ow.DesiredPose.from_matrix(X)
     assert ctl.update(q, np.zeros(m.nv), goal) == ow.Status.Ok
     bad = q.copy()
     bad[6] = np.inf
@@ -97,10 +98,14 @@ def test_trajectory_and_time_scaling():
 
 
 def test_python_loop_equals_the_cpp_simulator():
-    # The same loop (controller every 1 ms, plant 1 ms, ideal sensors, a set
-    # point held at the start pose) driven from Python and by the C++ Simulator.
+    # The same loop (controller every 1 ms, plant 1 ms, ideal sensors) driven
+    # from Python and by the C++ Simulator. The set point is held (the file's
+    # motion starts at 0.5 s) and the arm starts moving, so the loop brakes it.
     sc = ow.load_scenario(source("scenarios", "thesis", "whole_body.yaml"))
-    sc.duration = 0.5
+    sc.duration = 0.45
+    qd0 = np.zeros(sc.model.nv)
+    qd0[3:] = 0.3
+    sc.qd0 = qd0
     sim = ow.Simulator(sc)
     assert sim.run().completed
     cols = sim.log_columns()
@@ -109,14 +114,18 @@ def test_python_loop_equals_the_cpp_simulator():
     plant = ow.Plant(m, sc.plant)
     plant.reset(sc.q0, sc.qd0)
     ctl.reset(sc.q0, sc.qd0)
-    traj_first = None
-    for k in range(101):
-        t = k * 1e-3
+    q_names = [n for n in sim.log_names if n.startswith("q_")]
+    tau_names = [n for n in sim.log_names if n.startswith("tau_")]
+    assert len(q_names) == m.nv and len(tau_names) == m.nv
+    moved = 0.0
+    for k in range(len(cols["t"])):
         desired = ow.DesiredPose([cols[f"desired_{a}"][k] for a in "xyz"],
                                  [cols[f"desired_q{a}"][k] for a in "wxyz"])
-        if traj_first is None:
-            traj_first = desired
+        q_log = np.array([cols[n][k] for n in q_names])
+        assert np.max(np.abs(plant.q - q_log)) <= 1e-12, (k, plant.q - q_log)
+        moved = max(moved, float(np.max(np.abs(plant.q - sc.q0))))
         assert ctl.update(plant.q, plant.qd, desired) == ow.Status.Ok
-        q_log = np.array([cols[n][k] for n in sim.log_names if n.startswith("q_")][: m.nv])
-        assert np.max(np.abs(plant.q - q_log)) <= 1e-12, (t, plant.q - q_log)
-        plant.step(ctl.output.tau, ctl.output.base_velocity)
+        tau_log = np.array([cols[n][k] for n in tau_names])
+        assert np.max(np.abs(ctl.output.tau - tau_log)) <= 1e-9 * max(1.0, np.max(np.abs(tau_log))), k
+        assert plant.step(ctl.output.tau, ctl.output.base_velocity) == ow.Status.Ok
+    assert moved > 0.01  # the comparison covers a real motion

@@ -131,3 +131,20 @@ def test_the_type_stubs_name_every_public_name():
     public = {n for n in dir(native) if not n.startswith("_")}
     assert public - declared == set(), "missing from __init__.pyi"
     assert declared - public - {"__version__"} == set(), "in __init__.pyi but not in the module"
+
+
+def test_identify_com_from_arrays_equals_the_file():
+    path = source("examples", "identification", "thesis_wheel_loads.yaml")
+    from_file = ow.identify_com(path)
+    contacts = [[-0.215, -0.2675, -0.345], [0.215, -0.2675, -0.345], [0.215, 0.2675, -0.345], [-0.215, 0.2675, -0.345]]
+    phases = [
+        {"name": "level", "readings": [[54.6, 54.4], [51.4, 51.8], [58.6, 59.2], [41.7, 40.8]]},
+        {"name": "tilted", "readings": [[41.9, 42.4], [67.2, 66.8], [64.5, 64.5], [29.2, 30.0]],
+         "raised": [0, 3], "tilt_angle": float(np.arcsin(0.0908 / 0.430))},
+    ]
+    got = ow.identify_com_arrays(contacts, phases, 0.01, 0.45,
+                                 [{"name": "bar_1", "mass": 3.2}, {"name": "bar_2", "mass": 1.4}])
+    assert got["mass"] == pytest.approx(from_file["mass"], rel=1e-12)
+    assert np.allclose(got["com"], from_file["com"], rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="contacts"):
+        ow.identify_com_arrays(np.zeros((4, 2)), phases)

@@ -187,7 +187,8 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   }
   limitArmTorques();
   armInterface();
-  if (!out_.tau.allFinite() || !out_.base_velocity.allFinite() || !out_.wheel_speeds.allFinite())
+  if (!out_.tau.allFinite() || !out_.base_velocity.allFinite() || !out_.base_twist.allFinite() ||
+      !out_.wheel_speeds.allFinite())
     return fail(Status::NonFinite, "output check");
   return Status::Ok;
 }

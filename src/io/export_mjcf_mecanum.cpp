@@ -223,10 +223,17 @@ void writeShell(std::ostream& out, const Model& m) {
 void writePedestal(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
   const int C = Model::kChassisBody;
   if (m.arm_base_frame >= 0 && m.frames[m.arm_base_frame].body == C)
-    for (int c = 0; c < m.nv; ++c)
-      if (m.parent[c] == C)
-        out << fmt::format("      <geom class=\"link\" type=\"capsule\" size=\"{}\" fromto=\"{} {}\"/>\n",
-                           o.link_radius * 1.3, v3(m.frames[m.arm_base_frame].placement.p), v3(m.joint_placement[c].p));
+    for (int c = 0; c < m.nv; ++c) {
+      if (m.parent[c] != C) continue;
+      const Vec3 from = m.frames[m.arm_base_frame].placement.p, to = m.joint_placement[c].p;
+      const double r = o.link_radius * 1.3;
+      if ((to - from).norm() < r)  // the arm sits on A itself (UR5e): MuJoCo refuses a zero-length capsule
+        out << fmt::format("      <geom class=\"link\" type=\"sphere\" size=\"{}\" pos=\"{}\"/>\n", r,
+                           v3((from + to) / 2));
+      else
+        out << fmt::format("      <geom class=\"link\" type=\"capsule\" size=\"{}\" fromto=\"{} {}\"/>\n", r,
+                           v3(from), v3(to));
+    }
 }
 
 /// A wheel body: the hub on its hinge (`hinge_damping`: the servo gain when written as damping)

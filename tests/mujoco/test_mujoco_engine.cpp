@@ -7,6 +7,7 @@
 
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/io/robot_export.hpp"
 #include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
@@ -59,6 +60,33 @@ TEST(MujocoModel, TotalMassAndArmMassMatrixAgreeWithOmniwbc) {
 
 // The rollers make the base move as eq. 2.30 says: the wheel speeds of a body
 // twist give that twist (a little slip allowed).
+TEST(MujocoModel, EveryRobotWithWheelsBuildsALoadableRollerModel) {
+  // Every shipped and test robot with a mecanum base: MuJoCo loads its roller
+  // model, whose mass is the robot's (the UR5e sits on A itself: no
+  // zero-length pedestal capsule), and the engine steps it.
+  int checked = 0;
+  for (const test::NamedRobot& r : test::allTestRobots()) {
+    if (r.model.wheels.empty() || r.model.n_base != Model::kBaseDofs) continue;
+    ++checked;
+    MjModelHandle mj;
+    ASSERT_NO_THROW(mj = loadMjcfText(exportMjcfMecanum(r.model), r.model.name)) << r.label;
+    double total = 0, expected = 0;
+    for (int b = 0; b < mj->nbody; ++b) total += mj->body_mass[b];
+    for (const Inertia& in : r.model.body_inertia) expected += in.mass;
+    EXPECT_NEAR(total, expected, 1e-6 * expected + 1e-6 * mj->nbody) << r.label;  // massless bodies get 1e-9 kg
+    Scenario s = wholeBody();
+    s.q0 = Eigen::VectorXd::Zero(r.model.nv);
+    s.qd0 = s.q0;
+    MujocoEngine engine(shareModel(r.model), s);
+    ASSERT_EQ(engine.reset(s.q0, s.qd0), Status::Ok) << r.label;
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(r.model.nv);
+    const Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(r.model.wheels.size()));
+    const Eigen::Vector3d none = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 20; ++k) ASSERT_EQ(engine.step(EngineInput{zero, none, w, zero, nullptr, 0}), Status::Ok) << r.label;
+  }
+  EXPECT_GE(checked, 2);
+}
+
 TEST(MujocoModel, RollersRealiseTheMecanumKinematics) {
   const Model model = loadDefaultRobot();
   const Scenario s = wholeBody();

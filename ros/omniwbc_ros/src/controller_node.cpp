@@ -62,6 +62,8 @@ class ControllerNode {
     ctl_ = std::make_unique<Controller>(model_, cfg);
     pnh_.param("state_timeout", timeout_, 0.05);
     pnh_.param("state_every", state_every_, 10);
+    if (!(timeout_ > 0) || state_every_ < 1 || !(rate > 0))
+      throw Error("omniwbc_controller", "~state_timeout and ~rate must be positive, ~state_every at least 1");
     pnh_.param<std::string>("world_frame", world_frame_, "odom");
     double v = 0.5, a = 0.5, w = 0.5, al = 0.5;
     pnh_.param("path_v_max", v, 0.5);
@@ -69,6 +71,7 @@ class ControllerNode {
     pnh_.param("path_w_max", w, 0.5);
     pnh_.param("path_alpha_max", al, 0.5);
     limits_ = PathLimits{v, a, w, al};
+    if (!(v > 0 && a > 0 && w > 0 && al > 0)) throw Error("omniwbc_controller", "~path_*_max must be positive");
     q_ = Eigen::VectorXd::Zero(m.nv);
     qd_ = Eigen::VectorXd::Zero(m.nv);
     for (int i = m.n_base; i < m.nv; ++i) arm_names_.push_back(m.joint_names[i]);
@@ -94,14 +97,27 @@ class ControllerNode {
   void jointStates(const sensor_msgs::JointState& js) {
     const Model& m = *model_;
     int found = 0;
+    // A message counts only when it has every arm joint's position and
+    // velocity, finite; otherwise it is dropped (the watchdog then sees it stale).
     for (std::size_t k = 0; k < js.name.size(); ++k)
       for (std::size_t j = 0; j < arm_names_.size(); ++j)
         if (js.name[k] == arm_names_[j]) {
-          const int i = m.n_base + static_cast<int>(j);
-          if (k < js.position.size()) q_[i] = js.position[k];
-          if (k < js.velocity.size()) qd_[i] = js.velocity[k];
+          if (k >= js.position.size() || k >= js.velocity.size() || !std::isfinite(js.position[k]) ||
+              !std::isfinite(js.velocity[k])) {
+            ROS_WARN_THROTTLE(1.0, "omniwbc_controller: /joint_states: joint '%s' without a finite position and velocity",
+                              arm_names_[j].c_str());
+            return;
+          }
           ++found;
         }
+    if (found == static_cast<int>(arm_names_.size()))
+      for (std::size_t k = 0; k < js.name.size(); ++k)
+        for (std::size_t j = 0; j < arm_names_.size(); ++j)
+          if (js.name[k] == arm_names_[j]) {
+            const int i = m.n_base + static_cast<int>(j);
+            q_[i] = js.position[k];
+            qd_[i] = js.velocity[k];
+          }
     if (found == static_cast<int>(arm_names_.size())) {
       last_js_ = ros::WallTime::now();
       have_js_ = true;
@@ -113,6 +129,12 @@ class ControllerNode {
 
   void odometry(const nav_msgs::Odometry& o) {
     const double phi = yawOf(o.pose.pose.orientation);
+    if (!std::isfinite(phi) || !std::isfinite(o.pose.pose.position.x) || !std::isfinite(o.pose.pose.position.y) ||
+        !std::isfinite(o.twist.twist.linear.x) || !std::isfinite(o.twist.twist.linear.y) ||
+        !std::isfinite(o.twist.twist.angular.z)) {
+      ROS_WARN_THROTTLE(1.0, "omniwbc_controller: odom with a non-finite value dropped");
+      return;
+    }
     q_[0] = o.pose.pose.position.x;
     q_[1] = o.pose.pose.position.y;
     // Unwrapped yaw: the nearest to the last one.
@@ -131,8 +153,11 @@ class ControllerNode {
       ROS_WARN("omniwbc_controller: equilibrium_pose in '%s', taken as '%s'", p.header.frame_id.c_str(),
                world_frame_.c_str());
     const Vec3 pos = toVec3(p.pose.position);
-    if (!pos.allFinite() || !std::isfinite(p.pose.orientation.w)) {
-      ROS_ERROR("omniwbc_controller: equilibrium_pose with a non-finite value ignored");
+    const geometry_msgs::Quaternion& o = p.pose.orientation;
+    const double n = std::sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z);
+    if (!pos.allFinite() || !std::isfinite(n) || std::abs(n - 1.0) > 1e-3) {
+      ROS_ERROR("omniwbc_controller: equilibrium_pose refused: a non-finite position or an orientation that is not "
+                "a unit quaternion (norm %g)", n);
       return;
     }
     if (!started_) {
@@ -146,8 +171,13 @@ class ControllerNode {
     spec.p1 = pos;
     spec.q1 = toQuaternion(p.pose.orientation);
     spec.limits = limits_;
-    path_.emplace(spec);
-    clock_.reset(0.0, 1.0);
+    try {
+      path_.emplace(spec);
+    } catch (const Error& e) {
+      ROS_ERROR("omniwbc_controller: equilibrium_pose refused: %s", e.what());
+      return;
+    }
+    clock_.reset(0.0, std::min(1.0, scaling_));  // a person near: the new path starts slowed down too
   }
 
   void speedScaling(const std_msgs::Float64& s) {

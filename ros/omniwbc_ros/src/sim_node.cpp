@@ -47,6 +47,8 @@ class SimNode {
     pnh_.param("command_timeout", command_timeout_, 0.1);
     pnh_.param("odometry_every", odom_every_, 1);
     pnh_.param("tf_every", tf_every_, 10);
+    if (odom_every_ < 1 || tf_every_ < 1 || !(command_timeout_ > 0))
+      throw Error("omniwbc_sim", "~odometry_every and ~tf_every must be at least 1, ~command_timeout positive");
     js_.name.assign(m.joint_names.begin() + m.n_base, m.joint_names.end());
     js_.position.assign(js_.name.size(), 0.0);
     js_.velocity.assign(js_.name.size(), 0.0);
@@ -77,6 +79,7 @@ class SimNode {
       const double t = e.data[static_cast<std::size_t>(j)];
       tau_[m.n_base + j] = std::isfinite(t) ? t : 0.0;
     }
+    commanded_ = true;
   }
 
   void cmdVel(const geometry_msgs::Twist& t) {
@@ -123,6 +126,12 @@ class SimNode {
 
   void step(const ros::SteadyTimerEvent&) {
     const Model& m = *model_;
+    // The robot waits at its start state (brakes on) until the first arm
+    // command: the time runs, the state does not move.
+    if (!commanded_) {
+      publish();
+      return;
+    }
     // Base rates in S from the twist in V; zero after the command timeout.
     const double phi = plant_->q()[2];
     Eigen::Vector3d rates = Eigen::Vector3d::Zero();
@@ -195,7 +204,7 @@ class SimNode {
   Vec3 wrench_point_ = Vec3::Zero();
   Vec6 wrench_ = Vec6::Zero();
   double wrench_end_ = -1;
-  bool odometry_on_ = true;
+  bool odometry_on_ = true, commanded_ = false;
   long count_ = 0;
   sensor_msgs::JointState js_;
   nav_msgs::Odometry odom_;

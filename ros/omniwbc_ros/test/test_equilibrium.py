@@ -1,6 +1,7 @@
 #!/usr/bin/python3
-"""An equilibrium pose 1 m away: the tool is on it within 1 mm within 10 s of
-simulated time (the controller takes it along the library's trajectory)."""
+"""An equilibrium pose 1 m away: the tool is on it within 1 mm, and stays
+there for 1 s, within 10 s of simulated time (the controller takes it along
+the library's trajectory)."""
 import copy
 import unittest
 
@@ -25,13 +26,20 @@ class Equilibrium(unittest.TestCase):
         pub.publish(goal)
         t0 = rospy.Time.now()
         reached = None
-        while not rospy.is_shutdown() and (rospy.Time.now() - t0).to_sec() < 10.0:
-            if tool.msg is not None and distance(tool.msg.pose.position, goal.pose.position) < 1e-3:
+        while not rospy.is_shutdown() and (rospy.Time.now() - t0).to_sec() < 11.0:
+            near = tool.msg is not None and distance(tool.msg.pose.position, goal.pose.position) < 1e-3
+            if near and reached is None:
                 reached = (rospy.Time.now() - t0).to_sec()
+            elif not near:
+                reached = None
+            if reached is not None and (rospy.Time.now() - t0).to_sec() - reached >= 1.0:
                 break
             rospy.sleep(0.01)
+        if reached is not None and (rospy.Time.now() - t0).to_sec() - reached < 1.0:
+            reached = None  # within 1 mm at the end but not for 1 s
         err = distance(tool.msg.pose.position, goal.pose.position)
-        self.assertIsNotNone(reached, f"error after 10 s of simulated time: {err:.4f} m")
+        self.assertIsNotNone(reached, f"not within 1 mm for 1 s (error now {err:.4f} m)")
+        self.assertLessEqual(reached, 10.0, "within 1 mm only after 10 s of simulated time")
         rospy.loginfo("reached the pose 1 m away within 1 mm after %.2f s", reached)
 
 

@@ -29,7 +29,8 @@ class Watchdog(unittest.TestCase):
         odom(False)
         timeout = rospy.get_param(CTL + "/state_timeout", 0.05)
         while not (state.msg.safe_output and state.msg.fault == "stale odometry"):
-            self.assertLess(time.time() - w0, timeout + 0.5, "no safe output after the timeout")
+            # the timeout, the last odometry period, a state message (every 10 ms) and loopback
+            self.assertLess(time.time() - w0, timeout + 0.05, "no safe output within the timeout")
             time.sleep(0.002)
         reaction = time.time() - w0
         rospy.loginfo("safe output %.3f s after the odometry stopped (timeout %.3f s)", reaction, timeout)
