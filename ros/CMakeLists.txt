@@ -62,6 +62,7 @@ function(omniwbc_ros_node name)
 endfunction()
 omniwbc_ros_node(omniwbc_controller omniwbc_ros/src/controller_node.cpp omniwbc_ros/src/ros_conversions.cpp)
 omniwbc_ros_node(omniwbc_sim omniwbc_ros/src/sim_node.cpp omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_safety omniwbc_ros/src/safety_node.cpp omniwbc_ros/src/ros_conversions.cpp)
 
 # The packages as ROS finds them: package.xml, launch and test files, the
 # nodes in bin/, and the Python messages on PYTHONPATH (setup.sh).
@@ -78,7 +79,7 @@ configure_file(setup.sh.in ${PROJECT_BINARY_DIR}/ros/setup.sh @ONLY)
 
 if(OMNIWBC_BUILD_TESTS)
   # End-to-end tests on loopback (rostest starts its own master on a free port).
-  foreach(t sim_equilibrium sim_push sim_watchdog sim_rate)
+  foreach(t sim_equilibrium sim_push sim_watchdog sim_safety sim_rate)
     set(tries 1)
     if(t STREQUAL "sim_rate")
       set(tries 2)  # wall-clock rate on a shared machine: a second try (docs/ros.md)

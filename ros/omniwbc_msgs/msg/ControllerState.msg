@@ -4,6 +4,7 @@ std_msgs/Header header
 string mode                         # base | arm | whole
 geometry_msgs/Pose tool_pose        # ^S T_E, measured
 geometry_msgs/Pose desired_pose     # ^S T_D
+float64[6] desired_twist            # the set point's nominal twist [v; omega] in S (before the speed scaling)
 float64[6] pose_error               # x-tilde = [^D p_ed; 2 eps_ed] (eq. 3.5), m and rad
 float64[6] pose_error_rate          # x-tilde-dot (eq. 3.6)
 float64[] tau                       # commanded arm torques, N m (one per arm joint)

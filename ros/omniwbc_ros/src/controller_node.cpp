@@ -196,9 +196,12 @@ class ControllerNode {
 
   /// The set point this cycle: held, or along the path on the relaxed clock.
   void advanceSetPoint(double dt) {
+    nominal_twist_.setZero();
     if (!path_) return;
     clock_.step(dt, scaling_);
     desired_ = path_->at(clock_.apply(*path_));
+    const DesiredPose nominal = path_->at(path_->law(clock_.tau()));  // at rate 1: what the safety unit scales
+    nominal_twist_ << nominal.v, nominal.w;
     if (clock_.tau() >= path_->duration()) {
       desired_.v.setZero();
       desired_.w.setZero();
@@ -257,6 +260,7 @@ class ControllerNode {
     state_.tool_pose = toPose(d.oMf[static_cast<std::size_t>(ctl_->config().frame)]);
     state_.desired_pose = toPose(desired_.p, desired_.q);
     for (int i = 0; i < 6; ++i) {
+      state_.desired_twist[static_cast<std::size_t>(i)] = nominal_twist_[i];
       state_.pose_error[static_cast<std::size_t>(i)] = out.error.x[i];
       state_.pose_error_rate[static_cast<std::size_t>(i)] = out.error.xd[i];
     }
@@ -294,6 +298,7 @@ class ControllerNode {
   long count_ = 0;
   std::string world_frame_;
   DesiredPose desired_;
+  Vec6 nominal_twist_ = Vec6::Zero();
   PathLimits limits_;
   std::optional<PoseTrajectory> path_;
   TimeScaling clock_;
