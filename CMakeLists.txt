@@ -161,13 +161,13 @@ add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp app
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
   apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_safety.cpp
   apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
-  apps/omniwbc/report/scene_frames.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE
   OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")
 set_target_properties(omniwbc_cli PROPERTIES OUTPUT_NAME omniwbc RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 target_link_libraries(omniwbc_cli PRIVATE omniwbc_core omniwbc_io nlohmann_json::nlohmann_json CLI11::CLI11 fmt::fmt)
 if(OMNIWBC_WITH_MUJOCO)
+  target_sources(omniwbc_cli PRIVATE apps/omniwbc/report/scene_frames.cpp)
   target_link_libraries(omniwbc_cli PRIVATE omniwbc_mujoco)
 endif()
 target_compile_options(omniwbc_cli PRIVATE -Wall -Wextra)

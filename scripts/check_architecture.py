@@ -142,6 +142,8 @@ def main():
     if a.update:
         doc = doc[: m.start()] + block + doc[m.end():] if m else doc + "\n" + block + "\n"
         open(doc_path, "w", encoding="utf-8").write(doc)
+    elif "omniwbc_mujoco" not in targets:
+        print("architecture: omniwbc_mujoco was not built (OMNIWBC_WITH_MUJOCO=OFF): the picture is not compared")
     elif not m or m.group(0) != block:
         problems.append("docs/architecture.md: the picture differs from the build's targets (run "
                         "scripts/check_architecture.py --update)")

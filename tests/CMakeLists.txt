@@ -1,5 +1,7 @@
 find_package(GTest REQUIRED)
-find_package(mujoco REQUIRED)
+if(OMNIWBC_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+endif()
 find_package(orocos_kdl REQUIRED)
 include(GoogleTest)
 
@@ -9,9 +11,12 @@ target_link_libraries(omniwbc_test_support PUBLIC omniwbc GTest::gtest)
 target_compile_definitions(omniwbc_test_support PUBLIC
   OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}" OMNIWBC_CLI="$<TARGET_FILE:omniwbc_cli>")
 
-add_library(omniwbc_peers STATIC peers/peers.cpp)
-target_include_directories(omniwbc_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
-target_link_libraries(omniwbc_peers PUBLIC omniwbc mujoco::mujoco ${orocos_kdl_LIBRARIES})
+# The peer libraries (KDL, MuJoCo) of the cross-checks and benchmarks.
+if(OMNIWBC_WITH_MUJOCO)
+  add_library(omniwbc_peers STATIC peers/peers.cpp)
+  target_include_directories(omniwbc_peers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${orocos_kdl_INCLUDE_DIRS})
+  target_link_libraries(omniwbc_peers PUBLIC omniwbc mujoco::mujoco ${orocos_kdl_LIBRARIES})
+endif()
 
 function(omniwbc_test name)
   add_executable(${name} ${ARGN})
@@ -32,25 +37,36 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_admittance.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
-omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
-omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
-target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
-omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)
-target_link_libraries(test_wheel_joints PRIVATE omniwbc_peers)
+if(OMNIWBC_WITH_MUJOCO)
+  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
+  omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
+  target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
+  omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)
+  target_link_libraries(test_wheel_joints PRIVATE omniwbc_peers)
+else()
+  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp)
+endif()
 add_dependencies(test_cli omniwbc_cli)
 
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_check)
+if(NOT OMNIWBC_WITH_MUJOCO)
+  set_tests_properties(install.find_package_consumer PROPERTIES ENVIRONMENT OMNIWBC_EXPECT_MUJOCO=0)
+endif()
 
-# The report in a real browser (headless Chromium from Debian).
-add_test(NAME report.browser_headless_chromium
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:omniwbc_cli> ${PROJECT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/browser_check)
-set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)
+if(OMNIWBC_WITH_MUJOCO)  # its second half is the two-engine report
+  # The report in a real browser (headless Chromium from Debian).
+  add_test(NAME report.browser_headless_chromium
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/report/browser_test.sh $<TARGET_FILE:omniwbc_cli> ${PROJECT_SOURCE_DIR}
+            ${CMAKE_CURRENT_BINARY_DIR}/browser_check)
+  set_tests_properties(report.browser_headless_chromium PROPERTIES TIMEOUT 300)
+endif()
 
 # The MuJoCo engine: its generated model against omniwbc's, the rollers, the error routing.
-omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
-target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
+if(OMNIWBC_WITH_MUJOCO)
+  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
+  target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
+endif()
 
 # The public headers of omniwbc::core and omniwbc::io compile as C++17 (the
 # ROS layer's standard: Debian's ROS message headers do not compile as C++20).

@@ -14,11 +14,15 @@
 #include "commands.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
+#ifdef OMNIWBC_HAS_MUJOCO
 #include "omniwbc/mujoco/mujoco_engine.hpp"
+#endif
 #include "report/plots.hpp"
 #include "report/report_html.hpp"
 #include "omniwbc/io/run_files.hpp"
+#ifdef OMNIWBC_HAS_MUJOCO
 #include "report/scene_frames.hpp"
+#endif
 
 namespace omniwbc::cli {
 namespace {
@@ -35,6 +39,10 @@ struct SimOptions {
 
 std::vector<EngineKind> enginesOf(const std::string& name) {
   if (name == "builtin") return {EngineKind::Builtin};
+#ifndef OMNIWBC_HAS_MUJOCO
+  if (name == "mujoco" || name == "both")
+    throw UsageError("--engine " + name + ": this omniwbc was built without MuJoCo (OMNIWBC_WITH_MUJOCO=OFF)");
+#endif
   if (name == "mujoco") return {EngineKind::Mujoco};
   if (name == "both") return {EngineKind::Builtin, EngineKind::Mujoco};
   throw UsageError("--engine must be builtin, mujoco or both, got '" + name + "'");
@@ -97,19 +105,26 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
   run.engine = toString(kind);
   run.label = n_engines > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
   run.file_stem = report::fileStem(s.label()) + (mujoco && n_engines > 1 ? "_mujoco" : "");
+  EngineFactory factory;
+#ifdef OMNIWBC_HAS_MUJOCO
+  if (mujoco) factory = makeMujocoEngine;
+#endif
   try {
-    sims.push_back(std::make_unique<Simulator>(s, mujoco ? EngineFactory(makeMujocoEngine) : EngineFactory()));
+    sims.push_back(std::make_unique<Simulator>(s, factory));
   } catch (const Error& e) {
     throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
   }
   Progress progress(show_progress, run.label);
+#ifdef OMNIWBC_HAS_MUJOCO
   std::unique_ptr<report::SceneFrames> scene;
   if (mujoco) {
     scene = std::make_unique<report::SceneFrames>(*sims.back(), opt.out, run.file_stem);
     if (!scene->warning().empty() && !opt.quiet) std::cerr << "omniwbc sim: no MuJoCo frames: " << scene->warning() << "\n";
   }
+#endif
   run.sim = sims.back().get();
   run.result = sims.back()->run([&](double f) { progress(f); });
+#ifdef OMNIWBC_HAS_MUJOCO
   if (scene) {
     scene->finish();
     run.frames = scene->frames();
@@ -117,6 +132,7 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
     if (run.video.empty() && !run.frames.empty() && !scene->warning().empty() && !opt.quiet)
       std::cerr << "omniwbc sim: " << scene->warning() << "\n";
   }
+#endif
   run.metrics = computeMetrics(*sims.back(), run.result);
   return run;
 }

@@ -13,4 +13,6 @@ cmake -S "$here/consumer" -B "$work/build" -DCMAKE_PREFIX_PATH="$work/prefix" -D
 cmake --build "$work/build" > "$work.build.log" 2>&1 || { cat "$work.build.log"; exit 1; }
 "$work/build/consumer_core"
 "$work/build/consumer" "$work/prefix/share/omniwbc/robots/rbkairos_ur5e.yaml"
-"$work/build/consumer_mujoco" "$work/prefix/share/omniwbc/robots/rbkairos_panda.yaml"
+if [ -n "${OMNIWBC_EXPECT_MUJOCO:-1}" ] && [ "${OMNIWBC_EXPECT_MUJOCO:-1}" != 0 ]; then
+  "$work/build/consumer_mujoco" "$work/prefix/share/omniwbc/robots/rbkairos_panda.yaml"
+fi
