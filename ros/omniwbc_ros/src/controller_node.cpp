@@ -49,6 +49,7 @@ class ControllerNode {
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh) {
     Scenario sc = loadScenarioParam(pnh_);
     model_ = sc.model;
+    robot_.emplace(*model_, "omniwbc_controller");
     const Model& m = *model_;
     ControllerConfig cfg = sc.controller;
     double kt = -1, kr = -1;
@@ -72,9 +73,6 @@ class ControllerNode {
     pnh_.param("path_alpha_max", al, 0.5);
     limits_ = PathLimits{v, a, w, al};
     if (!(v > 0 && a > 0 && w > 0 && al > 0)) throw Error("omniwbc_controller", "~path_*_max must be positive");
-    q_ = Eigen::VectorXd::Zero(m.nv);
-    qd_ = Eigen::VectorXd::Zero(m.nv);
-    for (int i = m.n_base; i < m.nv; ++i) arm_names_.push_back(m.joint_names[i]);
     effort_.data.assign(static_cast<std::size_t>(m.armDofs()), 0.0);
     wheels_.data.assign(m.wheels.size(), 0.0);
     state_.tau.assign(static_cast<std::size_t>(m.armDofs()), 0.0);
@@ -94,59 +92,9 @@ class ControllerNode {
   }
 
  private:
-  void jointStates(const sensor_msgs::JointState& js) {
-    const Model& m = *model_;
-    int found = 0;
-    // A message counts only when it has every arm joint's position and
-    // velocity, finite; otherwise it is dropped (the watchdog then sees it stale).
-    for (std::size_t k = 0; k < js.name.size(); ++k)
-      for (std::size_t j = 0; j < arm_names_.size(); ++j)
-        if (js.name[k] == arm_names_[j]) {
-          if (k >= js.position.size() || k >= js.velocity.size() || !std::isfinite(js.position[k]) ||
-              !std::isfinite(js.velocity[k])) {
-            ROS_WARN_THROTTLE(1.0, "omniwbc_controller: /joint_states: joint '%s' without a finite position and velocity",
-                              arm_names_[j].c_str());
-            return;
-          }
-          ++found;
-        }
-    if (found == static_cast<int>(arm_names_.size()))
-      for (std::size_t k = 0; k < js.name.size(); ++k)
-        for (std::size_t j = 0; j < arm_names_.size(); ++j)
-          if (js.name[k] == arm_names_[j]) {
-            const int i = m.n_base + static_cast<int>(j);
-            q_[i] = js.position[k];
-            qd_[i] = js.velocity[k];
-          }
-    if (found == static_cast<int>(arm_names_.size())) {
-      last_js_ = ros::WallTime::now();
-      have_js_ = true;
-    } else {
-      ROS_WARN_THROTTLE(1.0, "omniwbc_controller: /joint_states lacks %zu of the arm's joints",
-                        arm_names_.size() - static_cast<std::size_t>(found));
-    }
-  }
-
-  void odometry(const nav_msgs::Odometry& o) {
-    const double phi = yawOf(o.pose.pose.orientation);
-    if (!std::isfinite(phi) || !std::isfinite(o.pose.pose.position.x) || !std::isfinite(o.pose.pose.position.y) ||
-        !std::isfinite(o.twist.twist.linear.x) || !std::isfinite(o.twist.twist.linear.y) ||
-        !std::isfinite(o.twist.twist.angular.z)) {
-      ROS_WARN_THROTTLE(1.0, "omniwbc_controller: odom with a non-finite value dropped");
-      return;
-    }
-    q_[0] = o.pose.pose.position.x;
-    q_[1] = o.pose.pose.position.y;
-    // Unwrapped yaw: the nearest to the last one.
-    q_[2] = have_odom_ ? q_[2] + std::remainder(phi - q_[2], 2 * M_PI) : phi;
-    // The twist is in the child frame V: base rates in S (eq. 2.27).
-    const double c = std::cos(phi), s = std::sin(phi), vx = o.twist.twist.linear.x, vy = o.twist.twist.linear.y;
-    qd_[0] = c * vx - s * vy;
-    qd_[1] = s * vx + c * vy;
-    qd_[2] = o.twist.twist.angular.z;
-    last_odom_ = ros::WallTime::now();
-    have_odom_ = true;
-  }
+  // Dropped messages are not stamped: the watchdog sees the input stale.
+  void jointStates(const sensor_msgs::JointState& js) { (void)robot_->jointStates(js); }
+  void odometry(const nav_msgs::Odometry& o) { (void)robot_->odometry(o); }
 
   void equilibrium(const geometry_msgs::PoseStamped& p) {
     if (!p.header.frame_id.empty() && p.header.frame_id != world_frame_)
@@ -214,27 +162,27 @@ class ControllerNode {
   void start() {
     // Hold the pose the tool has at the first state.
     Data d(*model_);
-    if (forwardKinematics(*model_, d, q_) != Status::Ok) return;
+    if (forwardKinematics(*model_, d, robot_->q()) != Status::Ok) return;
     const SE3& X = d.oMf[static_cast<std::size_t>(ctl_->config().frame)];
     desired_ = DesiredPose{};
     desired_.p = X.p;
     desired_.q = Eigen::Quaterniond(X.R);
-    ctl_->reset(q_, qd_);
+    ctl_->reset(robot_->q(), robot_->qd());
     started_ = true;
   }
 
   void cycle(const ros::SteadyTimerEvent&) {
-    if (!have_js_ || !have_odom_) return;  // before the robot's first state
+    if (!robot_->complete()) return;  // before the robot's first state
     if (!started_) start();
     const ros::WallTime now = ros::WallTime::now();
     const double dt = ctl_->config().dt;
-    if ((now - last_js_).toSec() > timeout_)
+    if ((now - robot_->lastJointStates()).toSec() > timeout_)
       ctl_->holdSafe("stale joint states");
-    else if ((now - last_odom_).toSec() > timeout_)
+    else if ((now - robot_->lastOdometry()).toSec() > timeout_)
       ctl_->holdSafe("stale odometry");
     else {
       advanceSetPoint(dt);
-      (void)ctl_->update(q_, qd_, desired_);  // not Ok: the safe output, reported on ~state
+      (void)ctl_->update(robot_->q(), robot_->qd(), desired_);  // not Ok: the safe output, reported on ~state
     }
     publish();
   }
@@ -289,10 +237,8 @@ class ControllerNode {
   ros::NodeHandle nh_, pnh_;
   ModelPtr model_;
   std::unique_ptr<Controller> ctl_;
-  std::vector<std::string> arm_names_;
-  Eigen::VectorXd q_, qd_;
-  bool have_js_ = false, have_odom_ = false, started_ = false;
-  ros::WallTime last_js_, last_odom_;
+  std::optional<RobotStateInput> robot_;
+  bool started_ = false;
   double timeout_ = 0.05, scaling_ = 1.0;
   int state_every_ = 10;
   long count_ = 0;

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdlib>
 
+#include <ros/console.h>
+
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 
@@ -46,6 +48,58 @@ Eigen::Quaterniond toQuaternion(const geometry_msgs::Quaternion& q) {
 
 double yawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2 * (q.w * q.z + q.x * q.y), 1 - 2 * (q.y * q.y + q.z * q.z));
+}
+
+RobotStateInput::RobotStateInput(const Model& model, std::string node_name)
+    : n_base_(model.n_base), node_(std::move(node_name)),
+      arm_names_(model.joint_names.begin() + model.n_base, model.joint_names.end()),
+      slot_(arm_names_.size(), -1), q_(Eigen::VectorXd::Zero(model.nv)), qd_(Eigen::VectorXd::Zero(model.nv)) {}
+
+bool RobotStateInput::jointStates(const sensor_msgs::JointState& js) {
+  js_ok_ = false;
+  for (std::size_t j = 0; j < arm_names_.size(); ++j) {
+    slot_[j] = -1;
+    for (std::size_t k = 0; k < js.name.size(); ++k)
+      if (js.name[k] == arm_names_[j]) slot_[j] = static_cast<int>(k);
+    const auto k = static_cast<std::size_t>(slot_[j]);
+    if (slot_[j] < 0 || k >= js.position.size() || k >= js.velocity.size() || !std::isfinite(js.position[k]) ||
+        !std::isfinite(js.velocity[k])) {
+      ROS_WARN_THROTTLE(1.0, "%s: /joint_states dropped: joint '%s' without a finite position and velocity",
+                        node_.c_str(), arm_names_[j].c_str());
+      return false;
+    }
+  }
+  for (std::size_t j = 0; j < arm_names_.size(); ++j) {
+    const auto k = static_cast<std::size_t>(slot_[j]);
+    q_[n_base_ + static_cast<int>(j)] = js.position[k];
+    qd_[n_base_ + static_cast<int>(j)] = js.velocity[k];
+  }
+  last_js_ = ros::WallTime::now();
+  have_js_ = js_ok_ = true;
+  return true;
+}
+
+bool RobotStateInput::odometry(const nav_msgs::Odometry& o) {
+  odom_ok_ = false;
+  const double phi = yawOf(o.pose.pose.orientation);
+  if (!std::isfinite(phi) || !std::isfinite(o.pose.pose.position.x) || !std::isfinite(o.pose.pose.position.y) ||
+      !std::isfinite(o.twist.twist.linear.x) || !std::isfinite(o.twist.twist.linear.y) ||
+      !std::isfinite(o.twist.twist.angular.z)) {
+    ROS_WARN_THROTTLE(1.0, "%s: odom with a non-finite value dropped", node_.c_str());
+    return false;
+  }
+  q_[0] = o.pose.pose.position.x;
+  q_[1] = o.pose.pose.position.y;
+  // Unwrapped yaw: the nearest to the last one.
+  q_[2] = have_odom_ ? q_[2] + std::remainder(phi - q_[2], 2 * M_PI) : phi;
+  // The twist is in the child frame V: base rates in S (eq. 2.27).
+  const double c = std::cos(phi), s = std::sin(phi), vx = o.twist.twist.linear.x, vy = o.twist.twist.linear.y;
+  qd_[0] = c * vx - s * vy;
+  qd_[1] = s * vx + c * vy;
+  qd_[2] = o.twist.twist.angular.z;
+  last_odom_ = ros::WallTime::now();
+  have_odom_ = odom_ok_ = true;
+  return true;
 }
 
 Scenario loadScenarioParam(const ros::NodeHandle& pnh) {

@@ -2,8 +2,12 @@
 // Conversions between omniwbc's Eigen types and ROS messages (C++17), and the
 // loading of the scenario file both nodes share (docs/ros.md).
 #include <string>
+#include <vector>
 
 #include <geometry_msgs/Pose.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/time.h>
+#include <sensor_msgs/JointState.h>
 #include <geometry_msgs/Transform.h>
 #include <ros/node_handle.h>
 
@@ -21,6 +25,37 @@ Vec3 toVec3(const geometry_msgs::Point& p);
 Eigen::Quaterniond toQuaternion(const geometry_msgs::Quaternion& q);
 /// Yaw of a rotation about z (the planar base's phi).
 double yawOf(const geometry_msgs::Quaternion& q);
+
+/// The robot's state as the nodes read it: the arm joints by name from
+/// sensor_msgs/JointState and the base from nav_msgs/Odometry (pose in S, twist
+/// in the child frame V), as q = [x_v, y_v, phi_v, q_a] and its rates in S
+/// (eq. 2.27), the yaw unwrapped. A message with a non-finite value, or a
+/// joint state without every arm joint's position and velocity, is dropped:
+/// q keeps its last good value, the message's receipt time is not refreshed
+/// (a watchdog sees the input stale) and valid() is false until a good one.
+class RobotStateInput {
+ public:
+  RobotStateInput(const Model& model, std::string node_name);
+  bool jointStates(const sensor_msgs::JointState& js);  ///< true when taken
+  bool odometry(const nav_msgs::Odometry& o);           ///< true when taken
+  const Eigen::VectorXd& q() const { return q_; }
+  const Eigen::VectorXd& qd() const { return qd_; }
+  /// Both inputs seen at least once.
+  bool complete() const { return have_js_ && have_odom_; }
+  /// complete(), and the last message of each was taken.
+  bool valid() const { return complete() && js_ok_ && odom_ok_; }
+  ros::WallTime lastJointStates() const { return last_js_; }
+  ros::WallTime lastOdometry() const { return last_odom_; }
+
+ private:
+  int n_base_;
+  std::string node_;
+  std::vector<std::string> arm_names_;
+  std::vector<int> slot_;  // per arm joint: its index in the last message
+  Eigen::VectorXd q_, qd_;
+  bool have_js_ = false, have_odom_ = false, js_ok_ = true, odom_ok_ = true;
+  ros::WallTime last_js_, last_odom_;
+};
 
 /// The scenario of the ~scenario parameter (a file, and ~variant), or the
 /// embedded default robot's whole-body scenario; throws omniwbc::Error.

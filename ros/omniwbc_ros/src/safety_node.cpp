@@ -7,6 +7,7 @@
 // People older than ~persons_timeout are forgotten; no state or a bad one
 // gives scaling 0 (stop), the unit's documented answer to bad input.
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -44,9 +45,8 @@ class SafetyNode {
     moving_ = sc.controller.mode;
     unit_ = std::make_unique<SafeMotionUnit>(model_, setup.pois, setup.curves, setup.config);
     response_ = unit_->makeResponse();
-    request_.q = Eigen::VectorXd::Zero(m.nv);
+    robot_.emplace(m, "omniwbc_safety");
     pnh_.param("persons_timeout", persons_timeout_, 1.0);
-    for (int i = m.n_base; i < m.nv; ++i) arm_names_.push_back(m.joint_names[i]);
     js_sub_ = nh_.subscribe("joint_states", 10, &SafetyNode::jointStates, this);
     odom_sub_ = nh_.subscribe("odom", 10, &SafetyNode::odometry, this);
     persons_sub_ = pnh_.subscribe("persons", 1, &SafetyNode::persons, this);
@@ -58,20 +58,8 @@ class SafetyNode {
   }
 
  private:
-  void jointStates(const sensor_msgs::JointState& js) {
-    const Model& m = *model_;
-    for (std::size_t k = 0; k < js.name.size() && k < js.position.size(); ++k)
-      for (std::size_t j = 0; j < arm_names_.size(); ++j)
-        if (js.name[k] == arm_names_[j]) request_.q[m.n_base + static_cast<int>(j)] = js.position[k];
-    have_js_ = true;
-  }
-
-  void odometry(const nav_msgs::Odometry& o) {
-    request_.q[0] = o.pose.pose.position.x;
-    request_.q[1] = o.pose.pose.position.y;
-    request_.q[2] = yawOf(o.pose.pose.orientation);
-    have_odom_ = true;
-  }
+  void jointStates(const sensor_msgs::JointState& js) { (void)robot_->jointStates(js); }
+  void odometry(const nav_msgs::Odometry& o) { (void)robot_->odometry(o); }
 
   void persons(const geometry_msgs::PoseArray& p) {
     humans_.resize(3, static_cast<Eigen::Index>(p.poses.size()));
@@ -83,8 +71,9 @@ class SafetyNode {
   /// Every controller state: Algorithm 1 on its nominal twist, s to the controller.
   void controllerState(const omniwbc_msgs::ControllerState& s) {
     std_msgs::Float64 out;
-    out.data = 0.0;  // no robot state yet, or bad input: stop
-    if (have_js_ && have_odom_) {
+    out.data = 0.0;  // no robot state yet, a bad last message, or bad input: stop
+    if (robot_->valid()) {
+      request_.q = robot_->q();
       for (int i = 0; i < 6; ++i) request_.twist[i] = s.desired_twist[static_cast<std::size_t>(i)];
       request_.moving = moving_;
       const bool fresh = (ros::WallTime::now() - last_persons_).toSec() <= persons_timeout_;
@@ -139,8 +128,7 @@ class SafetyNode {
   Eigen::Matrix3Xd humans_ = Eigen::Matrix3Xd(3, 0);
   ros::WallTime last_persons_;
   double persons_timeout_ = 1.0;
-  std::vector<std::string> arm_names_;
-  bool have_js_ = false, have_odom_ = false;
+  std::optional<RobotStateInput> robot_;
   ros::Subscriber js_sub_, odom_sub_, persons_sub_, state_sub_;
   ros::Publisher scaling_pub_;
   ros::ServiceServer check_srv_;
