@@ -32,6 +32,15 @@ def fmt(v):
     return " ".join(repr(float(x)) for x in v)
 
 
+def assert_close(got, ref, scale=1.0, tol=1e-12):
+    """Same shape, and every entry within tol x max(1, scale, max |ref|)."""
+    got, ref = np.asarray(got, float), np.asarray(ref, float)
+    assert got.shape == ref.shape
+    bound = tol * max(1.0, scale, float(np.max(np.abs(ref), initial=0.0)))
+    err = float(np.max(np.abs(got - ref), initial=0.0))
+    assert err <= bound, (err, bound)
+
+
 def random_state(model, rng):
     lo, hi = model.lower_limits, model.upper_limits
     lo = np.where(np.isfinite(lo), lo, -np.pi)

@@ -17,15 +17,6 @@ def start_state(m):
     return q
 
 
-def quat_of(R):
-    w = np.sqrt(max(0.0, 1 + np.trace(R))) / 2
-    x = np.copysign(np.sqrt(max(0.0, 1 + R[0, 0] - R[1, 1] - R[2, 2])) / 2, R[2, 1] - R[1, 2])
-    y = np.copysign(np.sqrt(max(0.0, 1 - R[0, 0] + R[1, 1] - R[2, 2])) / 2, R[0, 2] - R[2, 0])
-    z = np.copysign(np.sqrt(max(0.0, 1 - R[0, 0] - R[1, 1] + R[2, 2])) / 2, R[1, 0] - R[0, 1])
-    q = np.array([w, x, y, z])
-    return q / np.linalg.norm(q)
-
-
 @pytest.mark.parametrize("name", sorted(ROBOTS))
 @pytest.mark.parametrize("mode", [ow.Bodies.Whole, ow.Bodies.Arm])
 def test_closed_loop_from_python_reaches_a_goal_5_cm_away(name, mode):

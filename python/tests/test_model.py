@@ -4,15 +4,7 @@ import numpy as np
 import pytest
 
 import omniwbc as ow
-from conftest import ROBOTS, cli_json, fmt, random_state
-
-TOL = 1e-12
-
-
-def close(a, b, scale=1.0):
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    assert a.shape == b.shape
-    assert np.max(np.abs(a - b), initial=0.0) <= TOL * max(1.0, scale, np.max(np.abs(b), initial=0.0))
+from conftest import ROBOTS, assert_close as close, cli_json, fmt, random_state
 
 
 def test_kinematics_match_the_library(robot):

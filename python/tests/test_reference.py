@@ -9,16 +9,9 @@ import numpy as np
 import pytest
 
 import omniwbc as ow
-from conftest import ROBOTS, fmt, random_state
+from conftest import ROBOTS, assert_close as same, fmt, random_state
 
 REFERENCE = os.environ.get("OMNIWBC_PYTHON_REFERENCE", "")
-
-
-def same(got, ref):
-    got, ref = np.asarray(got, float), np.asarray(ref, float)
-    assert got.shape == ref.shape
-    scale = max(1.0, float(np.max(np.abs(ref), initial=0.0)))
-    assert np.max(np.abs(got - ref), initial=0.0) <= 1e-12 * scale, np.max(np.abs(got - ref))
 
 
 @pytest.mark.skipif(not REFERENCE, reason="OMNIWBC_PYTHON_REFERENCE not set (ctest sets it)")
