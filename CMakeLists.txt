@@ -60,6 +60,7 @@ add_library(omniwbc_core
   src/control/trajectory.cpp
   src/control/controller_config.cpp
   src/control/controller.cpp
+  src/control/mode_switch.cpp
   src/safety/safety_curves.cpp
   src/safety/safe_motion_unit.cpp
   src/safety/safety_setup.cpp

@@ -56,6 +56,7 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   base_.reset(cfg_.mode == Bodies::Arm ? Eigen::Vector3d::Zero() : Eigen::Vector3d(qd.head<3>()));
   arm_.reset(q.tail(model_.armDofs()), qd.tail(model_.armDofs()));
   cycle_ = 0;
+  have_prev_ = false;  // the torque-rate limit restarts from the next command
 }
 
 Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
@@ -112,9 +113,14 @@ void Controller::baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const
   qd_ref_.head<3>() = rate;
 }
 
-Status Controller::setStiffness(const Mat6& K) noexcept {
+Status checkStiffness(const Mat6& K) noexcept {
   if (!K.allFinite()) return Status::NonFinite;
   if (!K.isApprox(K.transpose(), 1e-9) || Eigen::LLT<Mat6>(K).info() != Eigen::Success) return Status::Singular;
+  return Status::Ok;
+}
+
+Status Controller::setStiffness(const Mat6& K) noexcept {
+  if (const Status s = checkStiffness(K); s != Status::Ok) return s;
   cfg_.impedance.K = K;
   K_sqrt_ = symmetricSqrt(K);
   return Status::Ok;

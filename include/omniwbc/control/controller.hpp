@@ -37,6 +37,10 @@ struct ControllerOutput {
   bool safe_output = false;         ///< the safe output replaced the law
 };
 
+/// A stiffness the controller takes: finite (else NonFinite), symmetric and
+/// positive definite (else Singular).
+Status checkStiffness(const Mat6& K) noexcept;
+
 class Controller {
  public:
   /// Throws omniwbc::Error for a configuration that does not fit the model.
