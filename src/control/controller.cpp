@@ -126,6 +126,22 @@ Status Controller::setStiffness(const Mat6& K) noexcept {
   return Status::Ok;
 }
 
+Status Controller::setDampingRatio(const Vec6& xi) noexcept {
+  if (!xi.allFinite()) return Status::NonFinite;
+  if (!(xi.array() > 0).all()) return Status::Singular;
+  cfg_.impedance.xi = xi;
+  return Status::Ok;
+}
+
+Status Controller::setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp,
+                                   const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept {
+  if (kp.size() != model_.nv || kd.size() != model_.nv) return Status::InvalidSize;
+  if (!kp.allFinite() || !kd.allFinite() || (kp.array() < 0).any() || (kd.array() < 0).any()) return Status::NonFinite;
+  cfg_.posture.kp = kp;
+  cfg_.posture.kd = kd;
+  return Status::Ok;
+}
+
 void Controller::holdSafe(const char* reason) noexcept {
   out_.limits = 0;
   safeOutput(Status::NotAvailable);

@@ -115,6 +115,21 @@ Status ModeSwitchingController::setStiffness(const Mat6& K) noexcept {
   return Status::Ok;
 }
 
+Status ModeSwitchingController::setDampingRatio(const Vec6& xi) noexcept {
+  for (const auto& c : ctl_)  // the same checks everywhere: the first refusal changes nothing
+    if (c)
+      if (const Status s = c->setDampingRatio(xi); s != Status::Ok) return s;
+  return Status::Ok;
+}
+
+Status ModeSwitchingController::setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp,
+                                                const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept {
+  for (const auto& c : ctl_)
+    if (c)
+      if (const Status s = c->setPostureGains(kp, kd); s != Status::Ok) return s;
+  return Status::Ok;
+}
+
 Status ModeSwitchingController::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
   for (const auto& c : ctl_)
     if (c)

@@ -182,5 +182,28 @@ TEST(ModeSwitch, RefusesBadRequestsAndNamesTheMode) {
     EXPECT_DOUBLE_EQ(s.controller(b).config().impedance.K(0, 0), 200.0);
 }
 
+TEST(ModeSwitch, LiveGainsReachEveryModeAndActOnTheLaw) {
+  auto model = shareModel(loadDefaultRobot());
+  const Model& m = *model;
+  ModeSwitchingController s(model, ControllerConfig{}, 0.2);
+  const Eigen::VectorXd q = ready(m), qd = Eigen::VectorXd::Zero(m.nv);
+  const DesiredPose hold = holdAt(m, q, s.frame());
+  ASSERT_EQ(s.update(q, qd, hold), Status::Ok);
+  const Mat6 D1 = s.active().damping();
+  EXPECT_EQ(s.setDampingRatio(Vec6::Constant(-1.0)), Status::Singular);
+  EXPECT_EQ(s.setDampingRatio(Vec6::Constant(std::nan(""))), Status::NonFinite);
+  ASSERT_EQ(s.setDampingRatio(Vec6::Constant(2.0)), Status::Ok);
+  ASSERT_EQ(s.update(q, qd, hold), Status::Ok);
+  // The factorization design (eq. 2.67) is linear in xi: D doubles.
+  EXPECT_LT((s.active().damping() - 2.0 * D1).norm(), 1e-9 * D1.norm());
+  for (Bodies b : {Bodies::Base, Bodies::Arm, Bodies::Whole})
+    EXPECT_DOUBLE_EQ(s.controller(b).config().impedance.xi[3], 2.0);
+  const Eigen::VectorXd kp = Eigen::VectorXd::Constant(m.nv, 9.0), kd = Eigen::VectorXd::Constant(m.nv, 6.0);
+  EXPECT_EQ(s.setPostureGains(kp.head(3), kd), Status::InvalidSize);
+  EXPECT_EQ(s.setPostureGains(-kp, kd), Status::NonFinite);
+  ASSERT_EQ(s.setPostureGains(kp, kd), Status::Ok);
+  for (Bodies b : {Bodies::Base, Bodies::Arm, Bodies::Whole}) EXPECT_EQ(s.controller(b).config().posture.kp, kp);
+}
+
 }  // namespace
 }  // namespace omniwbc

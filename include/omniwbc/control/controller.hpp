@@ -64,6 +64,10 @@ class Controller {
   /// Run-time changes; InvalidSize / NonFinite leave the old values.
   Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
   Status setStiffness(const Mat6& K) noexcept;
+  /// xi per task axis, finite and > 0 (else NonFinite / Singular).
+  Status setDampingRatio(const Vec6& xi) noexcept;
+  /// The posture task's kp (1/s^2) and kd (1/s), nv each, finite and >= 0.
+  Status setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp, const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept;
 
   /// With PostureGains::base_follows_task: the base rates (S) the posture
   /// reference asks for at this set point (the rates of ^S T_V,ref); NaN otherwise.

@@ -38,6 +38,8 @@ class ModeSwitchingController {
   /// To every mode's controller; a refusal leaves all unchanged.
   Status setStiffness(const Mat6& K) noexcept;
   Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
+  Status setDampingRatio(const Vec6& xi) noexcept;
+  Status setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp, const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept;
 
   const ControllerOutput& output() const noexcept { return out_; }
   Bodies mode() const noexcept { return mode_; }
