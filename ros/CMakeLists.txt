@@ -7,7 +7,7 @@
 #     ROS_PACKAGE_PATH=build/ros/share finds them (roslaunch, rostest, rosrun);
 #     build/ros/setup.sh sets the environment.
 find_package(PkgConfig REQUIRED)
-pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp tf2_ros)
+pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp tf2_ros dynamic_reconfigure)
 
 set(OMNIWBC_ROS_SHARE ${PROJECT_BINARY_DIR}/ros/share)
 set(OMNIWBC_ROS_PY ${PROJECT_BINARY_DIR}/ros/python)
@@ -48,7 +48,17 @@ foreach(kind msg srv)
 endforeach()
 add_custom_command(OUTPUT ${msg_py} ${msg_py_init} ${py_commands} ${init_msg} ${init_srv} DEPENDS ${all_defs} VERBATIM)
 file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_msgs/__init__.py "")
-add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py} ${msg_py_init})
+
+# dynamic_reconfigure: the .cfg is its own generator (a Python script) that
+# writes the C++ header and the Python description.
+set(cfg ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/cfg/Impedance.cfg)
+set(cfg_header ${MSG_INCLUDE}/omniwbc_ros/ImpedanceConfig.h)
+add_custom_command(OUTPUT ${cfg_header} ${OMNIWBC_ROS_PY}/omniwbc_ros/cfg/ImpedanceConfig.py
+  COMMAND ${ROS_PY} ${cfg} /usr/share/dynamic_reconfigure ${OMNIWBC_ROS_SHARE}/omniwbc_ros
+          ${MSG_INCLUDE}/omniwbc_ros ${OMNIWBC_ROS_PY}/omniwbc_ros
+  DEPENDS ${cfg} VERBATIM)
+file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_ros/__init__.py "")
+add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py} ${msg_py_init} ${cfg_header})
 
 # The nodes.
 function(omniwbc_ros_node name)
@@ -60,9 +70,21 @@ function(omniwbc_ros_node name)
   target_link_libraries(${name} PRIVATE omniwbc_core omniwbc_io PkgConfig::ROSCPP)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
-omniwbc_ros_node(omniwbc_controller omniwbc_ros/src/controller_node.cpp omniwbc_ros/src/ros_conversions.cpp)
-omniwbc_ros_node(omniwbc_sim omniwbc_ros/src/sim_node.cpp omniwbc_ros/src/ros_conversions.cpp)
-omniwbc_ros_node(omniwbc_safety omniwbc_ros/src/safety_node.cpp omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_controller omniwbc_ros/src/controller_node.cpp omniwbc_ros/src/controller_adapter.cpp
+                 omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_sim omniwbc_ros/src/sim_node.cpp omniwbc_ros/src/sim_engine.cpp omniwbc_ros/src/ros_conversions.cpp)
+if(TARGET omniwbc_mujoco)  # ~engine mujoco (OMNIWBC_HAS_MUJOCO comes with the target)
+  target_link_libraries(omniwbc_sim PRIVATE omniwbc_mujoco)
+endif()
+omniwbc_ros_node(omniwbc_ros_latency omniwbc_ros/bench/latency_client.cpp omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_safety omniwbc_ros/src/safety_node.cpp omniwbc_ros/src/safety_markers.cpp
+                 omniwbc_ros/src/ros_conversions.cpp)
+# The CLI next to the nodes: sim.launch's robot_description is
+# `$(find omniwbc_ros)/bin/omniwbc export urdf --floating-base --scenario ...`.
+add_custom_target(omniwbc_ros_cli ALL
+  COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:omniwbc_cli> ${OMNIWBC_ROS_SHARE}/omniwbc_ros/bin/omniwbc
+  VERBATIM)
+add_dependencies(omniwbc_ros_cli omniwbc_cli)
 
 # The packages as ROS finds them: package.xml, launch and test files, the
 # nodes in bin/, and the Python messages on PYTHONPATH (setup.sh).
@@ -78,8 +100,24 @@ endforeach()
 configure_file(setup.sh.in ${PROJECT_BINARY_DIR}/ros/setup.sh @ONLY)
 
 if(OMNIWBC_BUILD_TESTS)
+  # The controller node's cycle without a master: allocation-free, bad input refused.
+  find_package(GTest REQUIRED)
+  add_executable(test_controller_adapter omniwbc_ros/test/test_controller_adapter.cpp
+    omniwbc_ros/src/controller_adapter.cpp omniwbc_ros/src/ros_conversions.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+  add_dependencies(test_controller_adapter omniwbc_msgs)
+  set_target_properties(test_controller_adapter PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
+  target_include_directories(test_controller_adapter PRIVATE ${MSG_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/src
+                                                             ${PROJECT_SOURCE_DIR}/tests)
+  target_link_libraries(test_controller_adapter PRIVATE omniwbc_core omniwbc_io PkgConfig::ROSCPP GTest::gtest_main)
+  target_compile_definitions(test_controller_adapter PRIVATE OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(test_controller_adapter TEST_PREFIX ros. DISCOVERY_TIMEOUT 60)
+
   # End-to-end tests on loopback (rostest starts its own master on a free port).
-  foreach(t sim_equilibrium sim_push sim_watchdog sim_safety sim_rate)
+  set(mujoco_tests "")
+  if(TARGET omniwbc_mujoco)
+    set(mujoco_tests sim_mujoco_equilibrium sim_mujoco_push sim_mujoco_fault sim_mujoco_ur5e)
+  endif()
+  foreach(t sim_equilibrium sim_push sim_watchdog sim_safety sim_rate sim_tf ${mujoco_tests})
     set(tries 1)
     if(t STREQUAL "sim_rate")
       set(tries 2)  # wall-clock rate on a shared machine: a second try (docs/ros.md)

@@ -13,11 +13,19 @@
 //  * gravity, the mecanum wheels and the points of interest are not written (the
 //    wheels' inertias are already lumped into the chassis body, so the dynamics
 //    are kept); every named frame becomes a massless link on a fixed joint.
+//
+// And what ROS needs of it (robot_state_publisher, rviz), read with urdfdom as
+// they read it: with floating_base the robot is rooted at the chassis link and
+// every link sits where the model's forward kinematics puts it relative to the
+// chassis; every body the physics model (MJCF) draws has those shapes as visuals.
 #include <gtest/gtest.h>
+#include <urdf_parser/urdf_parser.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <random>
@@ -31,6 +39,7 @@
 #include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/model/arm_only.hpp"
 #include "omniwbc/model/model_builder.hpp"
 #include "support/test_robots.hpp"
 
@@ -565,6 +574,193 @@ TEST(ExportUrdf, NamesWithXmlSpecialCharactersSurvive) {
   EXPECT_EQ(r.name, m.name);
   EXPECT_GE(r.bodyId("link&1"), 0);
   expectSameRobot(m, r, "special names");
+}
+
+// ---------------------------------------------------------------------------
+// The URDF as ROS reads it (urdfdom).
+
+urdf::ModelInterfaceSharedPtr parsed(const std::string& text) { return urdf::parseURDF(text); }
+
+SE3 fromUrdf(const urdf::Pose& p) {
+  const Eigen::Quaterniond q(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z);
+  return SE3(q.normalized().toRotationMatrix(), Vec3(p.position.x, p.position.y, p.position.z));
+}
+
+/// Every link's pose in the root link at q (by joint name), as robot_state_publisher computes it.
+std::map<std::string, SE3> linkPoses(const urdf::ModelInterface& u, const Model& m, const Eigen::VectorXd& q) {
+  std::map<std::string, SE3> X;
+  std::vector<urdf::LinkConstSharedPtr> todo{u.getRoot()};
+  X[u.getRoot()->name] = SE3::Identity();
+  while (!todo.empty()) {
+    const urdf::LinkConstSharedPtr l = todo.back();
+    todo.pop_back();
+    for (const urdf::LinkSharedPtr& c : l->child_links) {
+      const urdf::JointConstSharedPtr& j = c->parent_joint;
+      SE3 motion = SE3::Identity();
+      if (j->type != urdf::Joint::FIXED) {
+        const Vec3 axis(j->axis.x, j->axis.y, j->axis.z);
+        const auto it = std::find(m.joint_names.begin(), m.joint_names.end(), j->name);
+        EXPECT_NE(it, m.joint_names.end()) << "joint " << j->name << " is not the model's";
+        const double qi = it == m.joint_names.end() ? 0.0 : q[it - m.joint_names.begin()];
+        if (j->type == urdf::Joint::PRISMATIC) motion.p = qi * axis;
+        else motion.R = Eigen::AngleAxisd(qi, axis.normalized()).toRotationMatrix();
+      }
+      X[c->name] = X.at(l->name) * fromUrdf(j->parent_to_joint_origin_transform) * motion;
+      todo.push_back(c);
+    }
+  }
+  return X;
+}
+
+UrdfOptions floatingBase() {
+  UrdfOptions o;
+  o.floating_base = true;
+  return o;
+}
+
+/// The robot files shipped in robots/ (every one, so a new file is covered).
+std::vector<std::pair<std::string, Model>> shippedRobots() {
+  std::vector<std::pair<std::string, Model>> r;
+  for (const auto& e : std::filesystem::directory_iterator(test::sourcePath("robots")))
+    if (e.path().extension() == ".yaml") r.emplace_back(e.path().filename().string(), loadRobot(e.path().string()));
+  return r;
+}
+
+std::vector<std::pair<std::string, Model>> robotsToCheck() {
+  std::vector<std::pair<std::string, Model>> r = shippedRobots();
+  for (const auto& [label, m] : test::allTestRobots()) r.emplace_back(label, m);
+  return r;
+}
+
+TEST(ExportUrdfForRos, FloatingBaseLinksAreWhereTheForwardKinematicsPutsThemOnTheChassis) {
+  std::mt19937 rng(70);
+  for (const auto& [label, m] : robotsToCheck()) {
+    const urdf::ModelInterfaceSharedPtr u = parsed(exportUrdfWith(m, floatingBase()));
+    ASSERT_TRUE(u) << label << ": urdfdom refuses the floating-base URDF";
+    EXPECT_EQ(u->getRoot()->name, m.body_names[Model::kChassisBody]) << label;
+    EXPECT_FALSE(u->getLink("world")) << label;
+    for (int i = 0; i < Model::kBaseDofs; ++i) EXPECT_FALSE(u->getJoint(m.joint_names[i])) << label;
+    Data d(m);
+    for (int s = 0; s < 5; ++s) {
+      const Eigen::VectorXd q = test::randomConfiguration(m, rng);
+      ASSERT_EQ(forwardKinematics(m, d, q), Status::Ok);
+      const std::map<std::string, SE3> X = linkPoses(*u, m, q);
+      const SE3 chassis_inv = d.oMi[Model::kChassisBody].inverse();
+      std::set<std::string> checked;
+      auto expectAt = [&](const std::string& name, const SE3& expected) {
+        ASSERT_TRUE(X.count(name)) << label << ": no link " << name;
+        EXPECT_LT((X.at(name).p - expected.p).norm(), 1e-12) << label << " " << name;
+        EXPECT_LT(rotationDistance(X.at(name).R, expected.R), 1e-12) << label << " " << name;
+        checked.insert(name);
+      };
+      for (int i = Model::kChassisBody; i < m.nv; ++i) expectAt(m.body_names[i], chassis_inv * d.oMi[i]);
+      for (std::size_t f = 0; f < m.frames.size(); ++f)
+        if (m.frames[f].body >= Model::kChassisBody) expectAt(m.frames[f].name, chassis_inv * d.oMf[f]);
+      EXPECT_EQ(checked.size(), X.size()) << label << ": links that are neither a body nor a frame";
+    }
+  }
+}
+
+TEST(ExportUrdfForRos, EveryBodyThePhysicsModelDrawsHasItsShapesAsVisuals) {
+  for (const auto& [label, m] : robotsToCheck()) {
+    for (const bool floating : {false, true}) {
+      UrdfOptions o;
+      o.floating_base = floating;
+      const urdf::ModelInterfaceSharedPtr u = parsed(exportUrdfWith(m, o));
+      ASSERT_TRUE(u) << label;
+      // The arm: each body has a visual; a capsule to each child joint becomes a
+      // cylinder from the body's origin to that joint (and two spheres).
+      const double r = o.shapes.link_radius;
+      for (int i = m.n_base; i < m.nv; ++i) {
+        const urdf::LinkConstSharedPtr l = u->getLink(m.body_names[i]);
+        ASSERT_TRUE(l) << label << " " << m.body_names[i];
+        EXPECT_FALSE(l->visual_array.empty()) << label << ": link " << l->name << " has no visual";
+        for (int c = 0; c < m.nv; ++c) {
+          if (m.parent[c] != i || m.joint_placement[c].p.norm() < r) continue;
+          const Vec3 to = m.joint_placement[c].p;
+          bool found = false;
+          for (const urdf::VisualSharedPtr& v : l->visual_array) {
+            if (v->geometry->type != urdf::Geometry::CYLINDER) continue;
+            const auto& cyl = static_cast<const urdf::Cylinder&>(*v->geometry);
+            const SE3 X = fromUrdf(v->origin);
+            const Vec3 a = X.act(Vec3(0, 0, -cyl.length / 2)), b = X.act(Vec3(0, 0, cyl.length / 2));
+            found = found || (std::abs(cyl.radius - r) < 1e-12 &&
+                              std::min(a.norm() + (b - to).norm(), b.norm() + (a - to).norm()) < 1e-9);
+          }
+          EXPECT_TRUE(found) << label << ": no cylinder from " << l->name << " to joint " << m.joint_names[c];
+        }
+      }
+      // Every visual has a colour rviz can show.
+      std::vector<urdf::LinkSharedPtr> links;
+      u->getLinks(links);
+      std::size_t n_visuals = 0;
+      for (const auto& l : links)
+        for (const urdf::VisualSharedPtr& v : l->visual_array) {
+          ++n_visuals;
+          ASSERT_TRUE(v->material) << label << " " << l->name;
+          EXPECT_GT(v->material->color.a, 0.0) << label << " " << l->name;
+        }
+      if (m.wheels.empty()) continue;
+      // With wheels: the chassis carries the shell, the pedestal and the wheels with
+      // their rollers, one visual per MJCF geom (a capsule: three; the floor: none).
+      const std::string mjcf = exportMjcfMecanum(m, o.shapes);
+      std::size_t expected = 0;
+      for (std::size_t k = mjcf.find("<geom", mjcf.find("<worldbody>")); k != std::string::npos;
+           k = mjcf.find("<geom", k + 1)) {
+        const std::string g = mjcf.substr(k, mjcf.find('>', k) - k);
+        if (g.find("type=\"plane\"") != std::string::npos) continue;
+        const bool capsule = g.find("type=\"capsule\"") != std::string::npos || g.find("class=\"roller\"") != std::string::npos;
+        expected += capsule ? 3 : 1;
+      }
+      EXPECT_EQ(n_visuals, expected) << label;
+      EXPECT_GE(u->getLink(m.body_names[Model::kChassisBody])->visual_array.size(), 1 + m.wheels.size()) << label;
+    }
+  }
+}
+
+TEST(ExportUrdfForRos, WithoutVisualsOnlyTheKinematicsAndInertiasAreWritten) {
+  const Model m = loadDefaultRobot();
+  UrdfOptions o;
+  o.visuals = false;
+  const std::string text = exportUrdfWith(m, o);
+  EXPECT_EQ(text.find("<visual>"), std::string::npos);
+  EXPECT_EQ(text.find("<material"), std::string::npos);
+  expectSameRobot(m, loadRobotUrdf(text, "no visuals"), "no visuals");
+}
+
+TEST(ExportUrdfForRos, FloatingBaseNeedsAMobileBase) {
+  const Model arm = armOnly(loadDefaultRobot());
+  try {
+    (void)exportUrdfWith(arm, floatingBase());
+    FAIL() << "a fixed-base arm exported with a floating base";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("floating base"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExportUrdfForRos, FloatingBaseEscapesNames) {
+  ModelBuilder b("R&D \"arm\"", "built in code");
+  b.addPlanarBase(0.3, "chassis<1>");
+  b.addInertia(Model::kChassisBody, {50.0, Vec3::Zero(), Vec3(2, 3, 4).asDiagonal()});
+  JointLimits l;
+  l.q_min = -1;
+  l.q_max = 1;
+  const int a = b.addJoint("joint<1>", "link&1", Model::kChassisBody, SE3(Mat3::Identity(), Vec3(0, 0, 0.2)),
+                           JointType::Revolute, Vec3::UnitZ(), l);
+  b.addInertia(a, {1.0, Vec3(0, 0, 0.1), Vec3(0.01, 0.01, 0.01).asDiagonal()});
+  b.addFrame("tip 'A'", a, SE3(Mat3::Identity(), Vec3(0, 0, 0.3)));
+  b.setSpecialFrames("", "tip 'A'", "tip 'A'");
+  const Model m = b.build();
+  const std::string text = exportUrdfWith(m, floatingBase());
+  ASSERT_TRUE(checkXml(text).ok) << checkXml(text).error;
+  const urdf::ModelInterfaceSharedPtr u = parsed(text);
+  ASSERT_TRUE(u);
+  EXPECT_EQ(u->getName(), m.name);
+  EXPECT_EQ(u->getRoot()->name, "chassis<1>");
+  ASSERT_TRUE(u->getLink("link&1"));
+  EXPECT_FALSE(u->getLink("link&1")->visual_array.empty());
+  EXPECT_TRUE(u->getJoint("joint<1>"));
+  EXPECT_TRUE(u->getLink("tip 'A'"));
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 <!-- The simulated robot with the whole-body controller (docs/ros.md):
-     roslaunch omniwbc_ros sim.launch [scenario:=FILE] [variant:=NAME] -->
+     roslaunch omniwbc_ros sim.launch [scenario:=FILE] [variant:=NAME] [rviz:=true] -->
 <launch>
   <arg name="scenario" default="$(env OMNIWBC_SOURCE_DIR)/scenarios/thesis/whole_body.yaml"/>
   <arg name="variant" default=""/>
@@ -7,6 +7,7 @@
   <arg name="rotational_stiffness" default="-1"/>
   <arg name="use_sim_time" default="true"/>
   <arg name="safety" default="true"/>
+  <arg name="rviz" default="false"/>
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="omniwbc_ros" type="omniwbc_sim" name="omniwbc_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
@@ -20,10 +21,24 @@
     <param name="translational_stiffness" value="$(arg translational_stiffness)"/>
     <param name="rotational_stiffness" value="$(arg rotational_stiffness)"/>
     <remap from="omniwbc_controller/speed_scaling" to="omniwbc_safety/speed_scaling" if="$(arg safety)"/>
+    <remap from="omniwbc_controller/speed_limit" to="omniwbc_safety/speed_limit" if="$(arg safety)"/>
+    <param name="speed_scaling_timeout" value="0.5" if="$(arg safety)"/>
   </node>
   <node pkg="omniwbc_ros" type="omniwbc_safety" name="omniwbc_safety" output="screen" if="$(arg safety)">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="variant" value="$(arg variant)"/>
     <remap from="controller_state" to="omniwbc_controller/state"/>
   </node>
+  <!-- What rviz shows: the scenario's robot as URDF, rooted at the chassis (the sim's
+       odom -> chassis TF places it), its links' TF from the joint states. -->
+  <arg name="omniwbc_cli" value="$(find omniwbc_ros)/bin/omniwbc export urdf --floating-base --scenario $(arg scenario)"/>
+  <param name="robot_description" command="$(arg omniwbc_cli)" if="$(eval variant == '')"/>
+  <param name="robot_description" command="$(arg omniwbc_cli) --variant $(arg variant)" unless="$(eval variant == '')"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <!-- 100 Hz, as the sim's odom -> chassis: a lookup between two samples of a
+         moving arm interpolates over 10 ms (sim_tf measured 2 mm on the moving tool;
+         1 kHz gives 0.1 mm but takes a quarter of a core here). -->
+    <param name="publish_frequency" value="100"/>
+  </node>
+  <node pkg="rviz" type="rviz" name="rviz" args="-d $(find omniwbc_ros)/rviz/omniwbc.rviz" if="$(arg rviz)"/>
 </launch>

@@ -38,6 +38,22 @@ geometry_msgs::Transform toTransform(const Vec3& p, const Eigen::Quaterniond& q)
 
 Vec3 toVec3(const geometry_msgs::Point& p) { return {p.x, p.y, p.z}; }
 
+geometry_msgs::Point toPoint(const Vec3& p) {
+  geometry_msgs::Point m;
+  m.x = p.x();
+  m.y = p.y();
+  m.z = p.z();
+  return m;
+}
+
+geometry_msgs::Vector3 toVector3(const Vec3& v) {
+  geometry_msgs::Vector3 m;
+  m.x = v.x();
+  m.y = v.y();
+  m.z = v.z();
+  return m;
+}
+
 Eigen::Quaterniond toQuaternion(const geometry_msgs::Quaternion& q) {
   Eigen::Quaterniond e(q.w, q.x, q.y, q.z);
   const double n = e.norm();

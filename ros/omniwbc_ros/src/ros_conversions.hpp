@@ -9,6 +9,7 @@
 #include <ros/time.h>
 #include <sensor_msgs/JointState.h>
 #include <geometry_msgs/Transform.h>
+#include <geometry_msgs/Vector3.h>
 #include <ros/node_handle.h>
 
 #include "omniwbc/control/pose_error.hpp"
@@ -21,6 +22,8 @@ geometry_msgs::Pose toPose(const Vec3& p, const Eigen::Quaterniond& q);
 geometry_msgs::Pose toPose(const SE3& X);
 geometry_msgs::Transform toTransform(const Vec3& p, const Eigen::Quaterniond& q);
 Vec3 toVec3(const geometry_msgs::Point& p);
+geometry_msgs::Point toPoint(const Vec3& p);
+geometry_msgs::Vector3 toVector3(const Vec3& v);
 /// Normalised; identity for a zero quaternion (the caller checks finiteness).
 Eigen::Quaterniond toQuaternion(const geometry_msgs::Quaternion& q);
 /// Yaw of a rotation about z (the planar base's phi).

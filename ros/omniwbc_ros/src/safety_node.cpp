@@ -2,7 +2,10 @@
 // the thesis' service made general: Algorithm 1 of omniwbc::SafeMotionUnit.
 // in:  joint_states, odom (the robot's state), ~persons (geometry_msgs/PoseArray
 //      in S), the controller's ~state (its nominal desired twist)
-// out: ~speed_scaling (std_msgs/Float64, for the controller's time law)
+// out: ~speed_scaling (std_msgs/Float64, for the controller's time law),
+//      ~speed_limit (std_msgs/Float64, the hard cap while a person is within a
+//      POI's threshold), ~state (omniwbc_msgs/SafetyState: per POI the limits
+//      and the speed the robot reached), ~markers (visualization_msgs/MarkerArray)
 // srv: ~check (omniwbc_msgs/CheckSafety: one request, answered per POI)
 // People older than ~persons_timeout are forgotten; no state or a bad one
 // gives scaling 0 (stop), the unit's documented answer to bad input.
@@ -15,14 +18,19 @@
 #include <nav_msgs/Odometry.h>
 #include <omniwbc_msgs/CheckSafety.h>
 #include <omniwbc_msgs/ControllerState.h>
+#include <omniwbc_msgs/SafetyState.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
 #include <std_msgs/Float64.h>
+#include <visualization_msgs/MarkerArray.h>
 
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
 #include "omniwbc/safety/safe_motion_unit.hpp"
 #include "omniwbc/safety/safety_setup.hpp"
 #include "ros_conversions.hpp"
+#include "safety_markers.hpp"
 
 namespace omniwbc::ros_adapter {
 namespace {
@@ -46,12 +54,22 @@ class SafetyNode {
     unit_ = std::make_unique<SafeMotionUnit>(model_, setup.pois, setup.curves, setup.config);
     response_ = unit_->makeResponse();
     robot_.emplace(m, "omniwbc_safety");
+    data_ = std::make_unique<Data>(m);
+    J_ = Matrix6X::Zero(6, m.nv);
+    sizeState(unit_->pois().size());
     pnh_.param("persons_timeout", persons_timeout_, 1.0);
+    pnh_.param("markers_every", markers_every_, 10);
+    pnh_.param<std::string>("world_frame", world_frame_, "odom");
+    if (!(persons_timeout_ > 0) || markers_every_ < 1)
+      throw Error("omniwbc_safety", "~persons_timeout must be positive and ~markers_every at least 1");
     js_sub_ = nh_.subscribe("joint_states", 10, &SafetyNode::jointStates, this);
     odom_sub_ = nh_.subscribe("odom", 10, &SafetyNode::odometry, this);
     persons_sub_ = pnh_.subscribe("persons", 1, &SafetyNode::persons, this);
     state_sub_ = nh_.subscribe("controller_state", 1, &SafetyNode::controllerState, this);
     scaling_pub_ = pnh_.advertise<std_msgs::Float64>("speed_scaling", 1);
+    limit_pub_ = pnh_.advertise<std_msgs::Float64>("speed_limit", 1);
+    state_pub_ = pnh_.advertise<omniwbc_msgs::SafetyState>("state", 10);
+    markers_pub_ = pnh_.advertise<visualization_msgs::MarkerArray>("markers", 1);
     check_srv_ = pnh_.advertiseService("check", &SafetyNode::check, this);
     ROS_INFO("omniwbc_safety: %zu points of interest, threshold %.2f m, look-ahead %.2f m", setup.pois.size(),
              setup.config.distance_threshold, setup.config.lookahead());
@@ -68,19 +86,106 @@ class SafetyNode {
     last_persons_ = ros::WallTime::now();
   }
 
-  /// Every controller state: Algorithm 1 on its nominal twist, s to the controller.
+  /// Every controller state: Algorithm 1 on its nominal twist; s (and the hard
+  /// cap within a threshold) to the controller, the state and the markers out.
   void controllerState(const omniwbc_msgs::ControllerState& s) {
-    std_msgs::Float64 out;
-    out.data = 0.0;  // no robot state yet, a bad last message, or bad input: stop
+    std_msgs::Float64 scaling, limit;
+    scaling.data = 0.0;  // no robot state yet, a bad last message, or bad input: stop
+    limit.data = 0.0;
+    bool evaluated = false;
     if (robot_->valid()) {
       request_.q = robot_->q();
       for (int i = 0; i < 6; ++i) request_.twist[i] = s.desired_twist[static_cast<std::size_t>(i)];
-      request_.moving = moving_;
+      // With a posture that moves the base along: the base rates it asks for (NaN: none).
+      for (int i = 0; i < 3; ++i) request_.base_rates[i] = s.base_reference_rate[static_cast<std::size_t>(i)];
+      // The bodies the controller moves now (its mode can switch at run time).
+      request_.moving = s.mode == "base" ? Bodies::Base : s.mode == "arm" ? Bodies::Arm : moving_;
       const bool fresh = (ros::WallTime::now() - last_persons_).toSec() <= persons_timeout_;
       request_.humans = fresh ? humans_ : Eigen::Matrix3Xd(3, 0);
-      if (unit_->evaluate(request_, response_) == Status::Ok) out.data = response_.scaling;
+      evaluated = unit_->evaluate(request_, response_) == Status::Ok;
+      if (evaluated) {
+        scaling.data = response_.scaling;
+        limit.data = hardLimit();
+      }
     }
-    scaling_pub_.publish(out);
+    scaling_pub_.publish(scaling);
+    limit_pub_.publish(limit);
+    if (!evaluated) {
+      state_.status = robot_->valid() ? toString(response_.status) : "no valid robot state";
+      state_.scaling = scaling.data;
+      state_.speed_limit = limit.data;
+      state_.header.stamp = ros::Time::now();
+      state_pub_.publish(state_);
+      return;
+    }
+    publishState(scaling.data, limit.data);
+    if (++evaluations_ % markers_every_ == 0) publishMarkers();
+  }
+
+  /// Within the threshold the limit is hard (the simulator's clampWithinThreshold):
+  /// the clock may not run faster than s while a person is that near a limiting POI.
+  double hardLimit() const {
+    for (const PoiReport& r : response_.pois)
+      if (r.within_threshold && r.scaling < 1.0) return response_.scaling;
+    return 1.0;
+  }
+
+  void sizeState(std::size_t n) {
+    state_.header.frame_id = world_frame_;
+    state_.poi_names.clear();
+    for (const PointOfInterest& p : unit_->pois()) state_.poi_names.push_back(p.name);
+    state_.reflected_mass.assign(n, 0.0);
+    state_.v_safe.assign(n, 0.0);
+    state_.v_desired.assign(n, 0.0);
+    state_.v_achieved.assign(n, 0.0);
+    state_.distance.assign(n, 0.0);
+    state_.active.assign(n, false);
+    state_.within_threshold.assign(n, false);
+    state_.position.assign(n, geometry_msgs::Point());
+    state_.velocity.assign(n, geometry_msgs::Vector3());
+    state_.direction.assign(n, geometry_msgs::Vector3());
+  }
+
+  /// The unit's answer and, per POI, the speed along u the measured state gives.
+  void publishState(double scaling, double limit) {
+    const Model& m = *model_;
+    const bool kin = forwardKinematics(m, *data_, robot_->q()) == Status::Ok;
+    state_.header.stamp = ros::Time::now();
+    state_.header.frame_id = world_frame_;
+    state_.scaling = scaling;
+    state_.speed_limit = limit;
+    state_.status = toString(response_.status);
+    state_.limiting_poi = response_.limiting_poi;
+    state_.persons = static_cast<std::uint32_t>(request_.humans.cols());
+    for (std::size_t i = 0; i < response_.pois.size(); ++i) {
+      const PoiReport& r = response_.pois[i];
+      const PointOfInterest& p = unit_->pois()[i];
+      Vec3 v = Vec3::Zero();
+      if (kin && pointJacobian(m, *data_, p.body, p.point, J_) == Status::Ok) v = J_.topRows<3>() * robot_->qd();
+      if (!v.allFinite()) v.setZero();
+      state_.reflected_mass[i] = r.reflected_mass;
+      state_.v_safe[i] = std::isfinite(r.v_safe) ? r.v_safe : -1.0;
+      state_.v_desired[i] = r.v_u;
+      state_.v_achieved[i] = std::abs(v.dot(r.direction));
+      state_.distance[i] = std::isfinite(r.distance) ? r.distance : -1.0;
+      state_.active[i] = r.active;
+      state_.within_threshold[i] = r.within_threshold;
+      state_.position[i] = toPoint(r.position);
+      state_.velocity[i] = toVector3(v);
+      state_.direction[i] = toVector3(r.direction);
+    }
+    state_pub_.publish(state_);
+  }
+
+  void publishMarkers() {
+    MarkerInput in;
+    in.frame = world_frame_;
+    in.stamp = state_.header.stamp;
+    in.threshold = unit_->config().distance_threshold;
+    in.lookahead = unit_->config().lookahead();
+    in.state = &state_;
+    in.humans = &request_.humans;
+    markers_pub_.publish(safetyMarkers(in));
   }
 
   bool check(omniwbc_msgs::CheckSafety::Request& req, omniwbc_msgs::CheckSafety::Response& res) {
@@ -129,8 +234,14 @@ class SafetyNode {
   ros::WallTime last_persons_;
   double persons_timeout_ = 1.0;
   std::optional<RobotStateInput> robot_;
+  std::unique_ptr<Data> data_;
+  Matrix6X J_;
+  omniwbc_msgs::SafetyState state_;
+  int markers_every_ = 10;
+  long evaluations_ = 0;
+  std::string world_frame_;
   ros::Subscriber js_sub_, odom_sub_, persons_sub_, state_sub_;
-  ros::Publisher scaling_pub_;
+  ros::Publisher scaling_pub_, limit_pub_, state_pub_, markers_pub_;
   ros::ServiceServer check_srv_;
 };
 

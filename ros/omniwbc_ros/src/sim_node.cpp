@@ -1,14 +1,24 @@
-// omniwbc_sim: the built-in plant as the robot, in real time (docs/ros.md).
-// It publishes what a real RB-KAIROS+ with a torque-controlled arm publishes
-// and takes the same commands:
-// out: /joint_states (the arm joints), odom (nav_msgs/Odometry, the base pose
-//      in S and its twist in V), /tf (odom -> chassis), /clock (use_sim_time),
-//      ~tool_pose (geometry_msgs/PoseStamped, the true tool pose: for tests)
+// omniwbc_sim: a simulated RB-KAIROS+ in real time (docs/ros.md), on the
+// library's Engine: the built-in plant (~engine builtin, the default) or
+// MuJoCo with mecanum rollers (~engine mujoco, as `omniwbc sim --engine
+// mujoco`, with the scenario's mujoco section). It publishes what the real
+// robot with a torque-controlled arm publishes and takes the same commands:
+// out: joint_states (the arm joints: position, velocity, applied torque), odom
+//      (nav_msgs/Odometry: the base pose in S, its twist in V; from the
+//      engine's sensed state, i.e. MuJoCo's wheel odometry with
+//      mujoco.base_pose: odometry), /tf (odom -> chassis), /clock
+//      (use_sim_time), ~tool_pose (geometry_msgs/PoseStamped: the true tool
+//      pose, the model's kinematics of the true q: for tests), with MuJoCo
+//      ~mujoco_tool_pose (the tool's site in MuJoCo's world)
 // in:  arm_effort_command (std_msgs/Float64MultiArray), cmd_vel (geometry_msgs/Twist in V)
 // srv: ~apply_wrench (omniwbc_msgs/ApplyWrench: a push), ~publish_odometry
 //      (std_srvs/SetBool: stop or restart the odometry, to test a watchdog)
-// The base follows cmd_vel through the plant's velocity loop and stops when no
-// command came for ~command_timeout (the base controller's own watchdog).
+// The base follows cmd_vel as each engine takes it (the Plant's velocity loop
+// on the rates in S; MuJoCo's wheel servos on the wheel speeds of eq. 2.30)
+// and stops when no command came for ~command_timeout (the base controller's
+// own watchdog). An engine fault (divergence, a MuJoCo error or bad-state
+// warning) is logged with ROS_ERROR and stops the robot's outputs (the
+// controller's watchdog then holds the arm); /clock runs on.
 #include <cmath>
 
 #include <geometry_msgs/PoseStamped.h>
@@ -26,11 +36,18 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
-#include "omniwbc/sim/plant.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
 #include "ros_conversions.hpp"
+#include "sim_engine.hpp"
 
 namespace omniwbc::ros_adapter {
 namespace {
+
+bool allFinite(const std::vector<double>& v) {
+  for (const double x : v)
+    if (!std::isfinite(x)) return false;
+  return true;
+}
 
 class SimNode {
  public:
@@ -38,12 +55,17 @@ class SimNode {
     const Scenario sc = loadScenarioParam(pnh_);
     model_ = sc.model;
     const Model& m = *model_;
-    PlantConfig pc = sc.plant;
-    plant_ = std::make_unique<Plant>(model_, pc);
-    if (plant_->reset(sc.q0, sc.qd0) != Status::Ok) throw Error(sc.source, "the plant refused the start state");
+    std::string kind;
+    pnh_.param<std::string>("engine", kind, "builtin");
+    sim_ = std::make_unique<SimEngine>(kind, sc);
+    dt_ = sc.plant.dt;
+    if (const Status s = sim_->engine().reset(sc.q0, sc.qd0); s != Status::Ok)
+      throw Error(sc.source, std::string("the ") + sim_->engine().name() + " engine refused the start state (" +
+                                 toString(s) + ") " + sim_->engine().faultMessage());
     data_ = std::make_unique<Data>(m);
     tau_ = Eigen::VectorXd::Zero(m.nv);
     tau_ext_ = Eigen::VectorXd::Zero(m.nv);
+    wheel_speeds_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.wheels.size()));
     pnh_.param("command_timeout", command_timeout_, 0.1);
     pnh_.param("odometry_every", odom_every_, 1);
     pnh_.param("tf_every", tf_every_, 10);
@@ -59,16 +81,21 @@ class SimNode {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odom", 10);
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     tool_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("tool_pose", 10);
+    if (sim_->isMujoco()) engine_tool_pub_ = pnh_.advertise<geometry_msgs::PoseStamped>("mujoco_tool_pose", 10);
     effort_sub_ = nh_.subscribe("arm_effort_command", 1, &SimNode::effort, this, ros::TransportHints().tcpNoDelay());
     cmd_vel_sub_ = nh_.subscribe("cmd_vel", 1, &SimNode::cmdVel, this, ros::TransportHints().tcpNoDelay());
     wrench_srv_ = pnh_.advertiseService("apply_wrench", &SimNode::applyWrench, this);
     odom_srv_ = pnh_.advertiseService("publish_odometry", &SimNode::publishOdometry, this);
+    checkWarnings();
     publish();
-    timer_ = nh_.createSteadyTimer(ros::WallDuration(pc.dt), &SimNode::step, this);
-    ROS_INFO("omniwbc_sim: %s from %s, dt %.4f s, in real time", m.name.c_str(), sc.source.c_str(), pc.dt);
+    timer_ = nh_.createSteadyTimer(ros::WallDuration(dt_), &SimNode::step, this);
+    ROS_INFO("omniwbc_sim: %s from %s on the %s engine, dt %.4f s, in real time", m.name.c_str(), sc.source.c_str(),
+             sim_->engine().name(), dt_);
   }
 
  private:
+  double time() const { return static_cast<double>(steps_) * dt_; }
+
   void effort(const std_msgs::Float64MultiArray& e) {
     const Model& m = *model_;
     if (static_cast<int>(e.data.size()) != m.armDofs()) {
@@ -101,17 +128,16 @@ class SimNode {
       }
       point = toVec3(req.point);
     }
-    wrench_body_ = body;
-    wrench_point_ = point;
-    wrench_ << req.wrench.force.x, req.wrench.force.y, req.wrench.force.z, req.wrench.torque.x, req.wrench.torque.y,
+    Vec6 w;
+    w << req.wrench.force.x, req.wrench.force.y, req.wrench.force.z, req.wrench.torque.x, req.wrench.torque.y,
         req.wrench.torque.z;
-    if (!wrench_.allFinite() || !(req.duration >= 0)) {
-      wrench_.setZero();
+    if (!w.allFinite() || !point.allFinite() || !(req.duration >= 0)) {
       res.success = false;
-      res.message = "non-finite wrench or negative duration";
+      res.message = "non-finite wrench or point, or negative duration";
       return true;
     }
-    wrench_end_ = plant_->time() + req.duration;
+    push_ = AppliedWrench{body, point, w};
+    push_end_ = time() + req.duration;
     res.success = true;
     res.message = "ok";
     return true;
@@ -126,53 +152,102 @@ class SimNode {
 
   void step(const ros::SteadyTimerEvent&) {
     const Model& m = *model_;
+    Engine& engine = sim_->engine();
+    // After an engine fault the robot is stopped for good: the time runs, no
+    // state is published.
+    if (!fault_.empty()) {
+      ROS_ERROR_THROTTLE(5.0, "omniwbc_sim: stopped after the engine fault: %s", fault_.c_str());
+      ++steps_;
+      publishClock();
+      return;
+    }
     // The robot waits at its start state (brakes on) until the first arm
     // command: the time runs, the state does not move.
     if (!commanded_) {
+      ++steps_;
       publish();
       return;
     }
-    // Base rates in S from the twist in V; zero after the command timeout.
-    const double phi = plant_->q()[2];
-    Eigen::Vector3d rates = Eigen::Vector3d::Zero();
-    if ((ros::WallTime::now() - last_cmd_).toSec() <= command_timeout_)
-      rates << std::cos(phi) * twist_V_[0] - std::sin(phi) * twist_V_[1],
-          std::sin(phi) * twist_V_[0] + std::cos(phi) * twist_V_[1], twist_V_[2];
+    // The base command in V: rates in S for the Plant's base loop, wheel
+    // speeds (eq. 2.30) for MuJoCo's wheel servos; zero after the timeout.
+    Eigen::Vector3d twist = Eigen::Vector3d::Zero();
+    if ((ros::WallTime::now() - last_cmd_).toSec() <= command_timeout_) twist = twist_V_;
+    const Eigen::Vector3d rates = baseRatesFromBodyTwist(engine.q()[2], twist);
+    if (wheelSpeedsFromBodyTwist(m, twist, wheel_speeds_) != Status::Ok) wheel_speeds_.setZero();
+    // The push: J^T F on the model's truth for the Plant, the wrench itself
+    // for MuJoCo's bodies.
     tau_ext_.setZero();
-    if (plant_->time() < wrench_end_ && forwardKinematics(m, *data_, plant_->q()) == Status::Ok &&
-        wrenchTorques(m, *data_, wrench_body_, wrench_point_, wrench_, tau_ext_) != Status::Ok)
-      tau_ext_.setZero();
-    if (plant_->step(tau_, rates, tau_ext_) != Status::Ok) {
-      ROS_ERROR_THROTTLE(1.0, "omniwbc_sim: the plant diverged at t = %.3f s; holding", plant_->time());
+    std::size_t n_push = 0;
+    if (time() < push_end_) {
+      n_push = 1;
+      if (forwardKinematics(m, *data_, engine.q()) != Status::Ok ||
+          wrenchTorques(m, *data_, push_.body, push_.point, push_.wrench, tau_ext_) != Status::Ok)
+        tau_ext_.setZero();
+    }
+    const EngineInput in{tau_, rates, wheel_speeds_, tau_ext_, &push_, n_push};
+    const Status s = engine.step(in);
+    ++steps_;
+    checkWarnings();
+    if (s != Status::Ok) {
+      fail(std::string("the ") + engine.name() + " engine failed at t = " + std::to_string(time()) + " s (" +
+           toString(s) + ")" + (engine.faultMessage().empty() ? "" : ": " + engine.faultMessage()));
+      publishClock();
       return;
     }
     publish();
   }
 
+  void fail(const std::string& why) {
+    fault_ = why;
+    ROS_ERROR("omniwbc_sim: %s; the robot stops publishing its state", why.c_str());
+  }
+
+  void checkWarnings() {
+    std::string text;
+    if (const long n = sim_->newWarnings(text); n > 0)
+      ROS_ERROR_THROTTLE(1.0, "omniwbc_sim: MuJoCo warning (%ld new): %s", n, text.c_str());
+  }
+
+  void publishClock() {
+    rosgraph_msgs::Clock c;
+    c.clock = ros::Time(time());
+    clock_pub_.publish(c);
+  }
+
   void publish() {
     const Model& m = *model_;
-    const Eigen::VectorXd& q = plant_->q();
-    const Eigen::VectorXd& qd = plant_->qd();
-    const ros::Time stamp(plant_->time());
-    rosgraph_msgs::Clock c;
-    c.clock = stamp;
-    clock_pub_.publish(c);
+    const Engine& engine = sim_->engine();
+    const Eigen::VectorXd& q = engine.sensedQ();
+    const Eigen::VectorXd& qd = engine.sensedQd();
+    sim_->appliedArmTorques(torques_);
+    // Never a NaN on a topic: a non-finite state is an engine fault.
+    if (!q.allFinite() || !qd.allFinite() || !engine.q().allFinite() || !allFinite(torques_)) {
+      fail(std::string("the ") + engine.name() + " engine gave a non-finite state at t = " + std::to_string(time()) +
+           " s");
+      publishClock();
+      return;
+    }
+    const ros::Time stamp(time());
+    publishClock();
     js_.header.stamp = stamp;
     for (int j = 0; j < m.armDofs(); ++j) {
       js_.position[static_cast<std::size_t>(j)] = q[m.n_base + j];
       js_.velocity[static_cast<std::size_t>(j)] = qd[m.n_base + j];
-      js_.effort[static_cast<std::size_t>(j)] = plant_->appliedTorque()[m.n_base + j];
     }
+    js_.effort = torques_;
     js_pub_.publish(js_);
     const double phi = q[2];
     const Eigen::Quaterniond yaw(Eigen::AngleAxisd(phi, Vec3::UnitZ()));
     ++count_;
     if (odometry_on_ && count_ % odom_every_ == 0) {
+      // The twist in V: the base rates in S (MuJoCo: the chassis' measured
+      // velocity, the angular rate about the world's z) rotated by -phi.
+      const Eigen::Vector3d v = bodyTwistFromBaseRates(phi, qd.head<3>());
       odom_.header.stamp = stamp;
       odom_.pose.pose = toPose(Vec3(q[0], q[1], 0.0), yaw);
-      odom_.twist.twist.linear.x = std::cos(phi) * qd[0] + std::sin(phi) * qd[1];  // in V
-      odom_.twist.twist.linear.y = -std::sin(phi) * qd[0] + std::cos(phi) * qd[1];
-      odom_.twist.twist.angular.z = qd[2];
+      odom_.twist.twist.linear.x = v[0];
+      odom_.twist.twist.linear.y = v[1];
+      odom_.twist.twist.angular.z = v[2];
       odom_pub_.publish(odom_);
     }
     if (count_ % tf_every_ == 0) {
@@ -182,33 +257,41 @@ class SimNode {
       t.child_frame_id = odom_.child_frame_id;
       t.transform = toTransform(Vec3(q[0], q[1], m.base_height), yaw);
       tf_.sendTransform(t);
-      if (forwardKinematics(m, *data_, q) == Status::Ok) {
-        geometry_msgs::PoseStamped p;
-        p.header.stamp = stamp;
-        p.header.frame_id = "odom";
+      geometry_msgs::PoseStamped p;
+      p.header.stamp = stamp;
+      p.header.frame_id = "odom";
+      if (forwardKinematics(m, *data_, engine.q()) == Status::Ok) {
         p.pose = toPose(data_->oMf[static_cast<std::size_t>(m.tool_frame)]);
         tool_pub_.publish(p);
+      }
+      SE3 X;
+      if (sim_->enginePose(m.tool_frame, X) && X.p.allFinite() && X.R.allFinite()) {
+        p.pose = toPose(X);
+        engine_tool_pub_.publish(p);
       }
     }
   }
 
   ros::NodeHandle nh_, pnh_;
   ModelPtr model_;
-  std::unique_ptr<Plant> plant_;
+  std::unique_ptr<SimEngine> sim_;
   std::unique_ptr<Data> data_;
-  Eigen::VectorXd tau_, tau_ext_;
+  double dt_ = 1e-3;
+  long steps_ = 0;
+  Eigen::VectorXd tau_, tau_ext_, wheel_speeds_;
+  std::vector<double> torques_;
   Eigen::Vector3d twist_V_ = Eigen::Vector3d::Zero();
   ros::WallTime last_cmd_;
   double command_timeout_ = 0.1;
-  int wrench_body_ = 0, odom_every_ = 1, tf_every_ = 10;
-  Vec3 wrench_point_ = Vec3::Zero();
-  Vec6 wrench_ = Vec6::Zero();
-  double wrench_end_ = -1;
+  int odom_every_ = 1, tf_every_ = 10;
+  AppliedWrench push_;
+  double push_end_ = -1;
   bool odometry_on_ = true, commanded_ = false;
+  std::string fault_;
   long count_ = 0;
   sensor_msgs::JointState js_;
   nav_msgs::Odometry odom_;
-  ros::Publisher js_pub_, odom_pub_, clock_pub_, tool_pub_;
+  ros::Publisher js_pub_, odom_pub_, clock_pub_, tool_pub_, engine_tool_pub_;
   ros::Subscriber effort_sub_, cmd_vel_sub_;
   ros::ServiceServer wrench_srv_, odom_srv_;
   ros::SteadyTimer timer_;
@@ -220,8 +303,11 @@ class SimNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "omniwbc_sim");
+  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
+  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
+  ros::NodeHandle nh;
   try {
-    omniwbc::ros_adapter::SimNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    omniwbc::ros_adapter::SimNode node{nh, ros::NodeHandle("~")};
     ros::spin();
   } catch (const omniwbc::Error& e) {
     ROS_FATAL("omniwbc_sim: %s", e.what());

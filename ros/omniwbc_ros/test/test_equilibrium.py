@@ -15,6 +15,7 @@ from omniwbc_ros_testing import CTL, SIM, Latest, distance, wait_until_running
 class Equilibrium(unittest.TestCase):
     def test_reaches_a_pose_1_m_away(self):
         tool = Latest(SIM + "/tool_pose", PoseStamped)
+        mujoco_tool = Latest(SIM + "/mujoco_tool_pose", PoseStamped)  # with ~engine mujoco only
         start = wait_until_running()
         goal = PoseStamped()
         goal.header.frame_id = "odom"
@@ -38,6 +39,10 @@ class Equilibrium(unittest.TestCase):
         if reached is not None and (rospy.Time.now() - t0).to_sec() - reached < 1.0:
             reached = None  # within 1 mm at the end but not for 1 s
         err = distance(tool.msg.pose.position, goal.pose.position)
+        rospy.loginfo("error at the end %.2e m (t = %.2f s)", err, (rospy.Time.now() - t0).to_sec())
+        if mujoco_tool.msg is not None:  # MuJoCo's own tool site: with the chassis' settled height and tilt
+            rospy.loginfo("error of MuJoCo's tool site %.2e m",
+                          distance(mujoco_tool.msg.pose.position, goal.pose.position))
         self.assertIsNotNone(reached, f"not within 1 mm for 1 s (error now {err:.4f} m)")
         self.assertLessEqual(reached, 10.0, "within 1 mm only after 10 s of simulated time")
         rospy.loginfo("reached the pose 1 m away within 1 mm after %.2f s", reached)

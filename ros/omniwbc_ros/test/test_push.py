@@ -4,6 +4,7 @@
 at the start pose the arm of whole_body_push.yaml holds it without reaching a
 torque limit (100 N there reaches the limits and makes the base yaw: the
 library shows the same without ROS)."""
+import time
 import unittest
 
 import rospy
@@ -32,11 +33,14 @@ class Push(unittest.TestCase):
         rospy.sleep(3.0)  # settle under the push
         samples = []
         t0 = rospy.Time.now()
+        w0 = time.time()
         while (rospy.Time.now() - t0).to_sec() < 1.5:
             samples.append(tool.msg.pose.position.y - y0)
             rospy.sleep(0.01)
+        rtf = (rospy.Time.now() - t0).to_sec() / (time.time() - w0)
         deflection = sum(samples) / len(samples)
-        rospy.loginfo("deflection %.4f m, F/K %.4f m", deflection, F / K)
+        rospy.loginfo("deflection %.4f m (%.4f to %.4f), F/K %.4f m; simulated/wall time %.2f",
+                      deflection, min(samples), max(samples), F / K, rtf)
         self.assertAlmostEqual(deflection, F / K, delta=0.1 * F / K)
         rospy.sleep(3.0)  # the push has ended: back on the set point
         self.assertLess(abs(tool.msg.pose.position.y - y0), 0.005)

@@ -1,17 +1,21 @@
 #!/usr/bin/python3
 """A person 0.6 m from the tool while the controller takes it 1 m along x: the
 safety node's scaling drops below 1 and the tool moves slower than the path's
-nominal speed; the ~check service answers per POI."""
+nominal speed. A person 1 m from the tool while the robot moves towards them:
+every POI's achieved speed (from the measured state) stays under its curve, and
+the reported POI velocities match the finite differences of their positions.
+The ~check service answers per POI."""
 import copy
 import unittest
 
 import rospy
 import rostest
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped
+from omniwbc_msgs.msg import SafetyState
 from omniwbc_msgs.srv import CheckSafety, CheckSafetyRequest
 from std_msgs.msg import Float64
 
-from omniwbc_ros_testing import CTL, SIM, Latest, distance, wait_until_running
+from omniwbc_ros_testing import CTL, SIM, Latest, distance, wait_until_running, wait_until_still
 
 SAFETY = "/omniwbc_safety"
 
@@ -50,7 +54,75 @@ class Safety(unittest.TestCase):
         mean = sum(scaling) / max(1, len(scaling))
         msg = f"min scaling {low:.3f}, mean {mean:.3f}, {len(scaling)} values"
         self.assertLess(travelled, 0.95, msg)
-        self.assertGreater(travelled, 0.3, msg)
+        self.assertGreater(travelled, 0.05, msg)  # slowed, not stopped
+
+    def test_achieved_speeds_stay_under_their_curves(self):
+        wait_until_running()
+        start = wait_until_still()
+        states = []
+        rospy.Subscriber(SAFETY + "/state", SafetyState, states.append, queue_size=1000)
+        people = rospy.Publisher(SAFETY + "/persons", PoseArray, queue_size=1)
+        person = PoseArray()
+        person.header.frame_id = "odom"
+        p = Pose()
+        # The arm reaches out behind the base (-x): the person stands 1 m further
+        # out, and the whole robot moves 0.5 m towards them.
+        p.position.x = start.pose.position.x - 1.0
+        p.position.y = start.pose.position.y
+        person.poses.append(p)
+        goal = PoseStamped()
+        goal.header.frame_id = "odom"
+        goal.pose = copy.deepcopy(start.pose)
+        goal.pose.position.x -= 0.5
+        pub = rospy.Publisher(CTL + "/equilibrium_pose", PoseStamped, queue_size=1, latch=True)
+        t0 = rospy.Time.now()
+        while (rospy.Time.now() - t0).to_sec() < 0.5:  # the person is seen before the motion
+            person.header.stamp = rospy.Time.now()
+            people.publish(person)
+            rospy.sleep(0.02)
+        del states[:]
+        pub.publish(goal)
+        while (rospy.Time.now() - t0).to_sec() < 6.0:
+            person.header.stamp = rospy.Time.now()
+            people.publish(person)
+            rospy.sleep(0.02)
+        seen = [s for s in states if s.persons > 0]
+        self.assertGreater(len(seen), 100)
+        self.assertLess(min(s.scaling for s in seen), 1.0)
+        worst, where, near, at = 0.0, "", 0, (0, 0)
+        for k, s in enumerate(seen):
+            for i, name in enumerate(s.poi_names):
+                if s.within_threshold[i] and s.v_safe[i] > 0:
+                    near += 1
+                    r = s.v_achieved[i] / s.v_safe[i]
+                    if r > worst:
+                        worst, at = r, (k, i)
+                        where = f"{name} at {s.header.stamp.to_sec():.3f} s: {s.v_achieved[i]:.4f} m/s, curve {s.v_safe[i]:.4f}"
+        k, i = at
+        for s in seen[max(0, k - 8):k + 4]:  # what led there
+            rospy.loginfo("%.3f s: scaling %.3f limit %.3f, %s achieved %.3f desired %.3f safe %.3f distance %.2f",
+                          s.header.stamp.to_sec(), s.scaling, s.speed_limit, s.poi_names[i], s.v_achieved[i],
+                          s.v_desired[i], s.v_safe[i], s.distance[i])
+        rospy.loginfo("worst achieved/safe ratio %.3f (%s), %d POI samples within the threshold", worst, where, near)
+        self.assertGreater(near, 50, "no POI came within the threshold")
+        self.assertLessEqual(worst, 1.0, where)
+        # The reported (measured) POI velocity is the derivative of its position:
+        # over 0.2 s windows its integral (trapezoids on the states' stamps, which
+        # come irregularly under load) is the POI's displacement.
+        checked = 0
+        for a in range(0, len(seen) - 20, 10):
+            w = seen[a:a + 21]
+            for i in range(len(w[0].poi_names)):
+                moved = [getattr(w[-1].position[i], k) - getattr(w[0].position[i], k) for k in "xyz"]
+                integral = [sum(0.5 * (getattr(u.velocity[i], k) + getattr(v.velocity[i], k)) *
+                                (v.header.stamp - u.header.stamp).to_sec() for u, v in zip(w, w[1:])) for k in "xyz"]
+                length = sum(x * x for x in integral) ** 0.5
+                if length > 0.005:
+                    err = sum((x - y) ** 2 for x, y in zip(moved, integral)) ** 0.5
+                    self.assertLess(err, 0.15 * length + 0.002,
+                                    f"{w[0].poi_names[i]}: moved {moved}, integral of the measured velocity {integral}")
+                    checked += 1
+        self.assertGreater(checked, 10)
 
     def test_check_service_answers_per_poi(self):
         wait_until_running()

@@ -1,0 +1,248 @@
+#include "controller_adapter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "omniwbc/core/error.hpp"
+#include "omniwbc/core/text.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+
+namespace omniwbc::ros_adapter {
+
+const char* modeName(Bodies b) noexcept { return b == Bodies::Base ? "base" : b == Bodies::Arm ? "arm" : "whole"; }
+
+namespace {
+
+ControllerConfig configOf(const Scenario& sc, const ControllerParams& p) {
+  ControllerConfig cfg = sc.controller;
+  if (p.translational_stiffness >= 0) cfg.impedance.K.topLeftCorner<3, 3>() = p.translational_stiffness * Mat3::Identity();
+  if (p.rotational_stiffness >= 0) cfg.impedance.K.bottomRightCorner<3, 3>() = p.rotational_stiffness * Mat3::Identity();
+  if (!(p.rate > 0)) throw Error("omniwbc_controller", cat("~rate must be positive, not ", p.rate));
+  cfg.dt = 1.0 / p.rate;
+  return cfg;
+}
+
+void check(bool ok, const char* what) {
+  if (!ok) throw Error("omniwbc_controller", what);
+}
+
+}  // namespace
+
+ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams& params)
+    : model_(sc.model), base_cfg_(configOf(sc, params)), params_(params),
+      ctl_(sc.model, base_cfg_, params.blend_time > 0 ? params.blend_time : -1.0), robot_(*sc.model, "omniwbc_controller"),
+      fk_(*sc.model) {
+  const PathLimits& l = params.limits;
+  check(params.state_timeout > 0, "~state_timeout must be positive");
+  check(params.scaling_timeout >= 0 && params.wrench_timeout > 0, "~speed_scaling_timeout >= 0, ~wrench_timeout > 0");
+  check(params.state_every >= 1, "~state_every must be at least 1");
+  check(l.v_max > 0 && l.a_max > 0 && l.w_max > 0 && l.alpha_max > 0, "~path_*_max must be positive");
+  base_cfg_ = ctl_.active().config();  // completed: K, xi and posture gains as the scenario gives them
+  const Model& m = *model_;
+  effort_.data.assign(static_cast<std::size_t>(m.armDofs()), 0.0);
+  wheels_.data.assign(m.wheels.size(), 0.0);
+  state_.tau.assign(static_cast<std::size_t>(m.armDofs()), 0.0);
+  state_.status.reserve(64);  // the cycle then fills them without allocating
+  state_.fault.reserve(64);
+  state_.mode.reserve(16);
+  state_.header.frame_id = params.world_frame;
+}
+
+std::string ControllerAdapter::equilibrium(const geometry_msgs::PoseStamped& p) {
+  omniwbc_msgs::TrajectoryGoal g;
+  g.header = p.header;
+  g.pose = p.pose;
+  return trajectory(g);
+}
+
+std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g) {
+  const Vec3 pos = toVec3(g.pose.position);
+  const geometry_msgs::Quaternion& o = g.pose.orientation;
+  const double n = std::sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z);
+  if (!pos.allFinite() || !std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
+    return cat("a non-finite position or an orientation that is not a unit quaternion (norm ", n, ")");
+  if (!(std::isfinite(g.duration) && g.duration >= 0)) return cat("duration ", g.duration, " is not >= 0");
+  if (!g.law.empty() && g.law != "trapezoid" && g.law != "quintic")
+    return "law '" + g.law + "' is not one of: trapezoid, quintic";
+  if (!started_) return "no robot state yet";
+  PoseTrajectorySpec spec;
+  spec.p1 = pos;
+  spec.q1 = toQuaternion(o);
+  spec.duration = g.duration;
+  spec.law = g.law == "quintic" ? TimeLaw::Quintic : TimeLaw::Trapezoid;
+  spec.limits = params_.limits;
+  return startPath(spec);
+}
+
+std::string ControllerAdapter::startPath(PoseTrajectorySpec spec) {
+  // From where the set point is now, under the path limits.
+  spec.p0 = desired_.p;
+  spec.q0 = desired_.q;
+  try {
+    path_.emplace(spec);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  clock_.reset(0.0, std::min({1.0, scaling_, limit_}));  // a person near: the new path starts slowed down too
+  return {};
+}
+
+void ControllerAdapter::speedScaling(double s, ros::WallTime now) noexcept {
+  scaling_ = std::isfinite(s) ? std::clamp(s, 0.0, 1.0) : 0.0;  // NaN: stop
+  last_scaling_ = now;
+  have_scaling_ = true;
+}
+
+void ControllerAdapter::speedLimit(double s) noexcept { limit_ = std::isfinite(s) ? std::clamp(s, 0.0, 1.0) : 0.0; }
+
+std::string ControllerAdapter::externalWrench(const geometry_msgs::WrenchStamped& w, ros::WallTime now) {
+  Vec6 f;
+  f << w.wrench.force.x, w.wrench.force.y, w.wrench.force.z, w.wrench.torque.x, w.wrench.torque.y, w.wrench.torque.z;
+  if (!f.allFinite()) return "a non-finite entry";
+  if (!w.header.frame_id.empty() && w.header.frame_id != params_.world_frame)
+    return "frame '" + w.header.frame_id + "': give the wrench in '" + params_.world_frame + "' (S)";
+  wrench_ = f;
+  last_wrench_ = now;
+  have_wrench_ = true;
+  return {};
+}
+
+std::string ControllerAdapter::setStiffness(const Mat6& K) {
+  const Status s = ctl_.setStiffness(K);
+  return s == Status::Ok ? std::string() : cat("refused: ", toString(s), " (K must be finite, symmetric, SPD)");
+}
+
+std::string ControllerAdapter::setGains(const LiveGains& g) {
+  const Model& m = *model_;
+  Mat6 K = base_cfg_.impedance.K;
+  if (g.translational_stiffness > 0) K.topLeftCorner<3, 3>() = g.translational_stiffness * Mat3::Identity();
+  if (g.rotational_stiffness > 0) K.bottomRightCorner<3, 3>() = g.rotational_stiffness * Mat3::Identity();
+  const Vec6 xi = g.damping_ratio > 0 ? Vec6::Constant(g.damping_ratio) : base_cfg_.impedance.xi;
+  Eigen::VectorXd kp = base_cfg_.posture.kp, kd = base_cfg_.posture.kd;
+  if (g.nullspace_stiffness >= 0) {  // franka's nullspace_stiffness: the arm joints, damped critically
+    kp.tail(m.armDofs()).setConstant(g.nullspace_stiffness);
+    kd.tail(m.armDofs()).setConstant(2.0 * std::sqrt(g.nullspace_stiffness));
+  }
+  if (const Status s = ctl_.setStiffness(K); s != Status::Ok) return cat("stiffness refused: ", toString(s));
+  if (const Status s = ctl_.setDampingRatio(xi); s != Status::Ok) return cat("damping ratio refused: ", toString(s));
+  if (const Status s = ctl_.setPostureGains(kp, kd); s != Status::Ok) return cat("posture gains refused: ", toString(s));
+  return {};
+}
+
+std::string ControllerAdapter::setMode(Bodies mode) {
+  if (mode == ctl_.mode()) return {};
+  if (!started_) return "no robot state yet";
+  const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
+  if (s == Status::NotAvailable)
+    return ctl_.blending() ? "a switch is still blending" : cat("mode ", modeName(mode), " is not available for this robot");
+  if (s != Status::Ok) return cat("refused: ", toString(s));
+  path_.reset();  // the new task frame holds where it is
+  holdCurrentPose();
+  return {};
+}
+
+void ControllerAdapter::holdCurrentPose() noexcept {
+  desired_ = DesiredPose{};
+  if (forwardKinematics(*model_, fk_, robot_.q()) != Status::Ok) return;
+  const SE3& X = fk_.oMf[static_cast<std::size_t>(ctl_.frame())];
+  desired_.p = X.p;
+  desired_.q = Eigen::Quaterniond(X.R);
+  nominal_twist_.setZero();
+  nominal_base_rate_.setZero();
+}
+
+void ControllerAdapter::advanceSetPoint(double dt) noexcept {
+  nominal_twist_.setZero();
+  if (!path_) {
+    nominal_base_rate_ = ctl_.active().baseReferenceRate(desired_);  // held: zero, or NaN without base_follows_task
+    return;
+  }
+  double s = scaling_;
+  if (params_.scaling_timeout > 0 && have_scaling_ &&
+      (ros::WallTime::now() - last_scaling_).toSec() > params_.scaling_timeout)
+    s = 0.0;  // the safety unit went quiet: stop on the path
+  clock_.step(dt, s);
+  clock_.clampRate(limit_);  // within a threshold the limit is hard
+  desired_ = path_->at(clock_.apply(*path_));
+  const DesiredPose nominal = path_->at(path_->law(clock_.tau()));  // at rate 1: what the safety unit scales
+  nominal_twist_ << nominal.v, nominal.w;
+  nominal_base_rate_ = ctl_.active().baseReferenceRate(nominal);  // what the safety unit scales, with the twist
+  if (clock_.tau() >= path_->duration()) {
+    desired_.v.setZero();
+    desired_.w.setZero();
+    desired_.a.setZero();
+    desired_.alpha.setZero();
+    path_.reset();
+  }
+}
+
+bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
+  if (!robot_.complete()) return false;  // before the robot's first state
+  if (!started_) {
+    ctl_.reset(robot_.q(), robot_.qd());
+    holdCurrentPose();  // hold the pose the task frame has at the first state
+    started_ = true;
+  }
+  ++cycles_;
+  if ((now - robot_.lastJointStates()).toSec() > params_.state_timeout)
+    ctl_.holdSafe("stale joint states");
+  else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
+    ctl_.holdSafe("stale odometry");
+  else {
+    advanceSetPoint(ctl_.active().config().dt);
+    const bool wrench = have_wrench_ && (now - last_wrench_).toSec() <= params_.wrench_timeout;
+    (void)ctl_.update(robot_.q(), robot_.qd(), desired_, wrench ? &wrench_ : nullptr);  // not Ok: the safe output
+  }
+  fillCommands();
+  return true;
+}
+
+void ControllerAdapter::fillCommands() noexcept {
+  const Model& m = *model_;
+  const ControllerOutput& out = ctl_.output();
+  for (int j = 0; j < m.armDofs(); ++j) effort_.data[static_cast<std::size_t>(j)] = out.tau[m.n_base + j];
+  cmd_vel_.linear.x = out.base_twist[0];
+  cmd_vel_.linear.y = out.base_twist[1];
+  cmd_vel_.angular.z = out.base_twist[2];
+  for (std::size_t w = 0; w < wheels_.data.size(); ++w) wheels_.data[w] = out.wheel_speeds[static_cast<Eigen::Index>(w)];
+}
+
+void ControllerAdapter::fillState(ros::Time stamp) noexcept {
+  const Model& m = *model_;
+  const ControllerOutput& out = ctl_.output();
+  state_.header.stamp = stamp;
+  state_.mode = modeName(ctl_.mode());
+  state_.blending = ctl_.blending();
+  state_.tool_pose = toPose(ctl_.active().data().oMf[static_cast<std::size_t>(ctl_.frame())]);
+  state_.desired_pose = toPose(desired_.p, desired_.q);
+  for (std::size_t i = 0; i < 6; ++i) {
+    const auto k = static_cast<Eigen::Index>(i);
+    state_.desired_twist[i] = nominal_twist_[k];
+    state_.pose_error[i] = out.error.x[k];
+    state_.pose_error_rate[i] = out.error.xd[k];
+  }
+  for (int j = 0; j < m.armDofs(); ++j) state_.tau[static_cast<std::size_t>(j)] = out.tau[m.n_base + j];
+  for (int i = 0; i < 3; ++i) state_.base_reference_rate[static_cast<std::size_t>(i)] = nominal_base_rate_[i];
+  for (int i = 0; i < 3; ++i) state_.base_velocity[static_cast<std::size_t>(i)] = out.base_twist[i];
+  const Mat6& K = ctl_.active().config().impedance.K;
+  const Mat6& D = ctl_.active().damping();
+  for (int r = 0; r < 6; ++r)
+    for (int c = 0; c < 6; ++c) {
+      state_.stiffness[static_cast<std::size_t>(6 * r + c)] = K(r, c);
+      state_.damping[static_cast<std::size_t>(6 * r + c)] = D(r, c);
+    }
+  state_.limits = out.limits;
+  state_.safe_output = out.safe_output;
+  state_.status = toString(out.status);
+  state_.fault = out.fault;
+  state_.speed_scaling = scaling_;
+  state_.speed_limit = limit_;
+  state_.time_rate = path_ ? clock_.rate() : 0.0;
+  state_.trajectory_active = path_.has_value();
+  state_.cycles = cycles_;
+  state_.missed_cycles = missed_;
+  state_.input_stamp = input_stamp_;
+  state_.cycle_time = cycle_time_;
+}
+
+}  // namespace omniwbc::ros_adapter

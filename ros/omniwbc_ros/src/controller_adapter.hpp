@@ -1,0 +1,114 @@
+#pragma once
+// The controller node's logic without its ROS plumbing (docs/ros.md): messages
+// in, omniwbc::ModeSwitchingController, messages out. Built once (allocates,
+// may throw); after start-up the inputs and cycle() do not allocate (tested with
+// the allocation counter, ros/omniwbc_ros/test/test_controller_adapter.cpp),
+// publishing is the node's.
+#include <optional>
+#include <string>
+
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/Twist.h>
+#include <geometry_msgs/WrenchStamped.h>
+#include <omniwbc_msgs/ControllerState.h>
+#include <omniwbc_msgs/TrajectoryGoal.h>
+#include <ros/time.h>
+#include <std_msgs/Float64MultiArray.h>
+
+#include "omniwbc/control/mode_switch.hpp"
+#include "omniwbc/control/trajectory.hpp"
+#include "ros_conversions.hpp"
+
+namespace omniwbc::ros_adapter {
+
+struct ControllerParams {
+  double rate = 1000.0;              ///< Hz
+  double state_timeout = 0.05;       ///< s: older joint states or odometry -> safe output
+  double scaling_timeout = 0.0;      ///< s: an older speed scaling stops the path (0: no check)
+  double wrench_timeout = 0.1;       ///< s: an older external wrench is not used
+  double blend_time = 0.5;           ///< s of a mode switch
+  int state_every = 10;              ///< ~state every this many cycles
+  std::string world_frame = "odom";
+  PathLimits limits;                 ///< of ~equilibrium_pose paths
+  double translational_stiffness = -1, rotational_stiffness = -1;  ///< < 0: the scenario's
+};
+
+/// Live gains (dynamic_reconfigure, franka's names); a value <= 0 (kn < 0) keeps the scenario's.
+struct LiveGains {
+  double translational_stiffness = 0, rotational_stiffness = 0, nullspace_stiffness = -1, damping_ratio = 0;
+};
+
+const char* modeName(Bodies b) noexcept;
+
+class ControllerAdapter {
+ public:
+  /// Throws omniwbc::Error naming the parameter that does not fit.
+  ControllerAdapter(const Scenario& scenario, const ControllerParams& params);
+
+  // Inputs; a refused message returns why (empty: taken).
+  void jointStates(const sensor_msgs::JointState& js) {
+    if (robot_.jointStates(js)) input_stamp_ = js.header.stamp;
+  }
+  void odometry(const nav_msgs::Odometry& o) { (void)robot_.odometry(o); }
+  std::string equilibrium(const geometry_msgs::PoseStamped& p);
+  std::string trajectory(const omniwbc_msgs::TrajectoryGoal& g);
+  void speedScaling(double s, ros::WallTime now) noexcept;
+  void speedLimit(double s) noexcept;
+  std::string externalWrench(const geometry_msgs::WrenchStamped& w, ros::WallTime now);
+  std::string setStiffness(const Mat6& K);
+  std::string setGains(const LiveGains& g);
+  std::string setMode(Bodies mode);
+
+  /// One control cycle at wall time `now`: the law, or the safe output when an
+  /// input is stale. false before the robot's first complete state (no command).
+  bool cycle(ros::WallTime now) noexcept;
+  /// Fills state() (stamp: `stamp`); due every state_every cycles.
+  bool stateDue() const noexcept { return cycles_ % params_.state_every == 0; }
+  void fillState(ros::Time stamp) noexcept;
+
+  const std_msgs::Float64MultiArray& effort() const noexcept { return effort_; }
+  const geometry_msgs::Twist& cmdVel() const noexcept { return cmd_vel_; }
+  const std_msgs::Float64MultiArray& wheelSpeeds() const noexcept { return wheels_; }
+  const omniwbc_msgs::ControllerState& state() const noexcept { return state_; }
+  /// ^S T_D, for the TF of frame D.
+  geometry_msgs::Transform desiredTransform() const { return toTransform(desired_.p, desired_.q); }
+  const ModeSwitchingController& controller() const noexcept { return ctl_; }
+  const ControllerParams& params() const noexcept { return params_; }
+  bool started() const noexcept { return started_; }
+  void countMissedCycle() noexcept { ++missed_; }
+  /// The wall time the node measured for the last cycle (reported on ~state).
+  void setCycleTime(double seconds) noexcept { cycle_time_ = seconds; }
+
+ private:
+  std::string startPath(PoseTrajectorySpec spec);
+  void holdCurrentPose() noexcept;
+  void advanceSetPoint(double dt) noexcept;
+  void fillCommands() noexcept;
+
+  ModelPtr model_;
+  ControllerConfig base_cfg_;
+  ControllerParams params_;
+  ModeSwitchingController ctl_;
+  RobotStateInput robot_;
+  Data fk_;
+  bool started_ = false;
+  double scaling_ = 1.0, limit_ = 1.0;
+  ros::WallTime last_scaling_;
+  bool have_scaling_ = false;
+  Vec6 wrench_ = Vec6::Zero();
+  ros::WallTime last_wrench_;
+  bool have_wrench_ = false;
+  unsigned long cycles_ = 0, missed_ = 0;
+  ros::Time input_stamp_;
+  double cycle_time_ = 0;
+  DesiredPose desired_;
+  Vec6 nominal_twist_ = Vec6::Zero();
+  Eigen::Vector3d nominal_base_rate_ = Eigen::Vector3d::Zero();
+  std::optional<PoseTrajectory> path_;
+  TimeScaling clock_;
+  std_msgs::Float64MultiArray effort_, wheels_;
+  geometry_msgs::Twist cmd_vel_;
+  omniwbc_msgs::ControllerState state_;
+};
+
+}  // namespace omniwbc::ros_adapter
