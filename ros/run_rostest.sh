@@ -19,6 +19,9 @@ for ((i = 1; i <= tries && status != 0; i++)); do
   status=0
   [ "$i" -gt 1 ] && echo "run_rostest: try $i of $tries"
   /usr/bin/python3 /usr/bin/rostest omniwbc_ros "$test_file" || status=$?
+  # What the test nodes measured (their rospy.loginfo lines), for the log.
+  find "$ROS_HOME/log" -mindepth 2 ! -path '*/latest/*' -name '*.log' ! -name '*stdout*' ! -name '*stderr*' ! -name 'rosout*' \
+    -exec grep -h '^\[rosout\]\[INFO\]' {} + 2>/dev/null | sed 's/^\[rosout\]\[INFO\] [^:]*:[^:]*:[^:]*: /measured: /' || true
 done
 rm -rf "$ROS_HOME"
 exit $status

@@ -32,6 +32,10 @@ PKGS=(
   libstd-msgs-dev libgeometry-msgs-dev libsensor-msgs-dev libnav-msgs-dev libstd-srvs-dev libvisualization-msgs-dev
   ros-std-msgs ros-geometry-msgs ros-sensor-msgs ros-nav-msgs ros-std-srvs ros-visualization-msgs
   python3-std-msgs python3-geometry-msgs python3-sensor-msgs python3-nav-msgs python3-std-srvs
+  # live reconfiguration (dynamic_reconfigure 1.7.3: C++ server, its Python client for the tests),
+  # /diagnostics, rviz markers from Python
+  libdynamic-reconfigure-config-init-mutex-dev python3-dynamic-reconfigure
+  libdiagnostic-msgs-dev ros-diagnostic-msgs python3-diagnostic-msgs python3-visualization-msgs
   # rviz (sim.launch rviz:=true), the links' TF from the exported URDF, tf2 in the
   # Python tests (ros.sim_tf), and the screenshot's virtual display (scripts/ros_screenshot.sh)
   rviz ros-robot-state-publisher python3-tf2-ros xvfb xauth

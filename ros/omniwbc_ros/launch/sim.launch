@@ -31,7 +31,10 @@
   </node>
   <!-- What rviz shows: the scenario's robot as URDF, rooted at the chassis (the sim's
        odom -> chassis TF places it), its links' TF from the joint states. -->
-  <arg name="omniwbc_cli" value="$(find omniwbc_ros)/bin/omniwbc export urdf --floating-base --scenario $(arg scenario)"/>
+  <!-- The omniwbc CLI: next to the nodes in omniwbc's own build; in a catkin workspace
+       pass cli:=/usr/local/bin/omniwbc (wherever omniwbc is installed). -->
+  <arg name="cli" default="$(find omniwbc_ros)/bin/omniwbc"/>
+  <arg name="omniwbc_cli" value="$(arg cli) export urdf --floating-base --scenario $(arg scenario)"/>
   <param name="robot_description" command="$(arg omniwbc_cli)" if="$(eval variant == '')"/>
   <param name="robot_description" command="$(arg omniwbc_cli) --variant $(arg variant)" unless="$(eval variant == '')"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">

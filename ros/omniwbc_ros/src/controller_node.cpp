@@ -207,6 +207,10 @@ class ControllerNode {
     if (!adapter_.stateDue()) return;
     adapter_.fillState(ros::Time::now());
     state_pub_.publish(adapter_.state());
+    // tf2 refuses a second transform with the same stamp: with use_sim_time the
+    // clock can stand still for a few cycles when the simulator runs slow.
+    if (adapter_.state().header.stamp <= last_tf_stamp_) return;
+    last_tf_stamp_ = adapter_.state().header.stamp;
     geometry_msgs::TransformStamped t;
     t.header = adapter_.state().header;
     t.child_frame_id = "omniwbc_desired";
@@ -267,6 +271,7 @@ class ControllerNode {
   std::optional<omniwbc_msgs::TrajectoryGoal> pending_;
   const char* pending_topic_ = "";
   ros::WallTime pending_since_;
+  ros::Time last_tf_stamp_;
 };
 
 }  // namespace

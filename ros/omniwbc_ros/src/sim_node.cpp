@@ -69,6 +69,7 @@ class SimNode {
     pnh_.param("command_timeout", command_timeout_, 0.1);
     pnh_.param("odometry_every", odom_every_, 1);
     pnh_.param("tf_every", tf_every_, 10);
+    pnh_.param("lockstep", lockstep_, false);
     if (odom_every_ < 1 || tf_every_ < 1 || !(command_timeout_ > 0))
       throw Error("omniwbc_sim", "~odometry_every and ~tf_every must be at least 1, ~command_timeout positive");
     js_.name.assign(m.joint_names.begin() + m.n_base, m.joint_names.end());
@@ -107,6 +108,11 @@ class SimNode {
       tau_[m.n_base + j] = std::isfinite(t) ? t : 0.0;
     }
     commanded_ = true;
+    fresh_command_ = true;
+    if (waiting_) {  // ~lockstep: the tick came before the command
+      waiting_ = false;
+      advance();
+    }
   }
 
   void cmdVel(const geometry_msgs::Twist& t) {
@@ -150,7 +156,9 @@ class SimNode {
     return true;
   }
 
-  void step(const ros::SteadyTimerEvent&) {
+  void step(const ros::SteadyTimerEvent&) { advance(); }
+
+  void advance() {
     const Model& m = *model_;
     Engine& engine = sim_->engine();
     // After an engine fault the robot is stopped for good: the time runs, no
@@ -168,6 +176,15 @@ class SimNode {
       publish();
       return;
     }
+    // ~lockstep: the step waits for a command sent after the last state (a
+    // controller with ~trigger joint_states), as in the library's Simulator,
+    // and is taken when it arrives; after ~command_timeout without one it
+    // steps on the last command.
+    if (lockstep_ && !fresh_command_ && (ros::WallTime::now() - last_publish_).toSec() <= command_timeout_) {
+      waiting_ = true;
+      return;
+    }
+    waiting_ = fresh_command_ = false;
     // The base command in V: rates in S for the Plant's base loop, wheel
     // speeds (eq. 2.30) for MuJoCo's wheel servos; zero after the timeout.
     Eigen::Vector3d twist = Eigen::Vector3d::Zero();
@@ -236,6 +253,7 @@ class SimNode {
     }
     js_.effort = torques_;
     js_pub_.publish(js_);
+    last_publish_ = ros::WallTime::now();
     const double phi = q[2];
     const Eigen::Quaterniond yaw(Eigen::AngleAxisd(phi, Vec3::UnitZ()));
     ++count_;
@@ -286,7 +304,8 @@ class SimNode {
   int odom_every_ = 1, tf_every_ = 10;
   AppliedWrench push_;
   double push_end_ = -1;
-  bool odometry_on_ = true, commanded_ = false;
+  bool odometry_on_ = true, commanded_ = false, lockstep_ = false, fresh_command_ = false, waiting_ = false;
+  ros::WallTime last_publish_;
   std::string fault_;
   long count_ = 0;
   sensor_msgs::JointState js_;

@@ -14,12 +14,15 @@ from omniwbc_msgs.srv import ApplyWrench, ApplyWrenchRequest
 
 from omniwbc_ros_testing import SIM, Latest, wait_until_running
 
-K = 500.0  # N/m, the scenario variant of the .test file
+K = 500.0  # N/m: the .test file's ~stiffness and ~force (defaults: whole_body_push.yaml K=500, 30 N)
 F = 30.0
 
 
 class Push(unittest.TestCase):
     def test_deflection_is_f_over_k(self):
+        global K, F
+        K = rospy.get_param("~stiffness", K)
+        F = rospy.get_param("~force", F)
         tool = Latest(SIM + "/tool_pose", PoseStamped)
         wait_until_running()
         rospy.sleep(1.0)

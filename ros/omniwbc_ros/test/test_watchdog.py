@@ -7,6 +7,7 @@ import unittest
 
 import rospy
 import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist
 from omniwbc_msgs.msg import ControllerState
 from std_msgs.msg import Float64MultiArray
@@ -37,6 +38,15 @@ class Watchdog(unittest.TestCase):
         time.sleep(0.1)
         self.assertEqual((cmd.msg.linear.x, cmd.msg.linear.y, cmd.msg.angular.z), (0.0, 0.0, 0.0))
         self.assertTrue(all(math.isfinite(t) for t in effort.msg.data))
+        # /diagnostics (1 Hz) says it too, as an error naming the stale input.
+        deadline = time.time() + 3.0
+        level, message = None, ""
+        while time.time() < deadline and level != DiagnosticStatus.ERROR:
+            for s in rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=5).status:
+                if s.name == "omniwbc_controller":
+                    level, message = s.level, s.message
+        self.assertEqual(level, DiagnosticStatus.ERROR, message)
+        self.assertIn("stale odometry", message)
         odom(True)
         time.sleep(0.5)
         self.assertFalse(state.msg.safe_output, state.msg.fault)

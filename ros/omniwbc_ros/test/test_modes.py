@@ -1,0 +1,125 @@
+#!/usr/bin/python3
+"""Live reconfiguration of the controller, as a user does it: through
+dynamic_reconfigure the mode switches whole -> arm -> base -> whole under a
+20 N push without a jump in the arm torques or the base command, the
+stiffness changes to franka's translational_stiffness; a ~trajectory goal
+with a duration arrives on time; /diagnostics reports the node."""
+import copy
+import math
+import unittest
+
+import dynamic_reconfigure.client
+import rospy
+import rostest
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+from geometry_msgs.msg import Twist, Wrench
+from omniwbc_msgs.msg import ControllerState, TrajectoryGoal
+from omniwbc_msgs.srv import ApplyWrench, ApplyWrenchRequest
+from std_msgs.msg import Float64MultiArray
+
+from omniwbc_ros_testing import CTL, SIM, Latest, wait_until_running, wait_until_still
+
+
+class Modes(unittest.TestCase):
+    def test_a_mode_switches_without_a_jump(self):
+        wait_until_still(timeout=60)
+        state = Latest(CTL + "/state", ControllerState)
+        efforts, twists, modes, safe = [], [], set(), []
+        times = []
+
+        def effort(m):
+            efforts.append(list(m.data))
+            times.append(rospy.get_time())
+        rospy.Subscriber(CTL + "/arm_effort_command", Float64MultiArray, effort, queue_size=5000)
+        switched = []
+        rospy.Subscriber(CTL + "/cmd_vel", Twist, lambda m: twists.append((m.linear.x, m.linear.y, m.angular.z)),
+                         queue_size=5000)
+
+        def watch(m):
+            modes.add(m.mode)
+            if m.safe_output:
+                safe.append(m.fault)
+        rospy.Subscriber(CTL + "/state", ControllerState, watch, queue_size=1000)
+        rospy.wait_for_service(SIM + "/apply_wrench", timeout=30)
+        push = ApplyWrenchRequest()
+        push.wrench = Wrench()
+        push.wrench.force.y = 20.0
+        push.duration = 30.0
+        self.assertTrue(rospy.ServiceProxy(SIM + "/apply_wrench", ApplyWrench)(push).success)
+        rospy.sleep(2.0)
+        client = dynamic_reconfigure.client.Client(CTL, timeout=30)
+        for name, value in (("arm", 1), ("base", 0), ("whole", 2)):
+            switched.append((name, rospy.get_time()))
+            client.update_configuration({"mode": value})
+            t0 = rospy.Time.now()
+            while state.msg.mode != name and (rospy.Time.now() - t0).to_sec() < 2.0:
+                rospy.sleep(0.01)
+            self.assertEqual(state.msg.mode, name)
+            rospy.sleep(1.5)  # the blend (0.5 s) and after
+        self.assertEqual(safe, [], "safe output during the switches")
+        self.assertEqual(modes, {"whole", "arm", "base"})
+        self.assertGreater(len(efforts), 3000)
+        # Between two commands received (one cycle apart, or a few when the
+        # subscriber fell behind) the torque-rate limit allows 1 N m per cycle.
+        steps = [max(abs(a - b) for a, b in zip(u, v)) for u, v in zip(efforts, efforts[1:])]
+        jump = max(steps)
+        k = steps.index(jump)
+        where = "largest torque change at %.3f s (%.1f ms after the previous command); switches %s" % (
+            times[k + 1], 1e3 * (times[k + 1] - times[k]), switched)
+        rospy.loginfo(where)
+        dtwist = max(max(abs(a - b) for a, b in zip(u, v)) for u, v in zip(twists, twists[1:]))
+        rospy.loginfo("largest change between two commands: %.3f N m, base %.4f", jump, dtwist)
+        self.assertLess(jump, 3.0, where)
+        self.assertLess(dtwist, 0.02)
+
+    def test_b_stiffness_through_dynamic_reconfigure(self):
+        wait_until_running()
+        client = dynamic_reconfigure.client.Client(CTL, timeout=30)
+        client.update_configuration({"translational_stiffness": 400.0, "rotational_stiffness": 30.0})
+        rospy.sleep(0.3)
+        s = rospy.wait_for_message(CTL + "/state", ControllerState, timeout=10)
+        self.assertAlmostEqual(s.stiffness[0], 400.0)
+        self.assertAlmostEqual(s.stiffness[14], 400.0)
+        self.assertAlmostEqual(s.stiffness[35], 30.0)
+
+    def test_c_trajectory_with_a_duration_arrives_on_time(self):
+        start = wait_until_still(timeout=60)
+        goal = TrajectoryGoal()
+        goal.header.frame_id = "odom"
+        goal.pose = copy.deepcopy(start.pose)
+        goal.pose.position.z -= 0.15
+        goal.duration = 3.0
+        goal.law = "quintic"
+        seen = []
+        rospy.Subscriber(CTL + "/state", ControllerState, lambda m: seen.append(m), queue_size=1000)
+        pub = rospy.Publisher(CTL + "/trajectory", TrajectoryGoal, queue_size=1, latch=True)
+        rospy.sleep(0.3)
+        pub.publish(goal)
+        rospy.sleep(5.0)
+        # In the controller's own time (cycles of 1 ms): the simulated clock may
+        # run a little slower than the wall clock the controller runs on.
+        active = [m.cycles for m in seen if m.trajectory_active]
+        self.assertTrue(active, "the goal was not taken")
+        took = (active[-1] - active[0]) * 1e-3
+        rospy.loginfo("the path ran for %.3f s of controller time (duration 3 s)", took)
+        self.assertAlmostEqual(took, 3.0, delta=0.025)  # two state periods (10 ms each) and a cycle
+        tool = seen[-1].tool_pose.position
+        self.assertLess(abs(tool.z - goal.pose.position.z), 2e-3)
+
+    def test_d_diagnostics_report_the_controller(self):
+        wait_until_running()
+        t0 = rospy.Time.now()
+        while (rospy.Time.now() - t0).to_sec() < 5.0:
+            a = rospy.wait_for_message("/diagnostics", DiagnosticArray, timeout=10)
+            for s in a.status:
+                if s.name == "omniwbc_controller":
+                    self.assertEqual(s.level, DiagnosticStatus.OK, s.message)
+                    keys = {kv.key for kv in s.values}
+                    self.assertTrue({"mode", "status", "missed cycles"} <= keys)
+                    return
+        self.fail("no omniwbc_controller status on /diagnostics")
+
+
+if __name__ == "__main__":
+    rospy.init_node("test_modes")
+    rostest.rosrun("omniwbc_ros", "modes", Modes)
