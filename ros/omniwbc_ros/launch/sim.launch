@@ -8,10 +8,14 @@
   <arg name="use_sim_time" default="true"/>
   <arg name="safety" default="true"/>
   <arg name="rviz" default="false"/>
+  <arg name="engine" default="builtin"/>     <!-- builtin | mujoco (docs/ros.md) -->
+  <arg name="lockstep" default="false"/>     <!-- one control cycle per sim step, the sim waiting for it -->
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="omniwbc_ros" type="omniwbc_sim" name="omniwbc_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="variant" value="$(arg variant)"/>
+    <param name="engine" value="$(arg engine)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
     <remap from="arm_effort_command" to="omniwbc_controller/arm_effort_command"/>
     <remap from="cmd_vel" to="omniwbc_controller/cmd_vel"/>
   </node>
@@ -20,6 +24,7 @@
     <param name="variant" value="$(arg variant)"/>
     <param name="translational_stiffness" value="$(arg translational_stiffness)"/>
     <param name="rotational_stiffness" value="$(arg rotational_stiffness)"/>
+    <param name="trigger" value="joint_states" if="$(arg lockstep)"/>
     <remap from="omniwbc_controller/speed_scaling" to="omniwbc_safety/speed_scaling" if="$(arg safety)"/>
     <remap from="omniwbc_controller/speed_limit" to="omniwbc_safety/speed_limit" if="$(arg safety)"/>
     <param name="speed_scaling_timeout" value="0.5" if="$(arg safety)"/>

@@ -70,10 +70,17 @@ bool toWorld(const tf2_ros::Buffer& tf, const std::string& world, const std_msgs
   }
 }
 
+/// The scenario of ~scenario, its robot replaced by ~robot_description's if set.
+Scenario scenarioOf(const ros::NodeHandle& pnh) {
+  Scenario sc = loadScenarioParam(pnh);
+  applyRobotDescriptionParam(pnh, sc);
+  return sc;
+}
+
 class ControllerNode {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : nh_(nh), pnh_(pnh), adapter_(loadScenarioParam(pnh), readParams(pnh)) {
+      : nh_(nh), pnh_(pnh), adapter_(scenarioOf(pnh), readParams(pnh)) {
     const ControllerParams& p = adapter_.params();
     std::string trigger = "timer";
     pnh_.param<std::string>("trigger", trigger, trigger);
@@ -100,7 +107,9 @@ class ControllerNode {
     reconfigure_ = std::make_unique<dynamic_reconfigure::Server<omniwbc_ros::ImpedanceConfig>>(pnh_);
     reconfigure_->setCallback([this](omniwbc_ros::ImpedanceConfig& c, std::uint32_t) { reconfigure(c); });
     period_ = 1.0 / p.rate;
-    if (!on_joint_states_) timer_ = nh_.createSteadyTimer(ros::WallDuration(period_), &ControllerNode::tick, this);
+    // With ~trigger joint_states the timer is the watchdog: no joint state for
+    // ~state_timeout, and it runs the cycle itself, which gives the safe output.
+    timer_ = nh_.createSteadyTimer(ros::WallDuration(period_), &ControllerNode::tick, this);
     diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &ControllerNode::diagnostics, this);
     retry_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) { retryPending(); });
     ROS_INFO("omniwbc_controller: mode %s, %.0f Hz (%s), state timeout %.3f s", modeName(adapter_.controller().mode()),
@@ -193,12 +202,18 @@ class ControllerNode {
   }
 
   void tick(const ros::SteadyTimerEvent& e) {
+    if (on_joint_states_) {
+      const ros::WallTime now = ros::WallTime::now();
+      if ((now - last_cycle_).toSec() > adapter_.params().state_timeout) cycle(now);
+      return;
+    }
     // A cycle that starts more than half a period after it was due is missed.
     if ((e.current_real - e.current_expected).toSec() > 0.5 * period_) adapter_.countMissedCycle();
     cycle(ros::WallTime::now());
   }
 
   void cycle(ros::WallTime start) {
+    last_cycle_ = start;
     if (!adapter_.cycle(start)) return;  // before the robot's first state
     effort_pub_.publish(adapter_.effort());
     cmd_vel_pub_.publish(adapter_.cmdVel());
@@ -272,6 +287,7 @@ class ControllerNode {
   const char* pending_topic_ = "";
   ros::WallTime pending_since_;
   ros::Time last_tf_stamp_;
+  ros::WallTime last_cycle_;
 };
 
 }  // namespace
@@ -279,8 +295,11 @@ class ControllerNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "omniwbc_controller");
+  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
+  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
+  ros::NodeHandle nh;
   try {
-    omniwbc::ros_adapter::ControllerNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    omniwbc::ros_adapter::ControllerNode node{nh, ros::NodeHandle("~")};
     ros::spin();
   } catch (const omniwbc::Error& e) {
     ROS_FATAL("omniwbc_controller: %s", e.what());

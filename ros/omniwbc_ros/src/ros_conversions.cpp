@@ -1,9 +1,12 @@
 #include "ros_conversions.hpp"
 
+#include "omniwbc/io/robot_loader.hpp"
+
 #include <cmath>
 #include <cstdlib>
 
 #include <ros/console.h>
+#include <ros/param.h>
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
@@ -131,6 +134,39 @@ Scenario loadScenarioParam(const ros::NodeHandle& pnh) {
   for (const Scenario& s : all)
     if (variant.empty() || s.label() == variant) return s;
   throw Error(path, "no variant '" + variant + "'");
+}
+
+void applyRobotDescriptionParam(const ros::NodeHandle& pnh, Scenario& scenario) {
+  std::string name;
+  pnh.param<std::string>("robot_description", name, "");
+  if (name.empty()) return;
+  std::string xml;
+  if (!ros::param::get(name, xml) || xml.empty())
+    throw Error(name, "no URDF in this parameter (named by ~robot_description)");
+  Model m = loadRobotUrdf(xml, name);
+  if (scenario.decouple_base) decoupleBase(m);
+  const Model& ref = *scenario.model;
+  if (m.joint_names != ref.joint_names) {
+    std::string why = "has " + std::to_string(m.nv) + " joints, the scenario's robot " + std::to_string(ref.nv);
+    for (std::size_t i = 0; m.nv == ref.nv && i < m.joint_names.size(); ++i)
+      if (m.joint_names[i] != ref.joint_names[i]) {
+        why = "joint " + std::to_string(i) + " is '" + m.joint_names[i] + "', the scenario's robot has '" +
+              ref.joint_names[i] + "'";
+        break;
+      }
+    throw Error(name, why + " (the scenario's gains and start state are for " + ref.name + ")");
+  }
+  // A task frame given by index is the same-named frame of the new model.
+  if (int& f = scenario.controller.frame; f >= 0) {
+    const std::string& frame = ref.frames[static_cast<std::size_t>(f)].name;
+    f = -1;
+    for (std::size_t i = 0; i < m.frames.size(); ++i)
+      if (m.frames[i].name == frame) f = static_cast<int>(i);
+    if (f < 0) throw Error(name, "has no frame '" + frame + "', the scenario's task frame");
+  }
+  ROS_INFO("robot '%s' from the URDF in %s (%d joints, %zu mecanum wheels)", m.name.c_str(), name.c_str(), m.nv,
+           m.wheels.size());
+  scenario.model = shareModel(std::move(m));
 }
 
 }  // namespace omniwbc::ros_adapter

@@ -64,4 +64,11 @@ class RobotStateInput {
 /// embedded default robot's whole-body scenario; throws omniwbc::Error.
 Scenario loadScenarioParam(const ros::NodeHandle& pnh);
 
+/// With ~robot_description set to the name of a parameter that holds a URDF
+/// (e.g. /robot_description): the scenario's model replaced by that robot (its
+/// kinematics and inertias), which must have the scenario robot's joints, in
+/// its order; the scenario keeps its gains, limits and start state. Throws
+/// omniwbc::Error naming the parameter and the mismatch.
+void applyRobotDescriptionParam(const ros::NodeHandle& pnh, Scenario& scenario);
+
 }  // namespace omniwbc::ros_adapter

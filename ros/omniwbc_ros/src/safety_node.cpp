@@ -250,8 +250,11 @@ class SafetyNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "omniwbc_safety");
+  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
+  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
+  ros::NodeHandle nh;
   try {
-    omniwbc::ros_adapter::SafetyNode node{ros::NodeHandle(), ros::NodeHandle("~")};
+    omniwbc::ros_adapter::SafetyNode node{nh, ros::NodeHandle("~")};
     ros::spin();
   } catch (const omniwbc::Error& e) {
     ROS_FATAL("omniwbc_safety: %s", e.what());

@@ -18,7 +18,9 @@
 // and stops when no command came for ~command_timeout (the base controller's
 // own watchdog). An engine fault (divergence, a MuJoCo error or bad-state
 // warning) is logged with ROS_ERROR and stops the robot's outputs (the
-// controller's watchdog then holds the arm); /clock runs on.
+// controller's watchdog then holds the arm); /clock runs on. ~lockstep: each
+// step waits for a command sent after the last state (with the controller's
+// ~trigger joint_states, one control cycle per plant step, whatever the load).
 #include <cmath>
 
 #include <geometry_msgs/PoseStamped.h>
