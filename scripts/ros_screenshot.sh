@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The rviz picture of docs/ros.md: `roslaunch omniwbc_ros sim.launch rviz:=true`
-# on a virtual X display (Xvfb, Mesa's software OpenGL), a person beside the
-# tool (geometry_msgs/PoseArray on /omniwbc_safety/persons) and an equilibrium
-# pose 0.5 m x, 0.3 m y from the tool so the base and the arm move; after the
+# on a virtual X display (Xvfb, Mesa's software OpenGL), a person 1.3 m from
+# the tool (geometry_msgs/PoseArray on /omniwbc_safety/persons) and an
+# equilibrium pose 0.3 m towards them so the base and the arm move; after the
 # wait one frame of the screen is grabbed with ffmpeg's x11grab.
 #   bash scripts/ros_screenshot.sh [BUILD_DIR [OUT.png [WAIT_S]]]
 # Defaults: build, docs/images/ros_rviz.png, 8 s. Loopback only (ROS_HOSTNAME
@@ -50,7 +50,7 @@ export ROS_HOME=$tmp/ros_home
 roslaunch -p "$port" omniwbc_ros sim.launch rviz:=true >"$tmp/roslaunch.log" 2>&1 &
 pids+=($!)
 
-# A person in front of and beside the tool (refreshed: the safety node forgets people
+# A person beyond the tool, off to one side (refreshed: the safety node forgets people
 # after 1 s) and the equilibrium pose.
 /usr/bin/python3 - "$wait_s" >"$tmp/publisher.log" 2>&1 <<'EOF' &
 import copy, sys
@@ -61,13 +61,13 @@ tool = rospy.wait_for_message("/omniwbc_sim/tool_pose", PoseStamped, timeout=120
 person = PoseArray()
 person.header.frame_id = "odom"
 p = Pose()
-p.position.x, p.position.y = tool.pose.position.x + 0.9, tool.pose.position.y + 0.8
+p.position.x, p.position.y = tool.pose.position.x - 1.1, tool.pose.position.y + 0.7
 p.orientation.z, p.orientation.w = -0.9239, 0.3827  # facing the robot
 person.poses.append(p)
 goal = copy.deepcopy(tool)
 goal.header.frame_id = "odom"
-goal.pose.position.x += 0.5
-goal.pose.position.y += 0.3
+goal.pose.position.x -= 0.3
+goal.pose.position.y += 0.2
 persons = rospy.Publisher("/omniwbc_safety/persons", PoseArray, queue_size=1)
 eq = rospy.Publisher("/omniwbc_controller/equilibrium_pose", PoseStamped, queue_size=1, latch=True)
 rospy.sleep(0.5)

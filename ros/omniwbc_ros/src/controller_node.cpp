@@ -176,6 +176,8 @@ class ControllerNode {
     Mat6 K;
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 6; ++c) K(r, c) = req.stiffness[static_cast<std::size_t>(6 * r + c)];
+    if (K.isZero(0.0))  // the diagonal form
+      for (int i = 0; i < 6; ++i) K(i, i) = req.diagonal[static_cast<std::size_t>(i)];
     const std::string why = adapter_.setStiffness(K);
     res.success = why.empty();
     res.message = why.empty() ? "ok" : why;

@@ -52,6 +52,8 @@ class SafetyNode {
     setup.config.reference_frame = sc.controller.frame;  // the controller's task frame
     moving_ = sc.controller.mode;
     unit_ = std::make_unique<SafeMotionUnit>(model_, setup.pois, setup.curves, setup.config);
+    curves_ = setup.curves;
+    config_ = setup.config;
     response_ = unit_->makeResponse();
     robot_.emplace(m, "omniwbc_safety");
     data_ = std::make_unique<Data>(m);
@@ -207,14 +209,26 @@ class SafetyNode {
     r.moving = *b;
     r.humans.resize(3, static_cast<Eigen::Index>(req.humans.size()));
     for (std::size_t i = 0; i < req.humans.size(); ++i) r.humans.col(static_cast<Eigen::Index>(i)) = toVec3(req.humans[i]);
-    SafetyResponse out = unit_->makeResponse();
-    const Status s = unit_->evaluate(r, out);
+    // Optional POIs of the request: a unit of their own, with the node's curves and settings.
+    std::unique_ptr<SafeMotionUnit> own;
+    if (!req.pois.empty()) {
+      std::string why;
+      own = unitFor(req.pois, why);
+      if (!own) {
+        res.success = false;
+        res.message = why;
+        return true;
+      }
+    }
+    SafeMotionUnit& unit = own ? *own : *unit_;
+    SafetyResponse out = unit.makeResponse();
+    const Status s = unit.evaluate(r, out);
     res.success = s == Status::Ok;
     res.message = toString(s);
     res.scaling = out.scaling;
     for (int i = 0; i < 6; ++i) res.safe_twist[static_cast<std::size_t>(i)] = out.safe_twist[i];
     for (std::size_t i = 0; i < out.pois.size(); ++i) {
-      res.poi_names.push_back(unit_->pois()[i].name);
+      res.poi_names.push_back(unit.pois()[i].name);
       res.reflected_mass.push_back(out.pois[i].reflected_mass);
       res.v_safe.push_back(std::isfinite(out.pois[i].v_safe) ? out.pois[i].v_safe : -1.0);
       res.v_desired.push_back(out.pois[i].v_u);
@@ -224,7 +238,55 @@ class SafetyNode {
     return true;
   }
 
+  /// A unit for the POIs of a request; null with `why` naming the POI and the problem.
+  std::unique_ptr<SafeMotionUnit> unitFor(const std::vector<omniwbc_msgs::PointOfInterest>& in, std::string& why) {
+    const Model& m = *model_;
+    std::vector<PointOfInterest> pois;
+    for (std::size_t k = 0; k < in.size(); ++k) {
+      const omniwbc_msgs::PointOfInterest& q = in[k];
+      const std::string where = "pois[" + std::to_string(k) + "] '" + q.name + "': ";
+      PointOfInterest p;
+      p.name = q.name;
+      for (std::size_t b = 0; b < m.body_names.size(); ++b)
+        if (m.body_names[b] == q.link) p.body = static_cast<int>(b);
+      if (p.body < 0) {
+        why = where + "no link '" + q.link + "' in " + m.name;
+        return nullptr;
+      }
+      p.point = Vec3(q.point.x, q.point.y, q.point.z);
+      p.direction = Vec3(q.direction.x, q.direction.y, q.direction.z);
+      p.along_motion = q.along_motion;
+      const auto prim = contactPrimitiveFromName(q.primitive.empty() ? "sphere" : q.primitive);
+      const auto region = bodyRegionFromName(q.region.empty() ? "chest" : q.region);
+      if (!prim) {
+        why = where + "primitive '" + q.primitive + "' is not one of: " + kContactPrimitiveNames;
+        return nullptr;
+      }
+      if (!region) {
+        why = where + "region '" + q.region + "' is not one of: " + bodyRegionNames();
+        return nullptr;
+      }
+      if (!p.point.allFinite() || !p.direction.allFinite() || (!p.along_motion && !(p.direction.norm() > 0))) {
+        why = where + "a non-finite point or a zero direction";
+        return nullptr;
+      }
+      if (!p.along_motion) p.direction.normalize();
+      p.primitive = *prim;
+      p.region = *region;
+      p.size = q.size;
+      pois.push_back(p);
+    }
+    try {
+      return std::make_unique<SafeMotionUnit>(model_, std::move(pois), curves_, config_);
+    } catch (const Error& e) {
+      why = e.what();
+      return nullptr;
+    }
+  }
+
   ros::NodeHandle nh_, pnh_;
+  SafetyCurveSet curves_;
+  SafetyConfig config_;
   ModelPtr model_;
   std::unique_ptr<SafeMotionUnit> unit_;
   SafetyRequest request_;

@@ -14,7 +14,7 @@ import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
 from geometry_msgs.msg import Twist, Wrench
 from omniwbc_msgs.msg import ControllerState, TrajectoryGoal
-from omniwbc_msgs.srv import ApplyWrench, ApplyWrenchRequest
+from omniwbc_msgs.srv import ApplyWrench, ApplyWrenchRequest, SetStiffness, SetStiffnessRequest
 from std_msgs.msg import Float64MultiArray
 
 from omniwbc_ros_testing import CTL, SIM, Latest, wait_until_running, wait_until_still
@@ -81,6 +81,17 @@ class Modes(unittest.TestCase):
         self.assertAlmostEqual(s.stiffness[0], 400.0)
         self.assertAlmostEqual(s.stiffness[14], 400.0)
         self.assertAlmostEqual(s.stiffness[35], 30.0)
+        # The service: the diagonal form, and a refusal that says why.
+        rospy.wait_for_service(CTL + "/set_stiffness", timeout=10)
+        set_k = rospy.ServiceProxy(CTL + "/set_stiffness", SetStiffness)
+        r = set_k(SetStiffnessRequest(diagonal=[300, 310, 320, 20, 21, 22]))
+        self.assertTrue(r.success, r.message)
+        rospy.sleep(0.3)
+        s = rospy.wait_for_message(CTL + "/state", ControllerState, timeout=10)
+        self.assertEqual([s.stiffness[7 * i] for i in range(6)], [300, 310, 320, 20, 21, 22])
+        bad = set_k(SetStiffnessRequest(diagonal=[300, -1, 320, 20, 21, 22]))
+        self.assertFalse(bad.success)
+        self.assertIn("SPD", bad.message)
 
     def test_c_trajectory_with_a_duration_arrives_on_time(self):
         start = wait_until_still(timeout=60)

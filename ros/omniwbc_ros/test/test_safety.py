@@ -11,7 +11,7 @@ import unittest
 import rospy
 import rostest
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped
-from omniwbc_msgs.msg import SafetyState
+from omniwbc_msgs.msg import PointOfInterest, SafetyState
 from omniwbc_msgs.srv import CheckSafety, CheckSafetyRequest
 from std_msgs.msg import Float64
 
@@ -138,6 +138,20 @@ class Safety(unittest.TestCase):
         self.assertLess(r.scaling, 1.0)
         self.assertEqual(len(r.poi_names), len(r.reflected_mass))
         self.assertTrue(all(m > 0 for m, a in zip(r.reflected_mass, r.active) if a))
+        # POIs of the request instead of the node's: one on the last arm link.
+        own = PointOfInterest(name="probe", link="panda_link7", region="hand", primitive="sphere")
+        own.point.z = 0.2
+        own.along_motion = True
+        req.pois = [own]
+        r2 = check(req)
+        self.assertTrue(r2.success, r2.message)
+        self.assertEqual(r2.poi_names, ["probe"])
+        self.assertGreater(r2.reflected_mass[0], 0)
+        own.link = "no_such_link"
+        bad = check(req)
+        self.assertFalse(bad.success)
+        self.assertIn("no_such_link", bad.message)
+        req.pois = []
         req.q = req.q[:3]
         self.assertFalse(check(req).success)
 
