@@ -53,6 +53,11 @@ Status ModeSwitchingController::requestMode(Bodies mode, const Eigen::Ref<const 
   if (q.size() != nv || qd.size() != nv) return Status::InvalidSize;
   if (!q.allFinite() || !qd.allFinite()) return Status::NonFinite;
   at(mode).reset(q, qd);
+  if (!ran_) {  // before the first cycle there is no command to blend from
+    mode_ = mode;
+    out_ = active().output();
+    return Status::Ok;
+  }
   from_ = index(mode_);
   held_ = last_desired_;  // the outgoing controller holds where its set point was
   held_.v.setZero();
@@ -70,6 +75,7 @@ Status ModeSwitchingController::update(const Eigen::Ref<const Eigen::VectorXd>& 
   Controller& now = at(mode_);
   const Status s = now.update(q, qd, desired, wrench_ext);
   last_desired_ = desired;
+  ran_ = true;
   if (from_ >= 0) {
     Controller& old = *ctl_[from_];
     ++elapsed_;

@@ -3,6 +3,8 @@
 // real-time properties of update().
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <functional>
 
 #include "omniwbc/control/controller.hpp"
@@ -421,6 +423,21 @@ TEST(Controller, InertiaShapingGivesTheDesiredTaskInertia) {
   const Vec6 expected = c.shaping.Lambda_d.inverse() * F_D;
   EXPECT_LT((acc_D - expected).norm(), 1e-6 * expected.norm()) << acc_D.transpose() << "\n" << expected.transpose();
   EXPECT_EQ(ctl.update(q0, zero, goal, nullptr), Status::NotAvailable);  // shaping needs the wrench
+}
+
+// The counter the allocation tests rely on sees Eigen's heap, which goes
+// through malloc, not operator new (tests/support/alloc_counter.cpp).
+TEST(AllocationCounter, SeesEigenAndOperatorNew) {
+  test::AllocationScope eigen;
+  Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(257, 0.0, 1.0);
+  volatile double sum = v.sum();
+  (void)sum;
+  EXPECT_GE(eigen.count(), 1u);
+  test::AllocationScope vector;
+  std::vector<int> w(100, 1);
+  volatile int first = w[3];
+  (void)first;
+  EXPECT_GE(vector.count(), 1u);
 }
 
 TEST(Controller, UpdateIsAllocationFreeInEveryMode) {

@@ -159,6 +159,11 @@ TEST(ModeSwitch, RefusesBadRequestsAndNamesTheMode) {
   EXPECT_EQ(s.requestMode(Bodies::Base, bad, qd), Status::NonFinite);
   EXPECT_EQ(s.requestMode(Bodies::Base, q.head(3), qd), Status::InvalidSize);
   EXPECT_EQ(s.mode(), Bodies::Whole);
+  // Before the first cycle: the start mode, no blend (nothing was commanded yet).
+  ASSERT_EQ(s.requestMode(Bodies::Arm, q, qd), Status::Ok);
+  EXPECT_FALSE(s.blending());
+  EXPECT_EQ(s.mode(), Bodies::Arm);
+  ASSERT_EQ(s.update(q, qd, holdAt(m, q, s.frame())), Status::Ok);
   ASSERT_EQ(s.requestMode(Bodies::Base, q, qd), Status::Ok);
   EXPECT_EQ(s.frame(), m.vehicle_frame);
   EXPECT_TRUE(s.blending());
@@ -172,7 +177,7 @@ TEST(ModeSwitch, RefusesBadRequestsAndNamesTheMode) {
     last = s.blendWeight();
   }
   EXPECT_FALSE(s.blending());
-  EXPECT_EQ(s.requestMode(Bodies::Arm, q, qd), Status::Ok);
+  EXPECT_EQ(s.requestMode(Bodies::Whole, q, qd), Status::Ok);
   EXPECT_THROW(ModeSwitchingController(model, ControllerConfig{}, 0.0), Error);
   Mat6 K = Mat6::Identity();
   K(0, 1) = 5;  // not symmetric

@@ -1,6 +1,7 @@
 #pragma once
-// Counts heap allocations made by the calling thread (global operator new is
-// replaced in alloc_counter.cpp), to prove the real-time path allocation-free.
+// Counts heap allocations made by the calling thread (malloc, calloc, realloc
+// and operator new, replaced in alloc_counter.cpp: Eigen allocates through
+// malloc), to prove the real-time path allocation-free.
 #include <cstddef>
 
 namespace omniwbc::test {

@@ -22,7 +22,8 @@ class ModeSwitchingController {
   /// Base the task frame is V (config.frame is used for Arm and Whole).
   ModeSwitchingController(ModelPtr model, ControllerConfig config, double blend_time = 0.5);
 
-  /// Starts a switch to `mode` from the measured state (nv each). The same mode:
+  /// Starts a switch to `mode` from the measured state (nv each); before the
+  /// first update() it is the start mode, without a blend. The same mode:
   /// Ok, nothing changes. A wrong size or a NaN: InvalidSize / NonFinite. A
   /// switch still blending: NotAvailable (request again when blending() is false).
   Status requestMode(Bodies mode, const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -60,6 +61,7 @@ class ModeSwitchingController {
   std::unique_ptr<Controller> ctl_[3];
   Bodies mode_;
   int from_ = -1;              // the outgoing mode's index while blending
+  bool ran_ = false;           // update() has run: there are commands to blend from
   DesiredPose held_;           // the outgoing controller's set point, held
   DesiredPose last_desired_;   // the active controller's last set point
   long elapsed_ = 0, blend_cycles_ = 1;

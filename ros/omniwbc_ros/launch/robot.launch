@@ -6,9 +6,12 @@
   <arg name="variant" default=""/>
   <arg name="base_ns" default="/robot/robotnik_base_control"/>
   <arg name="arm_controller" default="/robot/arm/effort_joint_group_controller"/>
+  <!-- franka_hw compensates gravity itself: the torques sent are tau - g(q). -->
+  <arg name="subtract_gravity" default="true"/>
   <node pkg="omniwbc_ros" type="omniwbc_controller" name="omniwbc_controller" output="screen">
     <param name="scenario" value="$(arg scenario)"/>
     <param name="variant" value="$(arg variant)"/>
+    <param name="subtract_gravity" value="$(arg subtract_gravity)"/>
     <remap from="odom" to="$(arg base_ns)/odom"/>
     <remap from="joint_states" to="/robot/joint_states"/>
     <remap from="omniwbc_controller/cmd_vel" to="$(arg base_ns)/cmd_vel"/>

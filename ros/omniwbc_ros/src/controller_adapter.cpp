@@ -5,6 +5,7 @@
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/core/text.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 
 namespace omniwbc::ros_adapter {
@@ -31,7 +32,7 @@ void check(bool ok, const char* what) {
 ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams& params)
     : model_(sc.model), base_cfg_(configOf(sc, params)), params_(params),
       ctl_(sc.model, base_cfg_, params.blend_time > 0 ? params.blend_time : -1.0), robot_(*sc.model, "omniwbc_controller"),
-      fk_(*sc.model) {
+      fk_(*sc.model), gravity_(*sc.model) {
   const PathLimits& l = params.limits;
   check(params.state_timeout > 0, "~state_timeout must be positive");
   check(params.scaling_timeout >= 0 && params.wrench_timeout > 0, "~speed_scaling_timeout >= 0, ~wrench_timeout > 0");
@@ -113,16 +114,24 @@ std::string ControllerAdapter::setStiffness(const Mat6& K) {
 }
 
 std::string ControllerAdapter::setGains(const LiveGains& g) {
+  // From the K in force (a ~set_stiffness stays where no value is given), each
+  // block isotropic at the value given, or the scenario's block at 0.
   const Model& m = *model_;
-  Mat6 K = base_cfg_.impedance.K;
-  if (g.translational_stiffness > 0) K.topLeftCorner<3, 3>() = g.translational_stiffness * Mat3::Identity();
-  if (g.rotational_stiffness > 0) K.bottomRightCorner<3, 3>() = g.rotational_stiffness * Mat3::Identity();
+  Mat6 K = ctl_.active().config().impedance.K;
+  const Mat6& K0 = base_cfg_.impedance.K;
+  K.topLeftCorner<3, 3>() =
+      g.translational_stiffness > 0 ? Mat3(g.translational_stiffness * Mat3::Identity()) : Mat3(K0.topLeftCorner<3, 3>());
+  K.bottomRightCorner<3, 3>() =
+      g.rotational_stiffness > 0 ? Mat3(g.rotational_stiffness * Mat3::Identity()) : Mat3(K0.bottomRightCorner<3, 3>());
   const Vec6 xi = g.damping_ratio > 0 ? Vec6::Constant(g.damping_ratio) : base_cfg_.impedance.xi;
   Eigen::VectorXd kp = base_cfg_.posture.kp, kd = base_cfg_.posture.kd;
   if (g.nullspace_stiffness >= 0) {  // franka's nullspace_stiffness: the arm joints, damped critically
     kp.tail(m.armDofs()).setConstant(g.nullspace_stiffness);
     kd.tail(m.armDofs()).setConstant(2.0 * std::sqrt(g.nullspace_stiffness));
   }
+  // Every check first: a refusal changes nothing.
+  if (const Status s = checkStiffness(K); s != Status::Ok) return cat("stiffness refused: ", toString(s));
+  if (!(xi.array() > 0).all()) return "damping ratio refused: must be > 0";
   if (const Status s = ctl_.setStiffness(K); s != Status::Ok) return cat("stiffness refused: ", toString(s));
   if (const Status s = ctl_.setDampingRatio(xi); s != Status::Ok) return cat("damping ratio refused: ", toString(s));
   if (const Status s = ctl_.setPostureGains(kp, kd); s != Status::Ok) return cat("posture gains refused: ", toString(s));
@@ -131,7 +140,10 @@ std::string ControllerAdapter::setGains(const LiveGains& g) {
 
 std::string ControllerAdapter::setMode(Bodies mode) {
   if (mode == ctl_.mode()) return {};
-  if (!started_) return "no robot state yet";
+  if (!started_) {  // the start mode: no law ran yet, nothing to blend
+    const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
+    return s == Status::Ok ? std::string() : cat("mode ", modeName(mode), " is not available for this robot");
+  }
   const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
   if (s == Status::NotAvailable)
     return ctl_.blending() ? "a switch is still blending" : cat("mode ", modeName(mode), " is not available for this robot");
@@ -151,16 +163,17 @@ void ControllerAdapter::holdCurrentPose() noexcept {
   nominal_base_rate_.setZero();
 }
 
-void ControllerAdapter::advanceSetPoint(double dt) noexcept {
+void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
   nominal_twist_.setZero();
   if (!path_) {
     nominal_base_rate_ = ctl_.active().baseReferenceRate(desired_);  // held: zero, or NaN without base_follows_task
     return;
   }
+  // With a scaling timeout the scaling is required: none yet, or none for the
+  // timeout (the safety unit went quiet, or never started), stops on the path.
   double s = scaling_;
-  if (params_.scaling_timeout > 0 && have_scaling_ &&
-      (ros::WallTime::now() - last_scaling_).toSec() > params_.scaling_timeout)
-    s = 0.0;  // the safety unit went quiet: stop on the path
+  if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
+    s = 0.0;
   clock_.step(dt, s);
   clock_.clampRate(limit_);  // within a threshold the limit is hard
   desired_ = path_->at(clock_.apply(*path_));
@@ -189,7 +202,7 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
   else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
     ctl_.holdSafe("stale odometry");
   else {
-    advanceSetPoint(ctl_.active().config().dt);
+    advanceSetPoint(ctl_.active().config().dt, now);
     const bool wrench = have_wrench_ && (now - last_wrench_).toSec() <= params_.wrench_timeout;
     (void)ctl_.update(robot_.q(), robot_.qd(), desired_, wrench ? &wrench_ : nullptr);  // not Ok: the safe output
   }
@@ -201,6 +214,8 @@ void ControllerAdapter::fillCommands() noexcept {
   const Model& m = *model_;
   const ControllerOutput& out = ctl_.output();
   for (int j = 0; j < m.armDofs(); ++j) effort_.data[static_cast<std::size_t>(j)] = out.tau[m.n_base + j];
+  if (params_.subtract_gravity && gravityTorques(m, gravity_, robot_.q()) == Status::Ok && gravity_.gravity.allFinite())
+    for (int j = 0; j < m.armDofs(); ++j) effort_.data[static_cast<std::size_t>(j)] -= gravity_.gravity[m.n_base + j];
   cmd_vel_.linear.x = out.base_twist[0];
   cmd_vel_.linear.y = out.base_twist[1];
   cmd_vel_.angular.z = out.base_twist[2];

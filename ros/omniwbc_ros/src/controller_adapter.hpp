@@ -31,6 +31,9 @@ struct ControllerParams {
   std::string world_frame = "odom";
   PathLimits limits;                 ///< of ~equilibrium_pose paths
   double translational_stiffness = -1, rotational_stiffness = -1;  ///< < 0: the scenario's
+  /// Send tau - g(q) on ~arm_effort_command: for an arm whose own controller
+  /// already compensates gravity (franka_hw does), so that it is not counted twice.
+  bool subtract_gravity = false;
 };
 
 /// Live gains (dynamic_reconfigure, franka's names); a value <= 0 (kn < 0) keeps the scenario's.
@@ -82,7 +85,7 @@ class ControllerAdapter {
  private:
   std::string startPath(PoseTrajectorySpec spec);
   void holdCurrentPose() noexcept;
-  void advanceSetPoint(double dt) noexcept;
+  void advanceSetPoint(double dt, ros::WallTime now) noexcept;
   void fillCommands() noexcept;
 
   ModelPtr model_;
@@ -104,6 +107,7 @@ class ControllerAdapter {
   DesiredPose desired_;
   Vec6 nominal_twist_ = Vec6::Zero();
   Eigen::Vector3d nominal_base_rate_ = Eigen::Vector3d::Zero();
+  Data gravity_;  // g(q) for subtract_gravity
   std::optional<PoseTrajectory> path_;
   TimeScaling clock_;
   std_msgs::Float64MultiArray effort_, wheels_;

@@ -52,6 +52,7 @@ ControllerParams readParams(const ros::NodeHandle& pnh) {
   pnh.param("path_alpha_max", p.limits.alpha_max, p.limits.alpha_max);
   pnh.param("translational_stiffness", p.translational_stiffness, -1.0);  // franka_ros' names; < 0: the scenario's
   pnh.param("rotational_stiffness", p.rotational_stiffness, -1.0);
+  pnh.param("subtract_gravity", p.subtract_gravity, p.subtract_gravity);
   return p;
 }
 
@@ -118,8 +119,9 @@ class ControllerNode {
 
  private:
   void jointStates(const sensor_msgs::JointState& js) {
+    const ros::WallTime received = ros::WallTime::now();
     adapter_.jointStates(js);
-    if (on_joint_states_) cycle(ros::WallTime::now());
+    if (on_joint_states_) cycle(received);
   }
   void odometry(const nav_msgs::Odometry& o) { adapter_.odometry(o); }
 
@@ -190,8 +192,16 @@ class ControllerNode {
     g.rotational_stiffness = c.rotational_stiffness;
     g.nullspace_stiffness = c.nullspace_stiffness;
     g.damping_ratio = c.damping_ratio;
-    std::string why = adapter_.setGains(g);
-    if (!why.empty()) ROS_ERROR("omniwbc_controller: gains refused: %s", why.c_str());
+    // Only a change of the gains touches them (a mode change keeps a K set by ~set_stiffness).
+    std::string why;
+    if (!have_gains_ || g.translational_stiffness != gains_.translational_stiffness ||
+        g.rotational_stiffness != gains_.rotational_stiffness || g.nullspace_stiffness != gains_.nullspace_stiffness ||
+        g.damping_ratio != gains_.damping_ratio) {
+      why = adapter_.setGains(g);
+      if (!why.empty()) ROS_ERROR("omniwbc_controller: gains refused: %s", why.c_str());
+      gains_ = g;
+      have_gains_ = true;
+    }
     const auto mode = static_cast<Bodies>(std::clamp(c.mode, 0, 2));
     why = adapter_.setMode(mode);
     if (!why.empty()) {
@@ -275,6 +285,8 @@ class ControllerNode {
   ControllerAdapter adapter_;
   std::unique_ptr<dynamic_reconfigure::Server<omniwbc_ros::ImpedanceConfig>> reconfigure_;
   Bodies last_mode_ = Bodies::Whole;
+  LiveGains gains_;
+  bool have_gains_ = false;
   bool on_joint_states_ = false;
   double period_ = 1e-3;
   ros::Subscriber js_sub_, odom_sub_, goal_sub_, traj_sub_, scale_sub_, limit_sub_, wrench_sub_;

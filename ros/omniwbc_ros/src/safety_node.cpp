@@ -50,7 +50,6 @@ class SafetyNode {
     }
     if (setup.pois.empty()) throw Error(sc.source, "the robot declares no points of interest for the safety unit");
     setup.config.reference_frame = sc.controller.frame;  // the controller's task frame
-    moving_ = sc.controller.mode;
     unit_ = std::make_unique<SafeMotionUnit>(model_, setup.pois, setup.curves, setup.config);
     curves_ = setup.curves;
     config_ = setup.config;
@@ -58,10 +57,10 @@ class SafetyNode {
     robot_.emplace(m, "omniwbc_safety");
     data_ = std::make_unique<Data>(m);
     J_ = Matrix6X::Zero(6, m.nv);
-    sizeState(unit_->pois().size());
     pnh_.param("persons_timeout", persons_timeout_, 1.0);
     pnh_.param("markers_every", markers_every_, 10);
     pnh_.param<std::string>("world_frame", world_frame_, "odom");
+    sizeState(unit_->pois().size());
     if (!(persons_timeout_ > 0) || markers_every_ < 1)
       throw Error("omniwbc_safety", "~persons_timeout must be positive and ~markers_every at least 1");
     js_sub_ = nh_.subscribe("joint_states", 10, &SafetyNode::jointStates, this);
@@ -82,6 +81,16 @@ class SafetyNode {
   void odometry(const nav_msgs::Odometry& o) { (void)robot_->odometry(o); }
 
   void persons(const geometry_msgs::PoseArray& p) {
+    if (!p.header.frame_id.empty() && p.header.frame_id != world_frame_) {
+      ROS_WARN_THROTTLE(1.0, "omniwbc_safety: persons in '%s' dropped: give them in '%s' (S)",
+                        p.header.frame_id.c_str(), world_frame_.c_str());
+      return;
+    }
+    for (const geometry_msgs::Pose& q : p.poses)
+      if (!std::isfinite(q.position.x) || !std::isfinite(q.position.y) || !std::isfinite(q.position.z)) {
+        ROS_WARN_THROTTLE(1.0, "omniwbc_safety: persons with a non-finite position dropped");
+        return;
+      }
     humans_.resize(3, static_cast<Eigen::Index>(p.poses.size()));
     for (std::size_t i = 0; i < p.poses.size(); ++i)
       humans_.col(static_cast<Eigen::Index>(i)) = toVec3(p.poses[i].position);
@@ -101,7 +110,7 @@ class SafetyNode {
       // With a posture that moves the base along: the base rates it asks for (NaN: none).
       for (int i = 0; i < 3; ++i) request_.base_rates[i] = s.base_reference_rate[static_cast<std::size_t>(i)];
       // The bodies the controller moves now (its mode can switch at run time).
-      request_.moving = s.mode == "base" ? Bodies::Base : s.mode == "arm" ? Bodies::Arm : moving_;
+      request_.moving = s.mode == "base" ? Bodies::Base : s.mode == "arm" ? Bodies::Arm : Bodies::Whole;
       const bool fresh = (ros::WallTime::now() - last_persons_).toSec() <= persons_timeout_;
       request_.humans = fresh ? humans_ : Eigen::Matrix3Xd(3, 0);
       evaluated = unit_->evaluate(request_, response_) == Status::Ok;
@@ -291,7 +300,6 @@ class SafetyNode {
   std::unique_ptr<SafeMotionUnit> unit_;
   SafetyRequest request_;
   SafetyResponse response_;
-  Bodies moving_ = Bodies::Whole;
   Eigen::Matrix3Xd humans_ = Eigen::Matrix3Xd(3, 0);
   ros::WallTime last_persons_;
   double persons_timeout_ = 1.0;

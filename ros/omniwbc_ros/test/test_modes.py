@@ -5,17 +5,15 @@ dynamic_reconfigure the mode switches whole -> arm -> base -> whole under a
 stiffness changes to franka's translational_stiffness; a ~trajectory goal
 with a duration arrives on time; /diagnostics reports the node."""
 import copy
-import math
 import unittest
 
 import dynamic_reconfigure.client
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
-from geometry_msgs.msg import Twist, Wrench
+from geometry_msgs.msg import Wrench
 from omniwbc_msgs.msg import ControllerState, TrajectoryGoal
 from omniwbc_msgs.srv import ApplyWrench, ApplyWrenchRequest, SetStiffness, SetStiffnessRequest
-from std_msgs.msg import Float64MultiArray
 
 from omniwbc_ros_testing import CTL, SIM, Latest, wait_until_running, wait_until_still
 
@@ -24,22 +22,14 @@ class Modes(unittest.TestCase):
     def test_a_mode_switches_without_a_jump(self):
         wait_until_still(timeout=60)
         state = Latest(CTL + "/state", ControllerState)
-        efforts, twists, modes, safe = [], [], set(), []
-        times = []
+        samples, modes, safe = [], set(), []
 
-        def effort(m):
-            efforts.append(list(m.data))
-            times.append(rospy.get_time())
-        rospy.Subscriber(CTL + "/arm_effort_command", Float64MultiArray, effort, queue_size=5000)
-        switched = []
-        rospy.Subscriber(CTL + "/cmd_vel", Twist, lambda m: twists.append((m.linear.x, m.linear.y, m.angular.z)),
-                         queue_size=5000)
-
-        def watch(m):
+        def watch(m):  # ~state every cycle here (sim_modes.test): the commands with their cycle count
             modes.add(m.mode)
+            samples.append((m.cycles, list(m.tau), list(m.base_velocity)))
             if m.safe_output:
                 safe.append(m.fault)
-        rospy.Subscriber(CTL + "/state", ControllerState, watch, queue_size=1000)
+        rospy.Subscriber(CTL + "/state", ControllerState, watch, queue_size=5000)
         rospy.wait_for_service(SIM + "/apply_wrench", timeout=30)
         push = ApplyWrenchRequest()
         push.wrench = Wrench()
@@ -48,8 +38,9 @@ class Modes(unittest.TestCase):
         self.assertTrue(rospy.ServiceProxy(SIM + "/apply_wrench", ApplyWrench)(push).success)
         rospy.sleep(2.0)
         client = dynamic_reconfigure.client.Client(CTL, timeout=30)
+        switched = []
         for name, value in (("arm", 1), ("base", 0), ("whole", 2)):
-            switched.append((name, rospy.get_time()))
+            switched.append((name, state.msg.cycles))
             client.update_configuration({"mode": value})
             t0 = rospy.Time.now()
             while state.msg.mode != name and (rospy.Time.now() - t0).to_sec() < 2.0:
@@ -58,19 +49,25 @@ class Modes(unittest.TestCase):
             rospy.sleep(1.5)  # the blend (0.5 s) and after
         self.assertEqual(safe, [], "safe output during the switches")
         self.assertEqual(modes, {"whole", "arm", "base"})
-        self.assertGreater(len(efforts), 3000)
-        # Between two commands received (one cycle apart, or a few when the
-        # subscriber fell behind) the torque-rate limit allows 1 N m per cycle.
-        steps = [max(abs(a - b) for a, b in zip(u, v)) for u, v in zip(efforts, efforts[1:])]
-        jump = max(steps)
-        k = steps.index(jump)
-        where = "largest torque change at %.3f s (%.1f ms after the previous command); switches %s" % (
-            times[k + 1], 1e3 * (times[k + 1] - times[k]), switched)
+        self.assertGreater(len(samples), 2000)
+        # Per control cycle (a state message may be missed: the change is
+        # divided by the cycles between two): the torque-rate limit allows
+        # 1 N m per cycle, the blend adds at most 1.5 / 500 of the gap between
+        # the two laws; an instant switch jumps by about 20 N m (library test).
+        worst, at, dtwist = 0.0, 0, 0.0
+        for (c0, t0_, b0), (c1, t1, b1) in zip(samples, samples[1:]):
+            n = c1 - c0
+            if n <= 0:
+                continue
+            step = max(abs(a - b) for a, b in zip(t0_, t1)) / n
+            if step > worst:
+                worst, at = step, c1
+            dtwist = max(dtwist, max(abs(a - b) for a, b in zip(b0, b1)) / n)
+        where = "largest torque change per cycle %.3f N m at cycle %d; switches at cycles %s" % (worst, at, switched)
         rospy.loginfo(where)
-        dtwist = max(max(abs(a - b) for a, b in zip(u, v)) for u, v in zip(twists, twists[1:]))
-        rospy.loginfo("largest change between two commands: %.3f N m, base %.4f", jump, dtwist)
-        self.assertLess(jump, 3.0, where)
-        self.assertLess(dtwist, 0.02)
+        rospy.loginfo("largest base command change per cycle %.4f", dtwist)
+        self.assertLess(worst, 1.5, where)
+        self.assertLess(dtwist, 0.01)
 
     def test_b_stiffness_through_dynamic_reconfigure(self):
         wait_until_running()
