@@ -39,6 +39,7 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
   c_base_ = Eigen::VectorXd::Zero(nv);
   tau_prev_ = Eigen::VectorXd::Zero(nv);
   q_valid_ = Eigen::VectorXd::Zero(nv);
+  work_hold_ = Eigen::VectorXd::Zero(na);
   posture_from_state_ = cfg_.posture.q_desired.size() == 0;
   if (posture_from_state_) cfg_.posture.q_desired = Eigen::VectorXd::Zero(nv);
   q_ref_ = cfg_.posture.q_desired;
@@ -140,6 +141,33 @@ Status Controller::setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp,
   cfg_.posture.kp = kp;
   cfg_.posture.kd = kd;
   return Status::Ok;
+}
+
+void Controller::holdSafe(const char* reason, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  const int nv = model_.nv, n0 = model_.n_base, na = model_.armDofs();
+  if (q.size() != nv || qd.size() != nv || !q.allFinite() || !qd.allFinite() || crba(model_, data_, q) != Status::Ok ||
+      gravityTorques(model_, data_, q) != Status::Ok || !data_.gravity.allFinite()) {
+    holdSafe(reason);
+    return;
+  }
+  q_valid_ = q;
+  have_valid_ = true;
+  // Gravity at q and damping of the arm's joint rates, M-weighted as the posture task (eq. 3.11).
+  constexpr double kHoldDamping = 10.0;  // 1/s where the posture task has none
+  for (int j = 0; j < na; ++j) {
+    const double kd = cfg_.posture.kd[n0 + j] > 0 ? cfg_.posture.kd[n0 + j] : kHoldDamping;
+    work_hold_[j] = kd * qd[n0 + j];
+  }
+  out_.tau.setZero();
+  out_.tau.tail(na) = data_.gravity.tail(na);
+  out_.tau.tail(na).noalias() -= data_.M.bottomRightCorner(na, na) * work_hold_;  // no temporary: allocation-free
+  const bool damped = out_.tau.allFinite();
+  out_.limits = 0;
+  safeOutput(Status::NotAvailable, damped);  // base command 0, the torque limits; gravity alone if not finite
+  out_.status = Status::NotAvailable;
+  out_.fault = reason;
+  out_.fault_index = -1;
 }
 
 void Controller::holdSafe(const char* reason) noexcept {
@@ -355,11 +383,13 @@ void Controller::limitArmTorques() noexcept {
   have_prev_ = true;
 }
 
-void Controller::safeOutput(Status) noexcept {
+void Controller::safeOutput(Status, bool arm_torque_set) noexcept {
   out_.safe_output = true;
-  out_.tau.setZero();
-  if (have_valid_ && gravityTorques(model_, data_, q_valid_) == Status::Ok && data_.gravity.allFinite())
-    out_.tau.tail(model_.armDofs()) = data_.gravity.tail(model_.armDofs());
+  if (!arm_torque_set) {
+    out_.tau.setZero();
+    if (have_valid_ && gravityTorques(model_, data_, q_valid_) == Status::Ok && data_.gravity.allFinite())
+      out_.tau.tail(model_.armDofs()) = data_.gravity.tail(model_.armDofs());
+  }
   base_.reset(Eigen::Vector3d::Zero());
   out_.base_acceleration.setZero();
   out_.base_velocity.setZero();

@@ -108,6 +108,13 @@ void ModeSwitchingController::holdSafe(const char* reason) noexcept {
   out_ = active().output();
 }
 
+void ModeSwitchingController::holdSafe(const char* reason, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                       const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  from_ = -1;
+  at(mode_).holdSafe(reason, q, qd);
+  out_ = active().output();
+}
+
 void ModeSwitchingController::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
                                     const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
   from_ = -1;

@@ -3,6 +3,7 @@
 // real-time properties of update().
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <vector>
 
 #include <functional>
@@ -423,6 +424,59 @@ TEST(Controller, InertiaShapingGivesTheDesiredTaskInertia) {
   const Vec6 expected = c.shaping.Lambda_d.inverse() * F_D;
   EXPECT_LT((acc_D - expected).norm(), 1e-6 * expected.norm()) << acc_D.transpose() << "\n" << expected.transpose();
   EXPECT_EQ(ctl.update(q0, zero, goal, nullptr), Status::NotAvailable);  // shaping needs the wrench
+}
+
+// The watchdog's hold when only the odometry is stale (the arm's state is
+// fresh): the arm, moving at 0.5 rad/s per joint when the hold starts, comes
+// to rest against gravity; the gravity-only hold (stale joint states) lets it
+// coast. Allocation-free, finite, named.
+TEST(Controller, HoldWithAFreshArmStateDampsItsMotion) {
+  auto model = shareModel(loadDefaultRobot());
+  const Model& m = *model;
+  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m.nv), qd0 = Eigen::VectorXd::Zero(m.nv);
+  q0.tail(7) << 0, -0.6, 0, -2.2, 0, 1.6, 0.8;
+  qd0.tail(7).setConstant(0.5);
+  auto speedAfter = [&](bool damped, std::size_t& allocations) {
+    Controller c(model, ControllerConfig{});
+    PlantConfig pc;
+    pc.base_drive = BaseDrive::Locked;
+    Plant plant(model, pc);
+    EXPECT_EQ(plant.reset(q0, qd0), Status::Ok);
+    DesiredPose hold;
+    EXPECT_EQ(c.update(plant.q(), plant.qd(), hold), Status::Ok);  // one valid cycle: q_valid
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+    allocations = 0;
+    for (int k = 0; k < 1500; ++k) {
+      test::AllocationScope scope;
+      if (damped)
+        c.holdSafe("stale odometry", plant.q(), plant.qd());
+      else
+        c.holdSafe("stale joint states");
+      allocations += scope.count();
+      EXPECT_TRUE(c.output().tau.allFinite());
+      EXPECT_TRUE(c.output().safe_output);
+      EXPECT_EQ(c.output().base_twist, Eigen::Vector3d::Zero());
+      if (plant.step(c.output().tau, Eigen::Vector3d::Zero(), zero) != Status::Ok) break;
+    }
+    EXPECT_STREQ(c.output().fault, damped ? "stale odometry" : "stale joint states");
+    return plant.qd().tail(7).norm();
+  };
+  std::size_t a_damped = 0, a_plain = 0;
+  const double damped = speedAfter(true, a_damped), plain = speedAfter(false, a_plain);
+  RecordProperty("arm_speed_damped", std::to_string(damped));
+  RecordProperty("arm_speed_gravity_only", std::to_string(plain));
+  EXPECT_LT(damped, 0.01) << "gravity only: " << plain;  // from 1.32 rad/s
+  EXPECT_GT(plain, 0.1);
+  EXPECT_EQ(a_damped, 0u);
+  EXPECT_EQ(a_plain, 0u);
+  // Bad input: the gravity-only hold, never a NaN.
+  Controller c(model, ControllerConfig{});
+  Eigen::VectorXd bad = q0;
+  bad[5] = std::nan("");
+  c.holdSafe("stale odometry", bad, qd0);
+  EXPECT_TRUE(c.output().tau.allFinite());
+  c.holdSafe("stale odometry", q0.head(3), qd0);
+  EXPECT_TRUE(c.output().tau.allFinite());
 }
 
 // The counter the allocation tests rely on sees Eigen's heap, which goes

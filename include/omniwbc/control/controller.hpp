@@ -58,6 +58,13 @@ class Controller {
   /// gravity at the last valid configuration (rate-limited); status NotAvailable
   /// and output().fault = reason (a string that outlives the call).
   void holdSafe(const char* reason) noexcept;
+  /// The same when the arm's state is fresh and another input is stale (the
+  /// odometry): the arm holds against gravity at q with damping of its joint
+  /// rates, tau_a = g_a(q) - M_aa(q) kd_a qd_a (kd of the posture task, 1/s;
+  /// 10 /s where it is 0), so a moving arm comes to rest instead of coasting.
+  /// A wrong size or a NaN falls back to holdSafe(reason).
+  void holdSafe(const char* reason, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
 
   /// Restarts the admittance integrators from a measured state (nv each).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
@@ -96,7 +103,8 @@ class Controller {
   void armInterface() noexcept;
   Status fail(Status s, const char* stage, int index = -1) noexcept;
   Controller(const Model& model, ModelPtr owner, ControllerConfig config);
-  void safeOutput(Status why) noexcept;
+  /// arm_torque_set: out_.tau already holds the arm's hold torque (else gravity at q_valid_).
+  void safeOutput(Status why, bool arm_torque_set = false) noexcept;
   void limitArmTorques() noexcept;
   Status postureChanged() noexcept;
   void baseReference(const Eigen::Ref<const Eigen::VectorXd>& q, const DesiredPose& desired) noexcept;
@@ -111,7 +119,7 @@ class Controller {
   ArmAdmittance arm_;
   ControllerOutput out_;
   Mat6 D_ = Mat6::Zero(), Lambda_d_inv_ = Mat6::Identity(), K_sqrt_ = Mat6::Zero();
-  Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_;
+  Eigen::VectorXd tau_sel_, tau_n_, work_, tau_prev_, q_valid_, work_hold_;
   Eigen::VectorXd y_base_, c_base_;  // [qd_v; 0] and C(q, qd) [qd_v; 0] (the admittance, eq. 3.13)
   Eigen::VectorXd q_ref_, qd_ref_;  // posture reference (base entries follow the task)
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture

@@ -35,6 +35,9 @@ class ModeSwitchingController {
                 const DesiredPose& desired, const Vec6* wrench_ext = nullptr) noexcept;
   /// The safe output of the active controller (the blend ends).
   void holdSafe(const char* reason) noexcept;
+  /// The damped hold of a fresh arm state (Controller::holdSafe(reason, q, qd)).
+  void holdSafe(const char* reason, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   /// To every mode's controller; a refusal leaves all unchanged.
   Status setStiffness(const Mat6& K) noexcept;

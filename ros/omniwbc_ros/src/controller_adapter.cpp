@@ -200,7 +200,7 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
   if ((now - robot_.lastJointStates()).toSec() > params_.state_timeout)
     ctl_.holdSafe("stale joint states");
   else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
-    ctl_.holdSafe("stale odometry");
+    ctl_.holdSafe("stale odometry", robot_.q(), robot_.qd());  // the arm's state is fresh: damped
   else {
     advanceSetPoint(ctl_.active().config().dt, now);
     const bool wrench = have_wrench_ && (now - last_wrench_).toSec() <= params_.wrench_timeout;
