@@ -554,17 +554,25 @@ TEST(ExportUrdf, RotationsAtPitchNinetyDegreesFromQuaternionsSurvive) {
   expectSameKinematicsAndDynamics(m, r, "pitched.urdf", 63);
 }
 
-TEST(ExportUrdf, NamesWithXmlSpecialCharactersSurvive) {
-  // A robot name or link name may contain characters XML reserves ('&', '<', '"').
+/// A planar base and one revolute link whose names use characters XML reserves
+/// ('&', '<', '"'); returns the builder and sets `link` to the link's body.
+ModelBuilder specialNamesRobot(const std::string& chassis, int& link) {
   ModelBuilder b("R&D \"arm\"", "built in code");
-  b.addPlanarBase(0.3, "chassis");
+  b.addPlanarBase(0.3, chassis);
   b.addInertia(Model::kChassisBody, {50.0, Vec3::Zero(), Vec3(2, 3, 4).asDiagonal()});
   JointLimits l;
   l.q_min = -1;
   l.q_max = 1;
-  const int a = b.addJoint("joint<1>", "link&1", Model::kChassisBody, SE3(Mat3::Identity(), Vec3(0, 0, 0.2)),
+  link = b.addJoint("joint<1>", "link&1", Model::kChassisBody, SE3(Mat3::Identity(), Vec3(0, 0, 0.2)),
                            JointType::Revolute, Vec3::UnitZ(), l);
-  b.addInertia(a, {1.0, Vec3(0, 0, 0.1), Vec3(0.01, 0.01, 0.01).asDiagonal()});
+  b.addInertia(link, {1.0, Vec3(0, 0, 0.1), Vec3(0.01, 0.01, 0.01).asDiagonal()});
+  return b;
+}
+
+TEST(ExportUrdf, NamesWithXmlSpecialCharactersSurvive) {
+  // A robot name or link name may contain characters XML reserves ('&', '<', '"').
+  int a = -1;
+  ModelBuilder b = specialNamesRobot("chassis", a);
   const Model m = b.build();
   const std::string text = exportUrdf(m);
   const XmlCheck x = checkXml(text);
@@ -739,15 +747,8 @@ TEST(ExportUrdfForRos, FloatingBaseNeedsAMobileBase) {
 }
 
 TEST(ExportUrdfForRos, FloatingBaseEscapesNames) {
-  ModelBuilder b("R&D \"arm\"", "built in code");
-  b.addPlanarBase(0.3, "chassis<1>");
-  b.addInertia(Model::kChassisBody, {50.0, Vec3::Zero(), Vec3(2, 3, 4).asDiagonal()});
-  JointLimits l;
-  l.q_min = -1;
-  l.q_max = 1;
-  const int a = b.addJoint("joint<1>", "link&1", Model::kChassisBody, SE3(Mat3::Identity(), Vec3(0, 0, 0.2)),
-                           JointType::Revolute, Vec3::UnitZ(), l);
-  b.addInertia(a, {1.0, Vec3(0, 0, 0.1), Vec3(0.01, 0.01, 0.01).asDiagonal()});
+  int a = -1;
+  ModelBuilder b = specialNamesRobot("chassis<1>", a);
   b.addFrame("tip 'A'", a, SE3(Mat3::Identity(), Vec3(0, 0, 0.3)));
   b.setSpecialFrames("", "tip 'A'", "tip 'A'");
   const Model m = b.build();

@@ -308,16 +308,5 @@ class ControllerNode {
 }  // namespace omniwbc::ros_adapter
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "omniwbc_controller");
-  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
-  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
-  ros::NodeHandle nh;
-  try {
-    omniwbc::ros_adapter::ControllerNode node{nh, ros::NodeHandle("~")};
-    ros::spin();
-  } catch (const omniwbc::Error& e) {
-    ROS_FATAL("omniwbc_controller: %s", e.what());
-    return 2;
-  }
-  return 0;
+  return omniwbc::ros_adapter::runNode<omniwbc::ros_adapter::ControllerNode>(argc, argv, "omniwbc_controller");
 }

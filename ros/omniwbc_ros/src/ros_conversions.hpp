@@ -11,8 +11,10 @@
 #include <geometry_msgs/Transform.h>
 #include <geometry_msgs/Vector3.h>
 #include <ros/node_handle.h>
+#include <ros/ros.h>
 
 #include "omniwbc/control/pose_error.hpp"
+#include "omniwbc/core/error.hpp"
 #include "omniwbc/sim/scenario.hpp"
 #include "omniwbc/spatial/se3.hpp"
 
@@ -70,5 +72,23 @@ Scenario loadScenarioParam(const ros::NodeHandle& pnh);
 /// its order; the scenario keeps its gains, limits and start state. Throws
 /// omniwbc::Error naming the parameter and the mismatch.
 void applyRobotDescriptionParam(const ros::NodeHandle& pnh, Scenario& scenario);
+
+/// main() of a node: ros::init, Node{nh, ~} and ros::spin; an omniwbc::Error
+/// from its set-up is a ROS_FATAL naming it, and exit code 2.
+template <typename Node>
+int runNode(int argc, char** argv, const char* name) {
+  ros::init(argc, argv, name);
+  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
+  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
+  ros::NodeHandle nh;
+  try {
+    Node node{nh, ros::NodeHandle("~")};
+    ros::spin();
+  } catch (const Error& e) {
+    ROS_FATAL("%s: %s", name, e.what());
+    return 2;
+  }
+  return 0;
+}
 
 }  // namespace omniwbc::ros_adapter

@@ -319,16 +319,5 @@ class SafetyNode {
 }  // namespace omniwbc::ros_adapter
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "omniwbc_safety");
-  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
-  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
-  ros::NodeHandle nh;
-  try {
-    omniwbc::ros_adapter::SafetyNode node{nh, ros::NodeHandle("~")};
-    ros::spin();
-  } catch (const omniwbc::Error& e) {
-    ROS_FATAL("omniwbc_safety: %s", e.what());
-    return 2;
-  }
-  return 0;
+  return omniwbc::ros_adapter::runNode<omniwbc::ros_adapter::SafetyNode>(argc, argv, "omniwbc_safety");
 }

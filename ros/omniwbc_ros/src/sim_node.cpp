@@ -323,16 +323,5 @@ class SimNode {
 }  // namespace omniwbc::ros_adapter
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "omniwbc_sim");
-  // Held across the try: when the node's last NodeHandle goes, roscpp shuts
-  // down, and with it rosconsole, and the ROS_FATAL below would print nothing.
-  ros::NodeHandle nh;
-  try {
-    omniwbc::ros_adapter::SimNode node{nh, ros::NodeHandle("~")};
-    ros::spin();
-  } catch (const omniwbc::Error& e) {
-    ROS_FATAL("omniwbc_sim: %s", e.what());
-    return 2;
-  }
-  return 0;
+  return omniwbc::ros_adapter::runNode<omniwbc::ros_adapter::SimNode>(argc, argv, "omniwbc_sim");
 }
