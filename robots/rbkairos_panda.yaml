@@ -23,8 +23,9 @@ base:
   # Chassis without the four wheels. [T] eq. 5.11 identifies 201.65 kg for the
   # whole base (wheels included); minus 4 x 6.5 kg wheels [R] = 175.65 kg.
   # COM: the whole base's (-0.0249, 0.0077) m of [T] Table 5.2 (in V, x
-  # forward: the thesis' signs) and z = -0.12361 m identified by
-  # `omniwbc identify com` from [T] Table 3.3 (docs/identification.md; the
+  # forward: the thesis' signs) and z = +0.0033929 m identified by
+  # `omniwbc identify com` from [T] Table 3.3 with round wheels (reactions
+  # below the axles, 0.127 m above the contacts; docs/identification.md; the
   # thesis' +0.0811 is not reproducible; bars included, their COM unknown),
   # with the wheels removed:
   #   c = (201.65 * c_total - 26 * (0, 0, -0.218)) / 175.65
@@ -32,7 +33,7 @@ base:
   # 6.125 kg m^2 [R]) scaled by 175.65/125.
   inertial:
     mass: 175.65
-    com: [-0.0285857, 0.0088398, -0.1096349]
+    com: [-0.0285857, 0.0088398, 0.0361638]
     inertia: [1.95463, 0, 0, 9.62984, 0, 8.60685]
   # Wheel centres at (+-0.21528, +-0.2690) m, 0.127 m above the floor [R],
   # radius 0.127 m [R]; roller angle 45 deg (standard, ASSUMPTION). Numbering

@@ -17,7 +17,7 @@ base:
   # Same chassis as rbkairos_panda.yaml (its comments give the derivation).
   inertial:
     mass: 175.65
-    com: [-0.0285857, 0.0088398, -0.1096349]
+    com: [-0.0285857, 0.0088398, 0.0361638]
     inertia: [1.95463, 0, 0, 9.62984, 0, 8.60685]
   wheels:
     - {name: wheel_front_left, position: [0.21528, 0.2690, -0.218], radius: 0.127, roller_angle: -pi/4,

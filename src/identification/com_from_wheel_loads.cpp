@@ -41,7 +41,9 @@ Inputs meanInputs(const WheelLoadExperiment& e) {
 
 /// The tilt axis (through the contacts left on the ground, horizontal, oriented
 /// so that a positive rotation lifts the raised wheels), a point on it, and the
-/// world vertical u in chassis axes.
+/// world vertical u in chassis axes. alpha = asin(elevation / span) (section
+/// 3.2.1); for round wheels the elevation is also the axles' height difference
+/// and the span their distance.
 struct Tilt {
   Vec3 axis = Vec3::UnitY(), point = Vec3::Zero(), u = Vec3::UnitZ();
 };
@@ -63,17 +65,50 @@ Tilt tiltOf(const WheelLoadExperiment& e, const WheelLoadPhase& ph, double eleva
   return t;
 }
 
+Vec3 axleOf(const WheelLoadExperiment& e, std::size_t w) { return e.axles.empty() ? Vec3::UnitY() : e.axles[w]; }
+
+/// For a round wheel and the world vertical u (chassis axes): u projected on the
+/// wheel plane (normal to the axle direction), normalised. The rim's lowest
+/// point is axle_centre - radius * rimDirection(u).
+Vec3 rimDirection(const WheelLoadExperiment& e, std::size_t w, const Vec3& u) {
+  const Vec3 a = axleOf(e, w).normalized();
+  const Vec3 n = u - u.dot(a) * a;
+  if (!(n.norm() > 1e-9))
+    throw Error(e.source + ": wheel '" + e.wheel_names[w] + "'", "its axle is vertical in this phase (the wheel would lie flat)");
+  return n.normalized();
+}
+
+/// Where each wheel's vertical reaction acts, in the chassis frame, when the
+/// world vertical is u in chassis axes. Fixed contacts: the given points. Round
+/// wheels: the axle centre c_w = p_w + r n(e_z) (p_w: the contact on a level
+/// support) and the rim's lowest point c_w - r n(u). For a tilt about a line
+/// parallel to the axles n(u) = u: the point lies on the vertical through the
+/// axle, so the lever arm of the reaction is the axle's.
+std::vector<Vec3> reactionPoints(const WheelLoadExperiment& e, const Vec3& u) {
+  if (e.contact_model == WheelContactModel::FixedContact) return e.contacts;
+  std::vector<Vec3> p(e.contacts.size());
+  for (std::size_t w = 0; w < p.size(); ++w)
+    p[w] = e.contacts[w] + e.radii[w] * (rimDirection(e, w, Vec3::UnitZ()) - rimDirection(e, w, u));
+  return p;
+}
+
 ComEstimate evaluate(const WheelLoadExperiment& e, const Inputs& in) {
   // Level phases: c_x, c_y (eq. 2.56) and the mass (eq. 2.58).
   double level_mass = 0;
   Eigen::Vector2d cxy = Eigen::Vector2d::Zero();
   int level_phases = 0;
   std::vector<Vec3> m(e.phases.size());
+  std::vector<Tilt> tilt(e.phases.size());
   for (std::size_t k = 0; k < e.phases.size(); ++k) {
     const auto& f = in.loads[k];
+    // Each phase is normalised by its own total: its loads balance the weight
+    // by construction, so the moment balance does not depend on the point it is
+    // taken about, and a common scale factor on a phase's readings cancels.
     const double W = f.sum();
+    tilt[k] = tiltOf(e, e.phases[k], in.elevation[k]);
+    const std::vector<Vec3> p = reactionPoints(e, tilt[k].u);
     m[k].setZero();
-    for (Eigen::Index w = 0; w < f.size(); ++w) m[k] += f[w] * e.contacts[static_cast<std::size_t>(w)];
+    for (Eigen::Index w = 0; w < f.size(); ++w) m[k] += f[w] * p[static_cast<std::size_t>(w)];
     m[k] /= W;
     if (e.phases[k].raised.empty()) {
       level_mass += W;
@@ -82,12 +117,13 @@ ComEstimate evaluate(const WheelLoadExperiment& e, const Inputs& in) {
     }
   }
   cxy /= level_phases;
-  // Tilted phases: the moment balance about each tilt axis a, with v = u x a:
-  // (c - p0) . v = (m - p0) . v, one equation for c_z; least squares over phases.
+  // Tilted phases: the moment balance about each tilt axis a (eq. 2.55 taken
+  // along a, in place of eq. 2.57), with v = u x a: (c - p0) . v = (m - p0) . v,
+  // one equation for c_z; least squares over phases.
   double num = 0, den = 0;
   for (std::size_t k = 0; k < e.phases.size(); ++k) {
     if (e.phases[k].raised.empty()) continue;
-    const Tilt t = tiltOf(e, e.phases[k], in.elevation[k]);
+    const Tilt& t = tilt[k];
     const Vec3 v = t.u.cross(t.axis);
     const double rhs = m[k].dot(v) - cxy.x() * v.x() - cxy.y() * v.y();
     num += v.z() * rhs;
@@ -114,6 +150,23 @@ Eigen::Vector4d outputs(const ComEstimate& c) { return {c.mass, c.com.x(), c.com
 void checkExperiment(const WheelLoadExperiment& e) {
   const std::size_t nw = e.contacts.size();
   if (nw < 3) throw Error(e.source + ": wheels", "at least three wheels are needed");
+  if (e.wheel_names.size() != nw)
+    throw Error(e.source + ": wheels", cat(e.wheel_names.size(), " wheel names for ", nw, " contacts"));
+  if (e.contact_model == WheelContactModel::RoundWheel) {
+    if (e.radii.size() != nw)
+      throw Error(e.source + ": wheels",
+                  cat("the round-wheel model needs a radius for every wheel (", e.radii.size(), " for ", nw,
+                      "); the fixed-contact model does not"));
+    if (!e.axles.empty() && e.axles.size() != nw)
+      throw Error(e.source + ": wheels", cat(e.axles.size(), " axle directions for ", nw, " wheels"));
+    for (std::size_t w = 0; w < nw; ++w) {
+      const std::string where = e.source + ": wheel '" + e.wheel_names[w] + "'";
+      if (!std::isfinite(e.radii[w]) || e.radii[w] < 0) throw Error(where + " radius", "must be finite and >= 0");
+      const Vec3 a = axleOf(e, w);
+      if (!a.allFinite() || !(a.norm() > 1e-12)) throw Error(where + " axle", "must be a non-zero direction");
+      if (!(a.normalized().head<2>().norm() > 1e-6)) throw Error(where + " axle", "must not be vertical");
+    }
+  }
   int level = 0, tilted = 0;
   for (const auto& ph : e.phases) {
     const std::string where = e.source + ": phase '" + ph.name + "'";

@@ -14,22 +14,47 @@ namespace omniwbc {
 WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std::string& source) {
   detail::YamlReader rd(source);
   const YAML::Node root = rd.parse(text);
-  rd.allowOnly(root, "", {"format", "wheels", "scale", "phases", "fixtures", "subtract", "monte_carlo"});
+  rd.allowOnly(root, "",
+               {"format", "contact_model", "wheels", "scale", "phases", "fixtures", "subtract", "monte_carlo"});
   if (rd.text(rd.require(root, "format", ""), "format") != "omniwbc-wheel-loads/1")
     rd.fail(root["format"], "format", "expected 'omniwbc-wheel-loads/1'");
   WheelLoadExperiment e;
   e.source = source;
+  if (root["contact_model"])
+    e.contact_model = rd.choice<WheelContactModel>(
+        root["contact_model"], "contact_model",
+        {{"round_wheel", WheelContactModel::RoundWheel}, {"fixed_contact", WheelContactModel::FixedContact}});
+  const bool round = e.contact_model == WheelContactModel::RoundWheel;
   const YAML::Node wheels = rd.require(root, "wheels", "");
   rd.requireSequence(wheels, "wheels");
   std::map<std::string, int> wheel_index;
+  bool every_radius = true;
   for (std::size_t i = 0; i < wheels.size(); ++i) {
     const std::string p = fmt::format("wheels[{}]", i);
-    rd.allowOnly(wheels[i], p, {"name", "contact"});
+    rd.allowOnly(wheels[i], p, {"name", "contact", "radius", "axle"});
     const std::string name = rd.text(rd.require(wheels[i], "name", p), p + ".name");
     if (!wheel_index.emplace(name, static_cast<int>(i)).second) rd.fail(wheels[i]["name"], p + ".name", "duplicate wheel");
     e.wheel_names.push_back(name);
     e.contacts.push_back(rd.vec3(rd.require(wheels[i], "contact", p), p + ".contact"));
+    // The radius and axle are read (and checked) with either model; only the
+    // round-wheel model uses them and needs the radius.
+    if (wheels[i]["radius"])
+      e.radii.push_back(rd.nonNegative(wheels[i]["radius"], p + ".radius", "must be >= 0"));
+    else if (round)
+      rd.fail(wheels[i], p + ".radius",
+              "is missing (contact_model round_wheel, the default, needs each wheel's radius; "
+              "contact_model: fixed_contact for contacts fixed in the chassis)");
+    else
+      every_radius = false;
+    Eigen::Vector3d axle = Eigen::Vector3d::UnitY();
+    if (wheels[i]["axle"]) {
+      axle = rd.vec3(wheels[i]["axle"], p + ".axle");
+      if (!(axle.norm() > 1e-12)) rd.fail(wheels[i]["axle"], p + ".axle", "must be a non-zero direction");
+      if (!(axle.normalized().head<2>().norm() > 1e-6)) rd.fail(wheels[i]["axle"], p + ".axle", "must not be vertical");
+    }
+    e.axles.push_back(axle);
   }
+  if (!every_radius) e.radii.clear();
   if (e.contacts.size() < 3) rd.fail(wheels, "wheels", "at least three wheels are needed");
   const YAML::Node scale = rd.require(root, "scale", "");
   rd.allowOnly(scale, "scale", {"resolution", "deviation"});

@@ -2,13 +2,19 @@
 // Mass and centre of mass of a chassis from wheel loads (sections 2.4, 3.2.1,
 // 5.1), with three uncertainty propagations. Derivation: docs/identification.md.
 //
-// Static balance with vertical contact forces F_i at contact points p_i (chassis
+// Static balance with vertical contact forces F_i acting at points p_i (chassis
 // frame) and the weight W at the COM c: sum_i F_i (p_i x u) = W (c x u), where
 // u is the world vertical in chassis axes. Hence c lies on the line
 // m + lambda u with m = sum_i F_i p_i / W. The level phases (u = e_z) give c_x,
 // c_y (eq. 2.56) and the mass (eq. 2.58); each tilted phase (rotated about the
 // line of the wheels left on the ground) gives c_z by the moment balance about
 // that axis; several tilted phases are combined by least squares.
+//
+// Where a reaction acts depends on the wheel (WheelContactModel): a round wheel
+// on a horizontal support touches it at the lowest point of its rim, which
+// moves round the rim as the chassis tilts (for a tilt about a line parallel
+// to the axles: straight below the axle, so the reaction's line passes
+// through the axle); a fixed contact stays at the same point of the chassis.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -17,6 +23,17 @@
 #include <Eigen/Core>
 
 namespace omniwbc {
+
+/// Where each wheel's vertical reaction acts (docs/identification.md).
+enum class WheelContactModel {
+  /// A round wheel (a thin disc of the wheel's radius about its axle) on a
+  /// horizontal support: the reaction acts at the lowest point of the rim, found
+  /// for each phase's tilt. The default: mecanum and other wheels on scales.
+  RoundWheel,
+  /// A contact point fixed in the chassis (a foot, a knife edge, a wheel
+  /// clamped in a cradle that tilts with the chassis).
+  FixedContact,
+};
 
 struct WheelLoadPhase {
   std::string name;
@@ -36,7 +53,15 @@ struct Fixture {
 struct WheelLoadExperiment {
   std::string source;
   std::vector<std::string> wheel_names;
-  std::vector<Eigen::Vector3d> contacts;  ///< contact points in the chassis frame
+  /// Where each wheel touches a level support, in the chassis frame (Table 3.1).
+  std::vector<Eigen::Vector3d> contacts;
+  WheelContactModel contact_model = WheelContactModel::RoundWheel;
+  /// RoundWheel: each wheel's radius (m, >= 0), required (one per wheel); the
+  /// axle centre is `radius` above the contact, along the wheel plane.
+  std::vector<double> radii;
+  /// RoundWheel: each wheel's axle direction in the chassis frame (not
+  /// vertical); empty = every axle along the chassis y axis.
+  std::vector<Eigen::Vector3d> axles;
   std::vector<WheelLoadPhase> phases;
   double scale_resolution = 0.0;          ///< kg
   double scale_deviation = 0.0;           ///< kg, observed deviation of a reading
