@@ -2,6 +2,10 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+#include "omniwbc/control/damping_design.hpp"
 #include "omniwbc/core/text.hpp"
 
 #include "omniwbc/core/error.hpp"
@@ -21,6 +25,43 @@ void fillVector(Eigen::VectorXd& v, int n, double value, const std::string& fiel
   require(v.size() == n, field, cat("has ", v.size(), " entries, the model has ", n, " coordinates"));
   require(v.allFinite() && (v.array() >= 0).all(), field, "entries must be finite and >= 0");
 }
+
+const char* axisName(int j) {
+  static const char* const names[6] = {"x", "y", "z", "rx", "ry", "rz"};
+  return names[j];
+}
+bool sameRatio(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+
+/// The double diagonalization gives each mode the xi of the axes it belongs to
+/// (docs/control.md). Refused: different ratios on axes that K itself couples
+/// (their modes mix whatever Lambda is), and, with inertia shaping (a constant
+/// Lambda_d), a mode with less than kClearModeShare in the axes whose ratio it gets.
+void checkModalRatios(const ControllerConfig& c) {
+  const Mat6& K = c.impedance.K;
+  const Vec6& xi = c.impedance.xi;
+  const char* hint = "; give them the same damping ratio, or use the factorization design";
+  for (int i = 0; i < 6; ++i)
+    for (int j = i + 1; j < 6; ++j)
+      require(sameRatio(xi[i], xi[j]) || std::abs(K(i, j)) <= 1e-9 * std::sqrt(K(i, i) * K(j, j)), "impedance.xi",
+              cat("axes ", axisName(i), " and ", axisName(j), " have different damping ratios (", xi[i], ", ", xi[j],
+                  ") but K couples them (K(", i, ",", j, ") = ", K(i, j),
+                  "): the double diagonalization cannot give their modes per-axis ratios", hint));
+  if (!c.shaping.enabled) return;
+  ModalDamping modes;
+  (void)doubleDiagonalizationDamping(c.shaping.Lambda_d, K, xi, &modes);
+  for (int i = 0; i < 6; ++i) {
+    if (modes.share[i] >= kClearModeShare) continue;
+    std::string parts;
+    for (int j = 0; j < 6; ++j)
+      parts += cat(j ? ", " : "", axisName(j), " ", fixed(100 * modes.participation(j, i), 0), " %");
+    require(false, "impedance.xi",
+            cat("with shaping.Lambda_d, mode ", i, " (omega = ", general(std::sqrt(modes.stiffness[i]), 4),
+                " rad/s) is shared between axes of different damping ratios (participation ", parts,
+                "): it would get xi = ", modes.xi[i], " with only ", fixed(100 * modes.share[i], 0),
+                " % of it in the axes of that ratio (at least 67 % needed)", hint,
+                ", or a Lambda_d that does not couple those axes"));
+  }
+}
 }  // namespace
 
 ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
@@ -34,6 +75,7 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   require(spd(c.impedance.K), "impedance.K", "must be symmetric positive definite");
   require(c.impedance.xi.allFinite() && (c.impedance.xi.array() > 0).all(), "impedance.xi", "must be positive");
   if (c.shaping.enabled) require(spd(c.shaping.Lambda_d), "shaping.Lambda_d", "must be symmetric positive definite");
+  if (c.impedance.design == DampingDesign::DoubleDiagonalization) checkModalRatios(c);
   fillVector(c.posture.kp, model.nv, 0.0, "posture.kp");
   fillVector(c.posture.kd, model.nv, 0.0, "posture.kd");
   require(!c.posture.base_follows_task || (c.mode == Bodies::Whole && model.n_base > 0), "posture.base_follows_task",

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <tuple>
 
@@ -208,14 +209,17 @@ class ScenarioReader {
   }
 
   void readTrajectory(const YAML::Node& n, Scenario& s) const {
-    r_.allowOnly(n, "trajectory", {"start", "segments"});
+    r_.allowOnly(n, "trajectory", {"start", "duration_policy", "segments"});
     if (n["start"]) s.trajectory_start = r_.nonNegative(n["start"], "trajectory.start");
+    const DurationPolicy default_policy =
+        n["duration_policy"] ? durationPolicy(n["duration_policy"], "trajectory.duration_policy") : DurationPolicy::Refuse;
     const YAML::Node segs = r_.require(n, "segments", "trajectory");
     r_.requireSequence(segs, "trajectory.segments");
     for (std::size_t i = 0; i < segs.size(); ++i) {
       const std::string path = fmt::format("trajectory.segments[{}]", i);
       const YAML::Node g = segs[i];
-      r_.allowOnly(g, path, {"offset", "rotation", "law", "duration", "accel_fraction", "limits", "pause"});
+      r_.allowOnly(g, path,
+                   {"offset", "rotation", "law", "duration", "accel_fraction", "limits", "duration_policy", "pause"});
       TrajectorySegment seg;
       if (g["offset"]) seg.offset = r_.vec3(g["offset"], path + ".offset");
       if (const YAML::Node rot = g["rotation"]) {
@@ -235,17 +239,40 @@ class ScenarioReader {
       if (g["duration"]) seg.duration = r_.nonNegative(g["duration"], path + ".duration");
       if (g["accel_fraction"])
         seg.accel_fraction = r_.inRange(g["accel_fraction"], path + ".accel_fraction", 0, 0.5, "(]");
+      // The limits the segment gives; an explicit duration is checked against these
+      // (the defaults only time a segment without a duration).
+      constexpr double inf = std::numeric_limits<double>::infinity();
+      PathLimits given{inf, inf, inf, inf};
       if (const YAML::Node l = g["limits"]) {
         const std::string lp = path + ".limits";
         r_.allowOnly(l, lp, {"v_max", "a_max", "w_max", "alpha_max"});
-        if (l["v_max"]) seg.limits.v_max = r_.positive(l["v_max"], lp + ".v_max");
-        if (l["a_max"]) seg.limits.a_max = r_.positive(l["a_max"], lp + ".a_max");
-        if (l["w_max"]) seg.limits.w_max = r_.positive(l["w_max"], lp + ".w_max");
-        if (l["alpha_max"]) seg.limits.alpha_max = r_.positive(l["alpha_max"], lp + ".alpha_max");
+        if (l["v_max"]) seg.limits.v_max = given.v_max = r_.positive(l["v_max"], lp + ".v_max");
+        if (l["a_max"]) seg.limits.a_max = given.a_max = r_.positive(l["a_max"], lp + ".a_max");
+        if (l["w_max"]) seg.limits.w_max = given.w_max = r_.positive(l["w_max"], lp + ".w_max");
+        if (l["alpha_max"]) seg.limits.alpha_max = given.alpha_max = r_.positive(l["alpha_max"], lp + ".alpha_max");
+      }
+      const DurationPolicy policy =
+          g["duration_policy"] ? durationPolicy(g["duration_policy"], path + ".duration_policy") : default_policy;
+      if (seg.duration > 0 && seg.law != TrajectorySegment::Law::Step) {
+        // The segment's path: |offset| m and |angle| rad (|angle| < pi: the short way).
+        const TimeLaw law = seg.law == TrajectorySegment::Law::Quintic ? TimeLaw::Quintic : TimeLaw::Trapezoid;
+        const DurationBounds b = durationBounds(seg.offset.norm(), std::abs(seg.angle), law, seg.accel_fraction, given);
+        if (policy == DurationPolicy::Stretch) {
+          seg.duration = std::max(seg.duration, b.shortest());
+        } else if (const std::string v = durationViolations(b, given, seg.duration); !v.empty()) {
+          r_.fail(g["duration"], path + ".duration",
+                  fmt::format("{} s is too short for the segment's limits: {} (give a longer duration, raise the "
+                              "limit, or set duration_policy: stretch)",
+                              seg.duration, v));
+        }
       }
       if (g["pause"]) seg.pause = r_.nonNegative(g["pause"], path + ".pause");
       s.trajectory.push_back(seg);
     }
+  }
+
+  DurationPolicy durationPolicy(const YAML::Node& n, const std::string& path) const {
+    return r_.choice<DurationPolicy>(n, path, {{"refuse", DurationPolicy::Refuse}, {"stretch", DurationPolicy::Stretch}});
   }
 
   void readDisturbances(const YAML::Node& n, const Model& m, Scenario& s) const {

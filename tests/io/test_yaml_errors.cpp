@@ -3,6 +3,8 @@
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_loader.hpp"
+#include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/sim/scenario_trajectory.hpp"
 #include "support/test_robots.hpp"
 
 namespace omniwbc {
@@ -117,6 +119,121 @@ TEST(YamlErrors, MissingFile) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.yaml: cannot open"), std::string::npos);
   }
+}
+
+// ---- Scenario segments: a given duration against the segment's limits -------
+// (issue 15, item 3; docs/scenario-format.md)
+
+const char* kScenario = R"(
+duration: 1
+start:
+  q: [0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]
+controller:
+  mode: arm
+  stiffness: [1500, 1500, 1500, 100, 100, 100]
+)";
+
+std::vector<Scenario> loadScenarioText(const std::string& trajectory) {
+  return loadScenariosYaml(std::string(kScenario) + trajectory, "scenario.yaml", ".");
+}
+
+std::string scenarioError(const std::string& trajectory) {
+  try {
+    loadScenarioText(trajectory);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Peak |v|, |a|, |w|, |alpha| of the scenario's set point, sampled every 0.1 ms.
+Eigen::Vector4d sampledPeaks(const Scenario& s) {
+  const ScenarioTrajectory traj(s, Vec3(0.3, 0, 0.6), Eigen::Quaterniond::Identity());
+  Eigen::Vector4d peak = Eigen::Vector4d::Zero();
+  for (double t = 0; t <= traj.endTime() + 1e-3; t += 1e-4) {
+    const DesiredPose d = traj.at(t);
+    peak = peak.cwiseMax(Eigen::Vector4d(d.v.norm(), d.a.norm(), d.w.norm(), d.alpha.norm()));
+  }
+  return peak;
+}
+
+const std::string kTwoSegments = R"(
+trajectory:
+  segments:
+    - {offset: [0.1, 0, 0], law: quintic, duration: 2}
+    - {offset: [0.6, 0.8, 0], rotation: {axis: [0, 0, 1], angle: 1.2}, law: LAW, duration: 1.5,
+       limits: {v_max: 0.4, a_max: 2, w_max: 0.5, alpha_max: 3}POLICY}
+)";
+
+std::string twoSegments(const std::string& law, const std::string& policy = "") {
+  return replaced(replaced(kTwoSegments, "LAW", law), "POLICY", policy);
+}
+
+TEST(ScenarioDuration, TooShortForTheSegmentsLimitsIsRefusedNamingSegmentLimitAndShortestDuration) {
+  for (const std::string law : {"trapezoid", "quintic"}) {
+    const std::string msg = scenarioError(twoSegments(law));
+    EXPECT_EQ(msg.rfind("scenario.yaml:", 0), 0u) << msg;  // file:line:col
+    EXPECT_NE(msg.find("trajectory.segments[1].duration"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("1.5 s is too short"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("duration_policy: stretch"), std::string::npos) << msg;  // the way out
+    // Which limits: the ground truth is the set point with the duration as given
+    // (stretch with limits that never bind keeps it), sampled.
+    const Eigen::Vector4d kept = sampledPeaks(loadScenarioText(replaced(
+        twoSegments(law, ", duration_policy: stretch"), "v_max: 0.4, a_max: 2, w_max: 0.5, alpha_max: 3",
+        "v_max: 100"))[0]);
+    const Eigen::Vector4d limits(0.4, 2, 0.5, 3);
+    const char* names[4] = {"v_max", "a_max", "w_max", "alpha_max"};
+    std::string longest;
+    double longest_s = 0;
+    for (int k = 0; k < 4; ++k) {
+      const bool exceeded = kept[k] > limits[k] * (1 + 1e-6);
+      const auto at = msg.find(std::string(names[k]) + " = ");
+      EXPECT_EQ(at != std::string::npos && (msg[at - 1] == ' ' && (msg[at - 2] == ':' || msg[at - 2] == ';')),
+                exceeded)
+          << law << " " << names[k] << " peak " << kept[k] << ": " << msg;
+      if (!exceeded || at == std::string::npos) continue;
+      const double needed = std::stod(msg.substr(msg.find("needs at least ", at) + 15));
+      if (needed > longest_s) longest_s = needed, longest = names[k];
+    }
+    ASSERT_GT(longest_s, 1.5) << msg;
+    // The duration the message asks for loads and keeps every limit; the binding
+    // one is reached.
+    const std::string fixed = replaced(twoSegments(law), "duration: 1.5", "duration: " + std::to_string(longest_s));
+    const Eigen::Vector4d peak = sampledPeaks(loadScenarioText(fixed)[0]);
+    EXPECT_LE((peak.array() / limits.array()).maxCoeff(), 1 + 1e-6) << law << " " << peak.transpose();
+    EXPECT_GT((peak.array() / limits.array()).maxCoeff(), 1 - 1e-3) << law << " " << peak.transpose();
+  }
+}
+
+TEST(ScenarioDuration, StretchGivesTheShortestDurationWithinTheSegmentsLimits) {
+  for (const std::string law : {"trapezoid", "quintic"}) {
+    for (const bool per_segment : {true, false}) {
+      std::string text = twoSegments(law, per_segment ? ", duration_policy: stretch" : "");
+      if (!per_segment) text = replaced(text, "trajectory:\n", "trajectory:\n  duration_policy: stretch\n");
+      const Scenario s = loadScenarioText(text)[0];
+      ASSERT_EQ(s.trajectory.size(), 2u);
+      EXPECT_EQ(s.trajectory[0].duration, 2.0);  // no limits given: not checked, kept
+      EXPECT_GT(s.trajectory[1].duration, 1.5);
+      Scenario second = s;
+      second.trajectory.erase(second.trajectory.begin());
+      const Eigen::Vector4d peak = sampledPeaks(second);
+      const Eigen::Vector4d limits(0.4, 2, 0.5, 3);
+      EXPECT_LE((peak.array() / limits.array()).maxCoeff(), 1 + 1e-6) << law << " " << peak.transpose();
+      EXPECT_GT((peak.array() / limits.array()).maxCoeff(), 1 - 1e-3) << law << " " << peak.transpose();
+    }
+  }
+  // A duration long enough is kept as given, by either policy.
+  for (const std::string policy : {"", ", duration_policy: stretch", ", duration_policy: refuse"})
+    EXPECT_EQ(loadScenarioText(replaced(twoSegments("quintic", policy), "duration: 1.5", "duration: 30"))[0]
+                  .trajectory[1]
+                  .duration,
+              30.0);
+}
+
+TEST(ScenarioDuration, UnknownPolicyIsRefused) {
+  const std::string msg = scenarioError(twoSegments("quintic", ", duration_policy: keep"));
+  EXPECT_NE(msg.find("trajectory.segments[1].duration_policy"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("refuse, stretch"), std::string::npos) << msg;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // sigma(tau) in [0, 1], and the time-law relaxation that lets a speed scaling
 // s in [0, 1] (from the safety unit) slow the motion along the same path.
 #include <algorithm>
+#include <string>
 
 #include "omniwbc/control/pose_error.hpp"
 
@@ -17,6 +18,13 @@ struct PathLimits {
   double w_max = 0.5, alpha_max = 0.5;  ///< rad/s, rad/s^2
 };
 
+/// What a given duration does when the path would exceed the limits with it.
+enum class DurationPolicy {
+  Keep,    ///< the duration as given; the limits only time a path without one
+  Refuse,  ///< omniwbc::Error naming each exceeded limit and the shortest duration within it
+  Stretch  ///< the shortest duration within the limits, if the given one is shorter
+};
+
 struct PoseTrajectorySpec {
   Vec3 p0 = Vec3::Zero(), p1 = Vec3::Zero();
   Eigen::Quaterniond q0 = Eigen::Quaterniond::Identity(), q1 = Eigen::Quaterniond::Identity();
@@ -27,7 +35,28 @@ struct PoseTrajectorySpec {
   /// as much decelerating), in (0, 0.5].
   double accel_fraction = 0.25;
   PathLimits limits;
+  /// A given duration against the limits (the scenario files refuse by default;
+  /// Keep, the default here, is the behaviour of the callers that set the time).
+  DurationPolicy duration_policy = DurationPolicy::Keep;
 };
+
+/// The shortest duration of a timed path within each limit: a path of `length`
+/// m and `angle` rad on `law` (a trapezoid spending accel_fraction of the time
+/// accelerating) peaks at
+///   trapezoid: v = L / ((1 - f) T),   a = L / (f (1 - f) T^2)
+///   quintic:   v = 15 L / (8 T),      a = 10 L / (sqrt(3) T^2)
+/// (the same with theta for w and alpha), so each limit needs T at least the
+/// entry below; 0 where the limit does not constrain (no motion, or an
+/// infinite limit).
+struct DurationBounds {
+  double v_max = 0, a_max = 0, w_max = 0, alpha_max = 0;  ///< s
+  double shortest() const noexcept { return std::max({v_max, a_max, w_max, alpha_max}); }
+};
+DurationBounds durationBounds(double length, double angle, TimeLaw law, double accel_fraction,
+                              const PathLimits& limits) noexcept;
+/// The limits a duration T violates (beyond 1e-9 relative), "; "-separated, each as
+/// "v_max = 0.5 m/s (the peak would be 0.938 m/s) needs at least 3.75 s"; empty if none.
+std::string durationViolations(const DurationBounds& bounds, const PathLimits& limits, double T);
 
 /// A time law on [0, T]: sigma, sigma', sigma'' (derivatives in the path time).
 struct PathPoint {
