@@ -173,7 +173,8 @@ void bindSafety(py::module_& m) {
     return comResultDict(identifyCom(parseWheelLoadExperiment(text, name)));
   }, py::arg("text"), py::arg("source_name") = "<string>");
   m.def("identify_com_arrays", [](const Array& contacts, const py::list& phases, double scale_resolution,
-                                  double scale_deviation, const py::list& subtract, int mc_samples, std::uint64_t seed) {
+                                  double scale_deviation, const py::list& subtract, int mc_samples, std::uint64_t seed,
+                                  const std::vector<double>& radii, const std::string& contact_model) {
     if (contacts.ndim() != 2 || contacts.shape(1) != 3)
       throw py::value_error("contacts: expected shape (n_wheels, 3), got " + shapeText(contacts));
     WheelLoadExperiment e;
@@ -200,6 +201,13 @@ void bindSafety(py::module_& m) {
       if (f.contains("com") && !f["com"].is_none()) fx.com = fixedVector<3>(f["com"].cast<Array>(), "com");
       e.subtract.push_back(std::move(fx));
     }
+    if (contact_model == "round_wheel")
+      e.contact_model = WheelContactModel::RoundWheel;
+    else if (contact_model == "fixed_contact")
+      e.contact_model = WheelContactModel::FixedContact;
+    else
+      throw py::value_error("contact_model: '" + contact_model + "' is not one of round_wheel, fixed_contact");
+    e.radii = radii;
     e.scale_resolution = scale_resolution;
     e.scale_deviation = scale_deviation;
     e.mc_samples = mc_samples;
@@ -207,8 +215,11 @@ void bindSafety(py::module_& m) {
     return comResultDict(identifyCom(e));
   }, py::arg("contacts"), py::arg("phases"), py::arg("scale_resolution") = 0.0, py::arg("scale_deviation") = 0.0,
      py::arg("subtract") = py::list(), py::arg("mc_samples") = 20000, py::arg("seed") = 1,
+     py::arg("radii") = std::vector<double>(), py::arg("contact_model") = "round_wheel",
      "From arrays: contacts (n_w x 3, chassis frame), phases [{name, readings: per wheel a list of kg, "
-     "raised: [wheel indices], tilt_angle: rad}], fixtures [{name, mass, com or None}]");
+     "raised: [wheel indices], tilt_angle: rad}], fixtures [{name, mass, com or None}], radii (m, one per "
+     "wheel; needed by the round-wheel model), contact_model 'round_wheel' (default) or 'fixed_contact' "
+     "(docs/identification.md)");
   m.def("inertial_regressor", [](const Model& mm, Data& d, const py::object& body, const Array& X, const Array& q,
                                  const Array& qd, const Array& qdd) {
     check(omniwbc::check(mm, d), "check(model, data)");

@@ -142,9 +142,14 @@ def test_identify_com_from_arrays_equals_the_file():
         {"name": "tilted", "readings": [[41.9, 42.4], [67.2, 66.8], [64.5, 64.5], [29.2, 30.0]],
          "raised": [0, 3], "tilt_angle": float(np.arcsin(0.0908 / 0.430))},
     ]
-    got = ow.identify_com_arrays(contacts, phases, 0.01, 0.45,
-                                 [{"name": "bar_1", "mass": 3.2}, {"name": "bar_2", "mass": 1.4}])
+    fixtures = [{"name": "bar_1", "mass": 3.2}, {"name": "bar_2", "mass": 1.4}]
+    got = ow.identify_com_arrays(contacts, phases, 0.01, 0.45, fixtures, radii=[0.127] * 4)
     assert got["mass"] == pytest.approx(from_file["mass"], rel=1e-12)
     assert np.allclose(got["com"], from_file["com"], rtol=0, atol=1e-12)
     with pytest.raises(ValueError, match="contacts"):
         ow.identify_com_arrays(np.zeros((4, 2)), phases)
+    # The round-wheel model (the default) needs the radii; the fixed-contact one does not.
+    with pytest.raises(ow.Error, match="radius"):
+        ow.identify_com_arrays(contacts, phases, 0.01, 0.45, fixtures)
+    fixed = ow.identify_com_arrays(contacts, phases, 0.01, 0.45, fixtures, contact_model="fixed_contact")
+    assert fixed["com"][2] == pytest.approx(got["com"][2] - 0.127, abs=1e-9)

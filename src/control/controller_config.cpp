@@ -64,6 +64,16 @@ void checkModalRatios(const ControllerConfig& c) {
 }
 }  // namespace
 
+void applyDefaultPostureGains(const Model& model, PostureGains& posture) {
+  const int nb = model.n_base, na = model.armDofs();
+  posture.kp.resize(model.nv);
+  posture.kd.resize(model.nv);
+  posture.kp.head(nb).setConstant(posture.base_follows_task ? 16.0 : 0.0);  // 1/s^2: omega = 4 rad/s
+  posture.kd.head(nb).setConstant(8.0);    // 1/s: 2 omega, critically damped
+  posture.kp.tail(na).setConstant(400.0);  // omega = 20 rad/s
+  posture.kd.tail(na).setConstant(40.0);
+}
+
 ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   const int nf = static_cast<int>(model.frames.size());
   if (c.mode != Bodies::Arm)
@@ -76,8 +86,21 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   require(c.impedance.xi.allFinite() && (c.impedance.xi.array() > 0).all(), "impedance.xi", "must be positive");
   if (c.shaping.enabled) require(spd(c.shaping.Lambda_d), "shaping.Lambda_d", "must be symmetric positive definite");
   if (c.impedance.design == DampingDesign::DoubleDiagonalization) checkModalRatios(c);
+  if (c.mode == Bodies::Whole) {
+    // Issue 15: with no posture task the base-arm self-motion is undamped (the
+    // thesis' whole-body robot wound up 9 rad; the UR5e reached its torque limits).
+    require(c.posture.enabled, "posture.enabled",
+            "whole-body mode needs the null-space posture task to damp the self-motion of base and arm; "
+            "leave its gains out for the defaults (docs/control.md)");
+    if (c.posture.kp.size() == 0 && c.posture.kd.size() == 0) applyDefaultPostureGains(model, c.posture);
+  }
   fillVector(c.posture.kp, model.nv, 0.0, "posture.kp");
   fillVector(c.posture.kd, model.nv, 0.0, "posture.kd");
+  if (c.mode == Bodies::Whole)
+    for (int i = 0; i < model.nv; ++i)
+      require(c.posture.kd[i] > 0, "posture.kd",
+              cat("entry ", i, " is 0: whole-body mode damps the self-motion of every coordinate (kd > 0); "
+                  "leave kp and kd out for the defaults (docs/control.md)"));
   require(!c.posture.base_follows_task || (c.mode == Bodies::Whole && model.n_base > 0), "posture.base_follows_task",
           "needs the whole-body mode of a mobile manipulator");
   if (c.posture.q_desired.size() != 0) {

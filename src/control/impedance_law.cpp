@@ -22,6 +22,16 @@ Vec6 toD(const Mat3& R, const Vec6& v) {
   return out;
 }
 
+/// Omega y = [w x y_lin; w x y_ang] for a task vector y in D axes, w = ^D omega_D
+/// (the tail of v_t, eq. 3.8): with y = J_x qd, d/dt diag(R, R) y = diag(R, R)
+/// (y-dot + Omega y), so mu_x = diag(R^T) (mu_S + Lambda_S Omega_S) diag(R)
+/// (docs/control.md, "The feed-forward when D turns").
+Vec6 turningTerm(const Vec3& w, const Vec6& y) {
+  Vec6 out;
+  out << w.cross(y.head<3>()), w.cross(y.tail<3>());
+  return out;
+}
+
 /// tau = J_x^T F + g over the selection: J_x^T F = J_S^T diag(R, R) F.
 void applyTaskForce(const Data& data, const TaskSpace& ts, const Mat3& R, const Vec6& F,
                     Eigen::Ref<Eigen::VectorXd> tau) {
@@ -40,7 +50,9 @@ Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts
   if (!K.allFinite() || !D.allFinite() || !e.x.allFinite()) return Status::NonFinite;
   Vec6 F = -K * e.x - D * e.xd;
   if (feed_forward) {
-    F += (Lambda_D ? *Lambda_D : taskMatrixInD(e.R_SD, ts.Lambda)) * e.vd_t;
+    // Lambda_x v_t-dot + mu_x v_t, mu_x with D's turning (turningTerm).
+    const Vec6 vd = e.vd_t + turningTerm(e.v_t.tail<3>(), e.v_t);
+    F += (Lambda_D ? *Lambda_D : taskMatrixInD(e.R_SD, ts.Lambda)) * vd;
     F += mu_v_t ? toD(e.R_SD, *mu_v_t) : Vec6(taskMatrixInD(e.R_SD, ts.mu) * e.v_t);
   }
   applyTaskForce(data, ts, e.R_SD, F, tau);
@@ -59,7 +71,8 @@ Status impedanceTorqueShaped(const Model& model, const Data& data, const TaskSpa
   F_ext << Rt * F_ext_S.head<3>(), Rt * F_ext_S.tail<3>();
   const Mat6 L = taskMatrixInD(e.R_SD, ts.Lambda);
   const Mat6 LLdi = L * Lambda_d_inv;
-  Vec6 F = L * e.vd_t;  // eq. 2.61
+  // eq. 2.61, mu_x y with D's turning (turningTerm), y = J_x qd = x-tilde-dot + v_t.
+  Vec6 F = L * (e.vd_t + turningTerm(e.v_t.tail<3>(), e.xd + e.v_t));
   F += mu_v ? toD(e.R_SD, *mu_v) : Vec6(taskMatrixInD(e.R_SD, ts.mu) * (e.xd + e.v_t));
   F.noalias() -= LLdi * (K * e.x + D * e.xd);
   F.noalias() += LLdi * F_ext - F_ext;

@@ -170,10 +170,19 @@ class ScenarioReader {
       if (p["base_follows_task"]) c.posture.base_follows_task = flag(p["base_follows_task"], "controller.posture.base_follows_task");
       if (p["enabled"]) c.posture.enabled = flag(p["enabled"], "controller.posture.enabled");
       if (p["q"]) c.posture.q_desired = vector(p["q"], "controller.posture.q", m.nv);
-      c.posture.kp = p["kp"] ? vector(p["kp"], "controller.posture.kp", m.nv) : Eigen::VectorXd::Zero(m.nv);
-      c.posture.kd = p["kd"] ? vector(p["kd"], "controller.posture.kd", m.nv) : Eigen::VectorXd::Zero(m.nv);
+      // Neither gain given: whole-body mode takes the library's defaults
+      // (applyDefaultPostureGains) with the base following the task unless the
+      // file says otherwise; the other modes none.
+      if (c.mode == Bodies::Whole && !p["kp"] && !p["kd"] && !p["base_follows_task"])
+        c.posture.base_follows_task = m.n_base > 0;
+      if (p["kp"] || p["kd"] || c.mode != Bodies::Whole) {
+        c.posture.kp = p["kp"] ? vector(p["kp"], "controller.posture.kp", m.nv) : Eigen::VectorXd::Zero(m.nv);
+        c.posture.kd = p["kd"] ? vector(p["kd"], "controller.posture.kd", m.nv) : Eigen::VectorXd::Zero(m.nv);
+      }
     } else {
-      c.posture.enabled = false;
+      // Whole-body mode: the default posture task, the base following the task.
+      c.posture.enabled = c.mode == Bodies::Whole;
+      c.posture.base_follows_task = c.mode == Bodies::Whole && m.n_base > 0;
     }
     if (c.mode == Bodies::Base && m.armDofs() > 0 &&
         (c.posture.kp.size() != m.nv || c.posture.kp.tail(m.armDofs()).minCoeff() <= 0))

@@ -126,7 +126,7 @@ Model decoupledBase() {
     EXPECT_NE(at, std::string::npos) << from;
     if (at != std::string::npos) yaml.replace(at, from.size(), to);
   };
-  replace("com: [-0.0285857, 0.0088398, -0.1096349]", "com: [0, 0, -0.1096349]");
+  replace("com: [-0.0285857, 0.0088398, 0.0361638]", "com: [0, 0, 0.0361638]");
   replace("mount: {xyz: [-0.2731, 0, 0.34362]", "mount: {xyz: [0, 0, 0.34362]");
   return loadRobotYaml(yaml, "decoupled");
 }
@@ -399,7 +399,6 @@ TEST(Controller, BadConfigurationIsRejectedWithTheField) {
 TEST(Controller, InertiaShapingGivesTheDesiredTaskInertia) {
   const Model m = loadDefaultRobot();
   ControllerConfig c = wholeBody(m);
-  c.posture.enabled = false;
   c.limit_torque = c.limit_torque_rate = false;
   c.shaping.enabled = true;
   c.shaping.Lambda_d = Vec6(5, 5, 5, 0.5, 0.5, 0.5).asDiagonal();

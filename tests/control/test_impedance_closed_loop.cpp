@@ -2,6 +2,7 @@
 // forward dynamics (the Panda alone, fixed base; 1 kHz, semi-implicit Euler).
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <random>
 
 #include "omniwbc/control/damping_design.hpp"
@@ -19,12 +20,22 @@ struct LoopRun {
   Eigen::VectorXd q, qd;
   PoseError last;
   double rms_position_error = 0;
+  double rms_orientation_error = 0;  // |2 eps_ed|
 };
+
+/// The task law of a run: eq. 3.9's law with or without the feed-forward, or
+/// inertia shaping (eq. 2.61, with Lambda_d = diag(5, 5, 5, 0.2, 0.2, 0.2)).
+enum class Law { NoFeedForward, FeedForward, Shaping };
 
 /// Simulates `seconds` of the arm under tau_imp + tau_n, the desired pose given by
 /// `target(t)`, with a constant external force at the tool.
 template <typename Target>
 LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target target, const Vec3& force, bool feed_forward) {
+  return simulate(m, q, seconds, target, force, feed_forward ? Law::FeedForward : Law::NoFeedForward);
+}
+
+template <typename Target>
+LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target target, const Vec3& force, Law law) {
   Data d(m);
   TaskSpace ts(m, Bodies::Whole);
   Eigen::VectorXd qd = Eigen::VectorXd::Zero(m.nv), tau_imp(m.nv), tau_n(m.nv), work(m.nv), tau_ext(m.nv);
@@ -34,8 +45,9 @@ LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target targe
   K.diagonal() << 800, 800, 800, 60, 60, 60;
   const double dt = 1e-3;
   LoopRun run;
-  double sum = 0;
+  double sum = 0, sum_r = 0;
   int count = 0;
+  const Mat6 Lambda_d = Vec6(5, 5, 5, 0.2, 0.2, 0.2).asDiagonal();
   for (int k = 0; k * dt < seconds; ++k) {
     const DesiredPose des = target(k * dt);
     EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
@@ -46,8 +58,14 @@ LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target targe
     Mat6 T = Mat6::Zero();
     T.topLeftCorner<3, 3>() = run.last.R_SD;
     T.bottomRightCorner<3, 3>() = run.last.R_SD;
-    const Mat6 D = factorizationDamping(T.transpose() * ts.Lambda * T, K, Vec6::Ones());
-    EXPECT_EQ(impedanceTorque(m, d, ts, run.last, K, D, feed_forward, tau_imp), Status::Ok);
+    if (law == Law::Shaping) {
+      const Mat6 D = factorizationDamping(Lambda_d, K, Vec6::Ones());
+      EXPECT_EQ(impedanceTorqueShaped(m, d, ts, run.last, K, D, Lambda_d.inverse(), Vec6::Zero(), tau_imp),
+                Status::Ok);
+    } else {
+      const Mat6 D = factorizationDamping(T.transpose() * ts.Lambda * T, K, Vec6::Ones());
+      EXPECT_EQ(impedanceTorque(m, d, ts, run.last, K, D, law == Law::FeedForward, tau_imp), Status::Ok);
+    }
     EXPECT_EQ(nullspaceTorque(m, d, ts, q, qd, q_posture, kp, kd, work, tau_n), Status::Ok);
     Vec6 wrench = Vec6::Zero();
     wrench.head<3>() = force;
@@ -58,12 +76,14 @@ LoopRun simulate(const Model& m, Eigen::VectorXd q, double seconds, Target targe
     q += dt * qd;
     if (k * dt > 1.0) {
       sum += run.last.x.head<3>().squaredNorm();
+      sum_r += run.last.x.tail<3>().squaredNorm();
       ++count;
     }
   }
   run.q = q;
   run.qd = qd;
   run.rms_position_error = count ? std::sqrt(sum / count) : 0.0;
+  run.rms_orientation_error = count ? std::sqrt(sum_r / count) : 0.0;
   return run;
 }
 
@@ -118,6 +138,55 @@ TEST(ImpedanceClosedLoop, FeedForwardImprovesTracking) {
   const LoopRun without = simulate(m, ready(), 4.0, circle, Vec3::Zero(), false);
   EXPECT_LT(with.rms_position_error, 0.5 * without.rms_position_error)
       << with.rms_position_error << " vs " << without.rms_position_error;
+}
+
+/// A 5 cm, 0.5 Hz circle in the horizontal plane while D turns +-0.5 rad about
+/// S's z at 0.5 Hz (omega_D and its rate never both zero): every term of the
+/// feed-forward, D's turning (docs/control.md) included, is exercised.
+DesiredPose turningCircle(const DesiredPose& start, double t) {
+  DesiredPose d = start;
+  const double w = 2 * M_PI * 0.5, r = 0.05, A = 0.5;
+  d.p += Vec3(r * std::sin(w * t), r * (1 - std::cos(w * t)), 0);
+  d.v = Vec3(r * w * std::cos(w * t), r * w * std::sin(w * t), 0);
+  d.a = Vec3(-r * w * w * std::sin(w * t), r * w * w * std::cos(w * t), 0);
+  const double th = A * std::sin(w * t), thd = A * w * std::cos(w * t), thdd = -A * w * w * std::sin(w * t);
+  d.q = Eigen::Quaterniond(Eigen::AngleAxisd(th, Vec3::UnitZ())) * start.q;
+  d.w = Vec3(0, 0, thd);
+  d.alpha = Vec3(0, 0, thdd);
+  return d;
+}
+
+// With D turning, the feed-forward must be exact: against the same law
+// without it, the tracking RMS (position and orientation) at least 10x smaller.
+// Before the turning term was added: 4.3 mm against 4.8 mm (issue 15).
+TEST(ImpedanceClosedLoop, FeedForwardTracksACircleWhileDTurns) {
+  const Model m = panda();
+  const DesiredPose start = poseAt(m, ready());
+  auto target = [&](double t) { return turningCircle(start, t); };
+  const LoopRun with = simulate(m, ready(), 4.0, target, Vec3::Zero(), Law::FeedForward);
+  const LoopRun without = simulate(m, ready(), 4.0, target, Vec3::Zero(), Law::NoFeedForward);
+  std::printf("measured: turning circle, RMS position %.3g m with the feed-forward, %.3g m without; "
+              "orientation %.3g rad, %.3g rad\n",
+              with.rms_position_error, without.rms_position_error, with.rms_orientation_error,
+              without.rms_orientation_error);
+  EXPECT_LT(with.rms_position_error, 0.1 * without.rms_position_error);
+  EXPECT_LT(with.rms_orientation_error, 0.1 * without.rms_orientation_error);
+}
+
+// Inertia shaping while moving (eq. 2.61 with the turning term): the error
+// dynamics Lambda_d x-ddot + D x-dot + K x = 0 start at rest on the set point's
+// path, so the tracking error stays at least 10x below the law without the
+// feed-forward on the same path.
+TEST(ImpedanceClosedLoop, InertiaShapingTracksACircleWhileDTurns) {
+  const Model m = panda();
+  const DesiredPose start = poseAt(m, ready());
+  auto target = [&](double t) { return turningCircle(start, t); };
+  const LoopRun shaped = simulate(m, ready(), 4.0, target, Vec3::Zero(), Law::Shaping);
+  const LoopRun without = simulate(m, ready(), 4.0, target, Vec3::Zero(), Law::NoFeedForward);
+  std::printf("measured: turning circle, inertia shaping RMS position %.3g m, orientation %.3g rad\n",
+              shaped.rms_position_error, shaped.rms_orientation_error);
+  EXPECT_LT(shaped.rms_position_error, 0.1 * without.rms_position_error);
+  EXPECT_LT(shaped.rms_orientation_error, 0.1 * without.rms_orientation_error);
 }
 
 // Eq. 3.13 is the base's own dynamics with the arm held: the RNEA of the whole

@@ -6,7 +6,7 @@
   <joint name="base_x" type="prismatic"><parent link="world"/><child link="base_x_link"/><origin xyz="0 0 0.345" rpy="0 0 0"/><axis xyz="1 0 0"/><limit lower="-100" upper="100" effort="1000" velocity="2"/></joint>
   <joint name="base_y" type="prismatic"><parent link="base_x_link"/><child link="base_y_link"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/><limit lower="-100" upper="100" effort="1000" velocity="2"/></joint>
   <link name="chassis">
-    <inertial><origin xyz="-0.0285857 0.0088398 -0.1096349" rpy="0 0 0"/><mass value="175.65"/><inertia ixx="1.95463" ixy="0.0" ixz="0.0" iyy="9.62984" iyz="0.0" izz="8.60685"/></inertial>
+    <inertial><origin xyz="-0.0285857 0.0088398 0.0361638" rpy="0 0 0"/><mass value="175.65"/><inertia ixx="1.95463" ixy="0.0" ixz="0.0" iyy="9.62984" iyz="0.0" izz="8.60685"/></inertial>
   </link>
   <joint name="base_yaw" type="continuous"><parent link="base_y_link"/><child link="chassis"/><origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/></joint>
   <link name="wheel_front_left">

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/core/error.hpp"
@@ -318,6 +319,92 @@ TEST(DecoupleBase, PutsTheChassisComAndTheArmMountOnTheAxisOfV) {
   Data dc(coupled);
   EXPECT_EQ(crba(coupled, dc, q), Status::Ok);
   EXPECT_GT(std::abs(dc.M(0, 2)) + std::abs(dc.M(1, 2)), 10 * decoupled);  // what is left: the arm's link COMs
+}
+
+// Issue 15, item 7: whole-body mode with no posture task given must not run
+// away. The thesis' whole-body motion (scenarios/thesis/whole_body.yaml: the
+// tool 3 m x, 1 m y, pi/6 about z in 8 s) with no `posture:` block, on both
+// robots: the defaults (docs/control.md) make it stable, on the goal, the arm
+// near its start posture and below its torque limits. Before: the Panda wound
+// up 9 rad and ended 2.3 cm off; the UR5e hit 150 N m and 1.7 m of error.
+constexpr const char* kWholeBodyNoPosture = R"(
+robot: ROBOT
+duration: 14
+start:
+  q: START
+controller:
+  mode: whole
+  stiffness: [1500, 1500, 1500, 100, 100, 100]
+  damping_ratio: 1
+  base:
+    v_max: [1.0, 1.0, 1.0]
+    a_max: [2.0, 2.0, 2.0]
+trajectory:
+  start: 0.5
+  segments:
+    - offset: [3, 1, 0]
+      rotation: {axis: [0, 0, 1], angle: pi/6}
+      law: quintic
+      duration: 8
+)";
+
+void expectWholeBodyDefaultsSettle(const std::string& robot, const std::string& start, double torque_limit) {
+  const std::string text = replaced(replaced(kWholeBodyNoPosture, "ROBOT", robot), "START", start);
+  const auto scenarios = loadScenariosYaml(text, "no_posture.yaml", test::sourcePath("."));
+  ASSERT_EQ(scenarios.size(), 1u);
+  const ControllerConfig& c = scenarios[0].controller;
+  EXPECT_TRUE(c.posture.enabled);
+  EXPECT_TRUE(c.posture.base_follows_task);
+  Simulator sim(scenarios[0]);
+  const SimResult r = sim.run();
+  const SimMetrics mt = computeMetrics(sim, r);
+  std::printf("measured: %s with the default posture: stable %d, final error %.3g m, %.3g rad, posture deviation "
+              "at most %.3g rad, torque at most %.3g N m\n",
+              robot.c_str(), mt.stable, mt.final_position_error_m, mt.final_orientation_error_rad,
+              mt.max_posture_deviation_rad, mt.max_abs_joint_torque_nm);
+  EXPECT_TRUE(mt.stable);
+  EXPECT_LT(mt.final_position_error_m, 1e-3);
+  EXPECT_LT(mt.final_orientation_error_rad, 1e-2);
+  EXPECT_LT(mt.max_posture_deviation_rad, 0.5);
+  EXPECT_LT(mt.max_abs_joint_torque_nm, 0.8 * torque_limit);
+}
+
+TEST(WholeBodyDefaults, PandaSettlesWithoutAPostureBlock) {
+  expectWholeBodyDefaultsSettle("default", "[0, 0, 0,  0, 0, 0, -2.3, 0, 2.4, 0.8]", 87.0);
+}
+
+TEST(WholeBodyDefaults, Ur5eSettlesWithoutAPostureBlock) {
+  expectWholeBodyDefaultsSettle("robots/rbkairos_ur5e.yaml", "[0, 0, 0,  0, -1.57, 1.57, -1.57, -1.57, 0]", 150.0);
+}
+
+// Whole-body mode refuses a posture task that leaves a coordinate undamped,
+// naming the entry; the defaults keep a base_follows_task: false given in the
+// file (and then put no stiffness on the base).
+TEST(WholeBodyDefaults, UndampedSelfMotionIsRefusedAndTheFlagIsKept) {
+  const std::string whole = replaced(replaced(kWholeBodyNoPosture, "ROBOT", "default"), "START",
+                                     "[0, 0, 0,  0, 0, 0, -2.3, 0, 2.4, 0.8]");
+  auto error = [&](const std::string& text) {
+    try {
+      const auto s = loadScenariosYaml(text, "t.yaml", test::sourcePath("."));
+      (void)completeConfig(*s[0].model, s[0].controller);
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string off = replaced(whole, "  damping_ratio: 1", "  damping_ratio: 1\n  posture: {enabled: false}");
+  EXPECT_NE(error(off).find("posture"), std::string::npos) << error(off);
+  const std::string undamped = replaced(
+      whole, "  damping_ratio: 1",
+      "  damping_ratio: 1\n  posture: {kp: [0,0,0, 1,1,1,1,1,1,1], kd: [1,1,1, 1,1,0,1,1,1,1]}");
+  EXPECT_NE(error(undamped).find("entry 5"), std::string::npos) << error(undamped);
+  const std::string fixed_base =
+      replaced(whole, "  damping_ratio: 1", "  damping_ratio: 1\n  posture: {base_follows_task: false}");
+  const auto s = loadScenariosYaml(fixed_base, "t.yaml", test::sourcePath("."));
+  const ControllerConfig c = completeConfig(*s[0].model, s[0].controller);
+  EXPECT_FALSE(c.posture.base_follows_task);
+  EXPECT_EQ(c.posture.kp.head(3).norm(), 0.0);
+  EXPECT_GT(c.posture.kd.minCoeff(), 0.0);
 }
 
 }  // namespace

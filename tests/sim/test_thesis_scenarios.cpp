@@ -2,6 +2,8 @@
 // assertion on the metrics of the simulated run (docs/simulator.md).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "sim/scenario_runs.hpp"
 
 namespace omniwbc {
@@ -21,9 +23,29 @@ TEST(ThesisScenarios, Fig5_1_BaseOnlyConvergesWithoutOvershoot) {
   const auto runs = runScenarioFile("scenarios/thesis/base_only.yaml");
   const auto& r = runs.at("base_only");
   expectStableAndConverged(r, 1e-4, 1e-4);
-  EXPECT_LT(r.metrics.max_position_error_m, 0.03);  // tracking along the way
+  // Tracking along the way while V turns pi/3: 13.3 mm before the feed-forward
+  // had D's turning term (issue 15), 1.6 mm after.
+  EXPECT_LT(r.metrics.max_position_error_m, 2e-3);
   EXPECT_LT(r.metrics.overshoot_ratio, 0.005);
   EXPECT_NEAR(r.metrics.base_travel_m, std::sqrt(2.0), 0.01);
+}
+
+// The feed-forward on Fig. 5.1's motion (the base turning while it travels):
+// the tracking RMS at least 10x below the same run without it (measured 0.64
+// mm against 9.2 mm).
+TEST(ThesisScenarios, Fig5_1_FeedForwardCutsTheTrackingErrorTenfold) {
+  std::vector<Scenario> with = loadScenarios(test::sourcePath("scenarios/thesis/base_only.yaml"));
+  ASSERT_EQ(with.size(), 1u);
+  Scenario without = with[0];
+  without.controller.feed_forward = false;
+  auto rms = [](const Scenario& s) {
+    Simulator sim(s);
+    const SimResult r = sim.run();
+    return computeMetrics(sim, r).rms_position_error_m;
+  };
+  const double e_with = rms(with[0]), e_without = rms(without);
+  std::printf("measured: Fig. 5.1 tracking RMS %.3g m with the feed-forward, %.3g m without\n", e_with, e_without);
+  EXPECT_LT(e_with, 0.1 * e_without);
 }
 
 TEST(ThesisScenarios, Fig5_2_HigherStiffnessTracksTighter) {

@@ -51,7 +51,20 @@ struct ControllerConfig {
   bool limit_torque_rate = true;  ///< clip to the model's taud_max (1000 Nm/s on the Panda)
 };
 
+/// The posture task whole-body mode gets when no gains are given (both kp and kd
+/// empty): critically damped, M-weighted gains (eq. 3.11), kp = 400 1/s^2 and
+/// kd = 40 1/s on the arm joints, kd = 8 1/s on the base, and on the base
+/// kp = 16 1/s^2 if base_follows_task (the gains of the shipped whole-body
+/// scenarios), 0 otherwise (a fixed base reference would pull against the task:
+/// the base is then only damped, as in the thesis). docs/control.md, "Defaults
+/// of whole-body mode". base_follows_task and q_desired are left as given (the
+/// scenario reader turns base_follows_task on when the file gives no posture).
+void applyDefaultPostureGains(const Model& model, PostureGains& posture);
+
 /// Checks a configuration against a model; throws omniwbc::Error naming the field.
+/// Whole-body mode needs the posture task with a positive kd on every coordinate
+/// (without it the base-arm self-motion is undamped); empty gains get
+/// applyDefaultPostureGains.
 /// Fills the defaults (frame, posture vectors) and returns the completed copy.
 ControllerConfig completeConfig(const Model& model, ControllerConfig config);
 

@@ -11,6 +11,10 @@ namespace omniwbc {
 /// selection's coordinates, with Lambda_x, mu_x the task-space terms rotated into D.
 /// Sign note: the thesis prints -Lambda v_t-dot - mu v_t; with x-tilde = x - x_d the
 /// feed-forward must be added to give the closed loop of eq. 3.10 (docs/control.md).
+/// mu_x is the Coriolis matrix of the D-axes task velocity J_x qd: when D turns
+/// (omega_D != 0) it is diag(R^T)(mu_S + Lambda_S Omega) diag(R), Omega =
+/// diag([omega_D]x, [omega_D]x); the Lambda_S Omega part is added here (it is
+/// missing from eq. 3.9's law; docs/control.md derives it).
 /// K and D are in D's axes. `feed_forward` = false drops the Lambda, mu terms.
 /// tau has ts.n entries. Needs computeAllTerms, computeTaskSpace (mu only if with_mu).
 /// mu_v_t: if given, the product mu v_t in S axes (taskCoriolisProduct of the
@@ -23,7 +27,8 @@ Status impedanceTorque(const Model& model, const Data& data, const TaskSpace& ts
 /// Inertia shaping (eq. 2.61, in D axes, with the measured external wrench F_ext
 /// at the task point, [force; moment] in S): F = Lambda v_t-dot + mu (J_x qd)
 /// - Lambda Lambda_d^-1 (K x-tilde + D x-tilde-dot) + (Lambda Lambda_d^-1 - I) F_ext,
-/// which gives Lambda_d x-tilde-ddot + D x-tilde-dot + K x-tilde = F_ext. The
+/// which gives Lambda_d x-tilde-ddot + D x-tilde-dot + K x-tilde = F_ext (mu with
+/// D's turning, as in impedanceTorque). The
 /// Coriolis term takes the whole task velocity J_x qd = x-tilde-dot + v_t, so mu
 /// cancels (thesis 2.61). Lambda_d_inv in D axes. D should be designed with Lambda_d.
 /// mu_v: if given, mu (J_x qd) in S axes, used instead of ts.mu.

@@ -22,6 +22,6 @@ float64 speed_limit                 # the hard cap on the time-law rate (from th
 float64 time_rate                   # the path clock's rate now (0: stopped on the path)
 bool trajectory_active              # a path is being followed
 uint64 cycles                       # control cycles run
-uint64 missed_cycles                # cycles that started more than half a period late
+uint64 missed_cycles                # control periods with no cycle (the node fell behind); cycles + missed_cycles = periods elapsed
 time input_stamp                    # header.stamp of the last joint state the law used
 float64 cycle_time                  # s, wall time of this cycle: its start (timer or joint state) to the commands published

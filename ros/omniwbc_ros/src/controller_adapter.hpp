@@ -78,7 +78,8 @@ class ControllerAdapter {
   const ModeSwitchingController& controller() const noexcept { return ctl_; }
   const ControllerParams& params() const noexcept { return params_; }
   bool started() const noexcept { return started_; }
-  void countMissedCycle() noexcept { ++missed_; }
+  /// Control periods in which no cycle ran (the node fell behind by them).
+  void countMissedCycles(unsigned long n) noexcept { missed_ += n; }
   /// The wall time the node measured for the last cycle (reported on ~state).
   void setCycleTime(double seconds) noexcept { cycle_time_ = seconds; }
 

@@ -219,8 +219,14 @@ class ControllerNode {
       if ((now - last_cycle_).toSec() > adapter_.params().state_timeout) cycle(now);
       return;
     }
-    // A cycle that starts more than half a period after it was due is missed.
-    if ((e.current_real - e.current_expected).toSec() > 0.5 * period_) adapter_.countMissedCycle();
+    // Missed: the periods in which no cycle ran. roscpp's timer skips the
+    // deadlines it is more than a period late for (its next expected time jumps
+    // to now), so they are counted from the gap between two expected times;
+    // every period is then either run or reported.
+    if (!e.last_expected.isZero()) {
+      const double periods = (e.current_expected - e.last_expected).toSec() / period_;
+      if (periods > 1.5) adapter_.countMissedCycles(static_cast<unsigned long>(periods + 0.5) - 1);
+    }
     cycle(ros::WallTime::now());
   }
 

@@ -246,7 +246,10 @@ class SimNode {
       publishClock();
       return;
     }
-    const ros::Time stamp(time());
+    // On sim time the simulated instant; on wall time (use_sim_time false) the
+    // wall clock, as a robot's driver stamps (robot_state_publisher and tf2
+    // refuse stamps of the year 1970).
+    const ros::Time stamp = ros::Time::isSimTime() ? ros::Time(time()) : ros::Time::now();
     publishClock();
     js_.header.stamp = stamp;
     for (int j = 0; j < m.armDofs(); ++j) {
