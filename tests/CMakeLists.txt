@@ -37,6 +37,12 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_admittance.cpp control/test_mode_switch.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
+# The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
+omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)
+if(OMNIWBC_WITH_MUJOCO)
+  target_link_libraries(test_safety_scenarios PRIVATE omniwbc_mujoco)
+  target_compile_definitions(test_safety_scenarios PRIVATE OMNIWBC_TEST_MUJOCO=1)
+endif()
 if(OMNIWBC_WITH_MUJOCO)
   omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
   omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)

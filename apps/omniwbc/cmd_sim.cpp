@@ -165,6 +165,16 @@ void printSummary(const SimOptions& opt, const std::vector<report::RunRecord>& r
                              m.settling_time_s ? fmt::format("{:.2f}", *m.settling_time_s) : "never",
                              m.max_abs_joint_torque_nm, m.real_time_factor);
   }
+  // The Safe Motion Unit: the achieved POI speeds against their limits while a person is within the threshold.
+  for (const report::RunRecord& r : runs) {
+    if (!r.sim->scenario().safety.enabled) continue;
+    const SimMetrics& m = r.metrics;
+    std::string worst;
+    for (const SimMetrics::Poi& p : m.pois)
+      if (p.violation_steps > 0) worst += fmt::format(" {}={}", p.name, p.violation_steps);
+    std::cout << fmt::format("{:<30} safety: max achieved/v_safe {:.3f}, steps above v_safe {}{}\n", r.label,
+                             m.max_poi_actual_ratio, m.safety_violation_steps, worst.empty() ? "" : " (" + worst.substr(1) + ")");
+  }
   std::cout << fmt::format("report: {}\n", (std::filesystem::absolute(opt.out) / "report.html").string());
 }
 

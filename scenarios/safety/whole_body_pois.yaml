@@ -33,3 +33,16 @@ safety:
   approach_speed: 1.0
   humans:
     - path: [[0, 1.8, 1.5]]   # standing beside the path
+variants:
+  - name: base follows task
+    set: {}
+  # The thesis' secondary task (5.2.2), as in scenarios/thesis/whole_body.yaml:
+  # the base moves by the admittance alone and the self-motion winds up; the
+  # unit's bound there is the measured POI speed (docs/safety.md).
+  - name: thesis gains
+    set:
+      controller:
+        posture:
+          base_follows_task: false
+          kp: [0, 0, 0,  800, 800, 800, 800, 0, 0, 0]
+          kd: [10, 10, 100,  300, 300, 300, 300, 300, 300, 300]

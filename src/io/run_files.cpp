@@ -84,6 +84,18 @@ nlohmann::json metricsJson(const RunRecord& run) {
     j["time_within_threshold_s"] = m.time_within_threshold_s;
     j["max_poi_command_ratio"] = m.max_poi_command_ratio;
     j["max_poi_actual_ratio"] = m.max_poi_actual_ratio;
+    // Per POI, while a person is within its threshold: plant steps above v_safe, and the largest ratios.
+    nlohmann::json steps = nlohmann::json::object(), command = nlohmann::json::object(), actual = nlohmann::json::object();
+    for (const SimMetrics::Poi& p : m.pois) {
+      steps[p.name] = p.violation_steps;
+      command[p.name] = p.max_command_ratio;
+      actual[p.name] = p.max_actual_ratio;
+    }
+    j["safety_violation_steps"] = steps;
+    j["safety_violation_steps_total"] = m.safety_violation_steps;
+    j["safety_stop_cycles"] = run.result.safety_stop_cycles;
+    j["poi_command_ratio"] = command;
+    j["poi_actual_ratio"] = actual;
   }
   j["log"] = run.file_stem + ".csv";
   j["engine"] = run.engine;

@@ -16,7 +16,9 @@ namespace detail {
 SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std::string& path, const Model& model,
                             const std::string& base_dir, std::initializer_list<const char*> extra) {
   std::vector<const char*> keys{"points_of_interest", "curves", "transient_factor", "distance_threshold",
-                                "hysteresis", "approach_speed", "max_rate_change", "reference_frame", "speed_margin"};
+                                "hysteresis", "approach_speed", "max_rate_change", "reference_frame", "speed_margin",
+                                "still_speed", "measured_rate_floor", "measured_speed", "stop_ratio",
+                                "release_ratio"};
   keys.insert(keys.end(), extra.begin(), extra.end());
   r.allowOnly(n, path, keys);
   SafetySetup s;
@@ -50,6 +52,13 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
   nonneg("max_rate_change", s.config.max_rate_change);
   if (n["speed_margin"])
     s.config.speed_margin = r.inRange(n["speed_margin"], YamlReader::join(path, "speed_margin"), 0, 1, "(]");
+  if (n["still_speed"]) s.config.still_speed = r.positive(n["still_speed"], YamlReader::join(path, "still_speed"));
+  if (n["measured_rate_floor"])
+    s.config.measured_rate_floor =
+        r.inRange(n["measured_rate_floor"], YamlReader::join(path, "measured_rate_floor"), 0, 1, "(]");
+  if (n["measured_speed"]) s.config.use_measured = r.boolean(n["measured_speed"], YamlReader::join(path, "measured_speed"));
+  if (n["stop_ratio"]) s.config.stop_ratio = r.positive(n["stop_ratio"], YamlReader::join(path, "stop_ratio"));
+  if (n["release_ratio"]) s.config.release_ratio = r.positive(n["release_ratio"], YamlReader::join(path, "release_ratio"));
   if (n["reference_frame"]) {
     const std::string f = r.text(n["reference_frame"], YamlReader::join(path, "reference_frame"));
     s.config.reference_frame = model.frameId(f);
@@ -82,7 +91,7 @@ SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& sour
     r.fail(root["robot"], "robot", e.what());
   }
   const Model& model = *c.model;
-  c.setup = detail::readSafetySetup(r, root, "", model, base_dir, {"robot", "q", "twist", "moving", "humans"});
+  c.setup = detail::readSafetySetup(r, root, "", model, base_dir, {"robot", "q", "twist", "moving", "humans", "base_rates", "qd", "time_rate"});
   const YAML::Node q = r.require(root, "q", "");
   if (!q.IsSequence() || static_cast<int>(q.size()) != model.nv)
     r.fail(q, "q", fmt::format("must be a list of {} numbers", model.nv));
@@ -96,6 +105,17 @@ SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& sour
     c.request.moving = *b;
   else
     r.fail(root["moving"], "moving", fmt::format("'{}' is not one of: {}", moving, kMovingBodiesNames));
+  if (const YAML::Node b = root["base_rates"]) {
+    if (c.request.moving != Bodies::Whole) r.fail(b, "base_rates", "only for moving: both (the base rates of a whole-body motion)");
+    c.request.base_rates = r.vec3(b, "base_rates");
+  }
+  if (const YAML::Node qd = root["qd"]) {
+    if (!qd.IsSequence() || static_cast<int>(qd.size()) != model.nv)
+      r.fail(qd, "qd", fmt::format("must be a list of {} numbers (the measured joint rates)", model.nv));
+    c.request.measured_rates.resize(model.nv);
+    for (int i = 0; i < model.nv; ++i) c.request.measured_rates[i] = r.number(qd[i], fmt::format("qd[{}]", i));
+  }
+  if (const YAML::Node tr = root["time_rate"]) c.request.time_rate = r.inRange(tr, "time_rate", 0, 1, "[]");
   if (const YAML::Node h = root["humans"]) {
     r.requireSequence(h, "humans");
     c.request.humans.resize(3, static_cast<Eigen::Index>(h.size()));

@@ -159,6 +159,9 @@ void safetyMetrics(const Run& run, SimMetrics& m) {
   if (log.safety.size == 0) return;
   const double dt = run.sc.plant.dt;
   const int n_poi = log.poiCount();
+  const auto& pois = run.sc.safety.setup.pois;
+  m.pois.assign(static_cast<std::size_t>(n_poi), SimMetrics::Poi{});
+  for (int i = 0; i < n_poi && i < static_cast<int>(pois.size()); ++i) m.pois[static_cast<std::size_t>(i)].name = pois[i].name;
   for (int r = 0; r < run.n; ++r) {
     m.min_safety_scaling = std::min(m.min_safety_scaling, log.safetyValue(r, SimLog::SafetyColumn::Scaling));
     m.min_time_rate = std::min(m.min_time_rate, log.safetyValue(r, SimLog::SafetyColumn::TimeRate));
@@ -168,11 +171,17 @@ void safetyMetrics(const Run& run, SimMetrics& m) {
       near = true;
       const double v_safe = log.poiValue(r, i, C::VSafe);
       if (!(v_safe > 0)) continue;
-      m.max_poi_command_ratio = std::max(m.max_poi_command_ratio, log.poiValue(r, i, C::VCommand) / v_safe);
-      m.max_poi_actual_ratio = std::max(m.max_poi_actual_ratio, log.poiValue(r, i, C::VActual) / v_safe);
+      SimMetrics::Poi& p = m.pois[static_cast<std::size_t>(i)];
+      const double command = log.poiValue(r, i, C::VCommand) / v_safe, actual = log.poiValue(r, i, C::VActual) / v_safe;
+      p.max_command_ratio = std::max(p.max_command_ratio, command);
+      p.max_actual_ratio = std::max(p.max_actual_ratio, actual);
+      if (actual > 1.0) ++p.violation_steps;
+      m.max_poi_command_ratio = std::max(m.max_poi_command_ratio, command);
+      m.max_poi_actual_ratio = std::max(m.max_poi_actual_ratio, actual);
     }
     if (near) m.time_within_threshold_s += dt;
   }
+  for (const SimMetrics::Poi& p : m.pois) m.safety_violation_steps += p.violation_steps;
 }
 
 }  // namespace

@@ -100,6 +100,9 @@ void Simulator::safetyStep(double t, const DesiredPose& nominal) {
   // time rate at which every active POI stays under its curve.
   smu_request_.q = sensor_.q();
   smu_request_.base_rates = controller_.baseReferenceRate(nominal);
+  // The conservative bound: what the sensors say the robot does, at the clock's present rate.
+  smu_request_.measured_rates = sensor_.qd();
+  smu_request_.time_rate = clock_.rate();
   smu_request_.twist << nominal.v, nominal.w;
   for (std::size_t h = 0; h < scenario_.safety.humans.size(); ++h)
     smu_request_.humans.col(static_cast<Eigen::Index>(h)) = scenario_.safety.humans[h].at(t);
@@ -131,7 +134,8 @@ void Simulator::recordSafety(double* row, double t) {
     put(C::VSafe, std::isfinite(r.v_safe) ? r.v_safe : 0.0);
     put(C::VDesired, r.v_u);                  // along u at the nominal time law
     put(C::VCommand, r.v_u * clock_.rate());  // what the relaxed time law asks for
-    put(C::VActual, std::abs(v_actual.dot(r.direction)));
+    // Achieved, from the true state: along u, or for an along_motion POI its whole speed.
+    put(C::VActual, p.along_motion ? v_actual.norm() : std::abs(v_actual.dot(r.direction)));
     put(C::Distance, std::isfinite(r.distance) ? r.distance : 1e9);
     put(C::State, SimLog::poiStateCode(r.within_threshold ? State::WithinThreshold
                                        : r.active         ? State::Active
@@ -191,6 +195,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
   fault_ = Status::Ok;
   safety_faults_ = 0;
+  protective_stop_ = false;
   if (const Status s0 = engine_->reset(scenario_.q0, scenario_.qd0); s0 != Status::Ok) {
     res.end = SimResult::End::StartRefused;
     res.message = cat("the ", engine_->name(), " engine refused the start state (", toString(s0), "): ", engine_->faultMessage());
@@ -220,15 +225,27 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       desired = trajectory_->at(t);
     }
     if (k % ctl_every == 0) {
-      const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
+      if (smu_ && smu_response_.protective_stop) {
+        // The Safe Motion Unit's protective stop: base command 0, the arm damped
+        // to rest against gravity, the path clock held (restarted from the state after).
+        controller_.holdSafe("safety: protective stop", sensor_.q(), sensor_.qd());
+        clock_.clampRate(0.0);
+        protective_stop_ = true;
+        ++res.safety_stop_cycles;
+      } else {
+        if (protective_stop_) controller_.reset(sensor_.q(), sensor_.qd());
+        protective_stop_ = false;
+        const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
+        const ControllerOutput& o = controller_.output();
+        res.limits |= o.limits;
+        if (o.safe_output) ++res.safe_output_cycles;
+        if (s != Status::Ok && res.safe_output_cycles == 1)
+          res.message = cat("controller safe output at t = ", fixed(t, 3), " s: ", toString(s));
+      }
       const ControllerOutput& out = controller_.output();
-      res.limits |= out.limits;
-      if (out.safe_output) ++res.safe_output_cycles;
       tau_hold_ = out.tau;
       base_cmd_hold_ = out.base_velocity;
       wheel_cmd_hold_ = out.wheel_speeds;
-      if (s != Status::Ok && res.safe_output_cycles == 1)
-        res.message = cat("controller safe output at t = ", fixed(t, 3), " s: ", toString(s));
     }
     if (record) {
       recordRow(t, desired);

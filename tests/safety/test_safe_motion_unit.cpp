@@ -258,6 +258,13 @@ TEST(SafeMotionUnit, ActivationHasALookAheadAndAHysteresis) {
   cfg.max_rate_change = 2.0;  // look-ahead 0.5 m: active from 1.5 m
   Unit u(cfg);
   EXPECT_DOUBLE_EQ(u.smu->config().lookahead(), 0.5);
+  // The POI's own speed adds its look-ahead: at 0.4 m/s, 0.2 m more.
+  u.req.twist << 0.4, 0, 0, 0, 0, 0;
+  u.personAt(0, 0);
+  EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
+  EXPECT_NEAR(u.res.pois[0].lookahead, 0.5 + 0.4 / 2.0, 1e-9);
+  u.smu->reset();
+  u.req.twist.setZero();  // below: the person's look-ahead alone
   Data d(u.model);
   EXPECT_EQ(forwardKinematics(u.model, d, u.req.q), Status::Ok);
   const Vec3 tool = d.oMf[u.model.tool_frame].p;

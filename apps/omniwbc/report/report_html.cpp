@@ -78,6 +78,26 @@ std::string sideBySide(const std::vector<RunRecord>& runs) {
   return h + "</table>\n";
 }
 
+/// The Safe Motion Unit per variant and POI, while a person is within its
+/// threshold: the largest commanded and achieved speed over v_safe, and the
+/// plant steps above v_safe (achieved, from the true state).
+std::string safetySection(const std::vector<RunRecord>& runs) {
+  std::string h;
+  for (const RunRecord& r : runs) {
+    if (!r.sim->scenario().safety.enabled) continue;
+    if (h.empty())
+      h = "<h2>Safe Motion Unit</h2>\n<p>While a person is within the threshold of the point of interest: the largest "
+          "speed along u over v_safe, commanded and achieved, and the plant steps with the achieved speed above "
+          "v_safe.</p>\n<table>\n<tr><th>variant</th><th>POI</th><th>max commanded / v_safe</th>"
+          "<th>max achieved / v_safe</th><th>steps above v_safe</th></tr>\n";
+    for (const SimMetrics::Poi& p : r.metrics.pois)
+      h += fmt::format("<tr><td>{}</td><td>{}</td><td>{:.3f}</td><td class=\"{}\">{:.3f}</td><td class=\"{}\">{}</td></tr>\n",
+                       escape(r.label), escape(p.name), p.max_command_ratio, p.max_actual_ratio <= 1.0 ? "good" : "bad",
+                       p.max_actual_ratio, p.violation_steps == 0 ? "good" : "bad", p.violation_steps);
+  }
+  return h.empty() ? h : h + "</table>\n";
+}
+
 /// MuJoCo's own pictures of the run: the video and a strip of frames.
 std::string sceneSection(const std::vector<RunRecord>& runs) {
   std::string h;
@@ -217,6 +237,7 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
         m.real_time_factor);
   }
   html += "</table>\n<p>All metrics, per variant: <a href=\"metrics.json\">metrics.json</a>.</p>\n";
+  html += safetySection(runs);
   if (engines.size() > 1) html += sideBySide(runs);
   html += sceneSection(runs);
   html += R"html(<h2>Replay</h2>

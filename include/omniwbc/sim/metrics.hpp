@@ -1,6 +1,8 @@
 #pragma once
 // Figures of merit of one simulated run (docs/simulator.md defines each).
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "omniwbc/sim/simulator.hpp"
 
@@ -31,6 +33,14 @@ struct SimMetrics {
   /// While a person is within the threshold of a POI: the largest ratio of its
   /// speed along u to its safe speed, as commanded (relaxed set point) and as achieved.
   double max_poi_command_ratio = 0, max_poi_actual_ratio = 0;
+  /// Per POI (the scenario's order), while a person is within its threshold.
+  struct Poi {
+    std::string name;
+    double max_command_ratio = 0, max_actual_ratio = 0;
+    long violation_steps = 0;  ///< plant steps with the achieved speed above v_safe
+  };
+  std::vector<Poi> pois;
+  long safety_violation_steps = 0;  ///< the sum over the POIs
 };
 
 /// Computes the metrics from a recorded run (the settling band: 2 % of the

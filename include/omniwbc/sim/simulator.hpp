@@ -33,6 +33,7 @@ struct SimResult {
   std::uint32_t limits = 0;      ///< every LimitFlag raised during the run
   long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
   int safety_faults = 0;         ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
+  long safety_stop_cycles = 0;   ///< controller cycles held by the Safe Motion Unit's protective stop
   double wall_seconds = 0;
   bool completed() const { return end == End::Completed; }
 };
@@ -105,6 +106,7 @@ class Simulator {
   TimeScaling clock_;
   double desired_speed_scale_ = 1.0;
   int safety_faults_ = 0;
+  bool protective_stop_ = false;  // the controller is held by the unit's protective stop
   void safetyStep(double t, const DesiredPose& nominal);
   void recordSafety(double* row, double t);
   void clampWithinThreshold();

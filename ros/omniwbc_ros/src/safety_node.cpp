@@ -109,6 +109,9 @@ class SafetyNode {
       for (int i = 0; i < 6; ++i) request_.twist[i] = s.desired_twist[static_cast<std::size_t>(i)];
       // With a posture that moves the base along: the base rates it asks for (NaN: none).
       for (int i = 0; i < 3; ++i) request_.base_rates[i] = s.base_reference_rate[static_cast<std::size_t>(i)];
+      // The conservative bound: the measured joint rates, at the path clock's present rate (docs/safety.md).
+      request_.measured_rates = robot_->qd();
+      request_.time_rate = s.time_rate;
       // The bodies the controller moves now (its mode can switch at run time).
       request_.moving = s.mode == "base" ? Bodies::Base : s.mode == "arm" ? Bodies::Arm : Bodies::Whole;
       const bool fresh = (ros::WallTime::now() - last_persons_).toSec() <= persons_timeout_;
