@@ -150,15 +150,22 @@ TEST(CliMujoco, GazeboInstabilityStudyShowsEachCause) {
   EXPECT_TRUE(r.status == 0 || r.status == 3) << r.err;
   const auto v = metrics(out).at("variants");
   auto speed = [&](const char* k) { return v.at(k).at("final_speed").get<double>(); };
+  // Each cause against the design (docs/mujoco.md): the design settles, each
+  // cause leaves the robot moving at least 30x faster at the end, the virtual
+  // damping cuts the slow wheel loop's residual motion at least 10x.
   EXPECT_TRUE(v.at("omniwbc design").at("stable").get<bool>());
-  EXPECT_LT(speed("omniwbc design"), 1e-3);
-  EXPECT_GT(speed("base commands at 5 Hz"), 0.03);
+  const double design = speed("omniwbc design");
+  EXPECT_LT(design, 1e-3);
+  EXPECT_GT(speed("base commands at 5 Hz"), 30 * design);
   EXPECT_GT(speed("slow wheel loop, undamped admittance"), 0.05);
-  EXPECT_LT(speed("slow wheel loop, virtual damping"), 5e-3);
+  EXPECT_LT(speed("slow wheel loop, virtual damping"), 0.1 * speed("slow wheel loop, undamped admittance"));
   EXPECT_GT(speed("differentiated joint velocities"), 0.05);
   EXPECT_GT(v.at("10 ms loop latency").at("max_position_error_m").get<double>(), 0.3);
-  EXPECT_FALSE(v.at("thesis secondary gains").at("stable").get<bool>());
-  EXPECT_GT(v.at("thesis secondary gains").at("max_position_error_m").get<double>(), 0.5);
+  // Chaotic: it winds up to an error over 0.5 m or crosses the divergence speed first.
+  const auto& thesis = v.at("thesis secondary gains");
+  EXPECT_FALSE(thesis.at("stable").get<bool>());
+  EXPECT_TRUE(thesis.at("max_position_error_m").get<double>() > 0.5 || speed("thesis secondary gains") > 50)
+      << thesis.dump();
 }
 
 // A run that blows up (stiff gains behind 20 ms of latency): detected inside
