@@ -10,6 +10,7 @@
   <arg name="rviz" default="false"/>
   <arg name="engine" default="builtin"/>     <!-- builtin | mujoco (docs/ros.md) -->
   <arg name="lockstep" default="false"/>     <!-- one control cycle per sim step, the sim waiting for it -->
+  <arg name="realtime_priority" default="0"/> <!-- > 0: the controller under SCHED_FIFO (needs root or CAP_SYS_NICE) -->
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
   <node pkg="omniwbc_ros" type="omniwbc_sim" name="omniwbc_sim" output="screen" required="true">
     <param name="scenario" value="$(arg scenario)"/>
@@ -25,6 +26,7 @@
     <param name="translational_stiffness" value="$(arg translational_stiffness)"/>
     <param name="rotational_stiffness" value="$(arg rotational_stiffness)"/>
     <param name="trigger" value="joint_states" if="$(arg lockstep)"/>
+    <param name="realtime_priority" value="$(arg realtime_priority)"/>
     <remap from="omniwbc_controller/speed_scaling" to="omniwbc_safety/speed_scaling" if="$(arg safety)"/>
     <remap from="omniwbc_controller/speed_limit" to="omniwbc_safety/speed_limit" if="$(arg safety)"/>
     <param name="speed_scaling_timeout" value="0.5" if="$(arg safety)"/>

@@ -16,6 +16,12 @@
 //      translational/rotational/nullspace stiffness, damping ratio, mode
 // ~trigger: timer (a steady timer at ~rate) or joint_states (one cycle per
 //      joint state, like a hardware loop).
+#include <sched.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
@@ -78,6 +84,28 @@ Scenario scenarioOf(const ros::NodeHandle& pnh) {
   return sc;
 }
 
+/// ~realtime_priority > 0: every thread of the node (the spinner that runs the
+/// cycle and roscpp's timer thread, all started by now) under SCHED_FIFO at that
+/// priority, as franka_ros' control loop runs; needs root or CAP_SYS_NICE (a
+/// refusal is a warning: the node runs on). The text for the start-up line.
+std::string realtimeScheduling(int priority) {
+  if (priority <= 0) return "";
+  sched_param sp{};
+  sp.sched_priority = std::min(priority, sched_get_priority_max(SCHED_FIFO));
+  int threads = 0;
+  std::error_code ec;
+  for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec)) {
+    const pid_t tid = static_cast<pid_t>(std::stol(task.path().filename().string()));
+    if (sched_setscheduler(tid, SCHED_FIFO, &sp) != 0) {
+      ROS_WARN("omniwbc_controller: ~realtime_priority %d refused (%s): running without real-time scheduling",
+               priority, std::strerror(errno));
+      return "";
+    }
+    ++threads;
+  }
+  return ", SCHED_FIFO " + std::to_string(sp.sched_priority) + " on " + std::to_string(threads) + " threads";
+}
+
 class ControllerNode {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
@@ -113,8 +141,10 @@ class ControllerNode {
     timer_ = nh_.createSteadyTimer(ros::WallDuration(period_), &ControllerNode::tick, this);
     diag_timer_ = nh_.createWallTimer(ros::WallDuration(1.0), &ControllerNode::diagnostics, this);
     retry_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) { retryPending(); });
-    ROS_INFO("omniwbc_controller: mode %s, %.0f Hz (%s), state timeout %.3f s", modeName(adapter_.controller().mode()),
-             p.rate, trigger.c_str(), p.state_timeout);
+    int priority = 0;
+    pnh_.param("realtime_priority", priority, priority);
+    ROS_INFO("omniwbc_controller: mode %s, %.0f Hz (%s), state timeout %.3f s%s", modeName(adapter_.controller().mode()),
+             p.rate, trigger.c_str(), p.state_timeout, realtimeScheduling(priority).c_str());
   }
 
  private:
