@@ -70,6 +70,26 @@ TEST(CliMujoco, WholeBodyPushIsStableAndRecovers) {
     EXPECT_NEAR(euler.at(k).get<double>(), implicit.at(k).get<double>(), 0.01 * implicit.at(k).get<double>()) << k;
 }
 
+// Issue 15, item 6: the whole-body push on MuJoCo for the second shipped robot
+// too (the UR5e on the RB-KAIROS+, scenarios/mujoco/ur5e_whole_body_push.yaml,
+// with no posture block: whole-body mode's defaults): stable, F/K within 10 %
+// (measured 0.0499 m against 0.05), back on the set point, the base carried
+// the 3 m. On the built-in engine as well, as a second opinion.
+TEST(CliMujoco, Ur5eWholeBodyPushIsStableAndDeflectsByFOverK) {
+  for (const char* engine : {"mujoco", "builtin"}) {
+    const std::string out = freshDir(std::string("ur5e_push_") + engine);
+    const CliResult r = run("sim " + test::sourcePath("scenarios/mujoco/ur5e_whole_body_push.yaml") + " --engine " +
+                            engine + " --no-plots --no-frames --quiet --out " + out);
+    ASSERT_EQ(r.status, 0) << engine << ": " << r.err;
+    const nlohmann::json m = metrics(out);
+    const auto& v = m.at("variants").at("ur5e_whole_body_push");
+    EXPECT_TRUE(v.at("stable").get<bool>()) << engine;
+    EXPECT_NEAR(v.at("disturbance_deflection_m").get<double>(), 60.0 / 1200.0, 0.1 * 60.0 / 1200.0) << engine;
+    EXPECT_LT(v.at("final_position_error_m").get<double>(), 2e-3) << engine;
+    EXPECT_GT(v.at("base_travel_m").get<double>(), 3.0) << engine;
+  }
+}
+
 // From 50 to 1000 Nm/rad: stable, the push deflects by F/K and the tool comes back.
 TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
   const std::string out = freshDir("mujoco_rotational");
