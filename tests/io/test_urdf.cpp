@@ -153,5 +153,149 @@ TEST(UrdfErrors, InertiaViolatingTriangleInequality) {
 
 TEST(UrdfErrors, NotXml) { expectUrdfError("<joint", {"invalid URDF"}); }
 
+
+// ---- Strict numbers (issue 17, item 1): every number urdfdom reads is one plain
+// decimal number, finite and in range, refused naming file:line:col, the element
+// path and the attribute. ------------------------------------------------------
+
+/// "file:line:col" of the first occurrence of `needle` in `text`, counted here from the text.
+std::string lineColOf(const std::string& file, const std::string& text, const std::string& needle) {
+  const auto at = text.find(needle);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << needle << "' not in the text";
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t k = 0; k < at; ++k)
+    if (text[k] == '\n') ++line, line_start = k + 1;
+  return file + ":" + std::to_string(line) + ":" + std::to_string(at - line_start + 1);
+}
+
+std::string withValue(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << from << "' not in the URDF";
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string urdfError(const std::string& text, const std::string& file) {
+  try {
+    loadRobotUrdf(text, file);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+double totalMass(const Model& m) {
+  double s = 0;
+  for (const auto& in : m.body_inertia) s += in.mass;
+  return s;
+}
+
+TEST(UrdfNumbers, BadMassIsRefusedNamingFileLineColumnLinkElementAndAttribute) {
+  const std::string good = test::readFile(test::sourcePath("tests/data/test_mobile_arm.urdf"));
+  // Before: each of these became a massless slider_x (94 or 95 kg instead of 97), exit 0.
+  const std::pair<const char*, const char*> cases[] = {
+      {"nan", "not a finite number"}, {"inf", "not a finite number"},       {"-inf", "not a finite number"},
+      {"three", "not a number"},      {"1e400", "out of the range"},        {"2.0abc", "text after the number"},
+      {"", "empty"},                  {" 2.0", "no spaces"},                {"2.0 ", "no spaces"},
+      {"0x10", "not a number"},       {"2,0", "not a number"},              {"-1", "negative mass"},
+      {"1e7", "must be in [0, 1e6] kg"}, {"&#50;", "without entities"}};
+  for (const auto& [value, problem] : cases) {
+    const std::string bad = withValue(good, "<mass value=\"2.0\"/>", std::string("<mass value=\"") + value + "\"/>");
+    const std::string msg = urdfError(bad, "arm.urdf");
+    EXPECT_EQ(msg.rfind(lineColOf("arm.urdf", bad, "value=\"" + std::string(value) + "\"") + ": ", 0), 0u)
+        << value << ": " << msg;
+    EXPECT_NE(msg.find("link 'slider_x' > <inertial> > <mass>, attribute 'value'"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(problem), std::string::npos) << value << ": " << msg;
+  }
+}
+
+TEST(UrdfNumbers, EveryNumberUrdfdomReadsIsCheckedWhereItIs) {
+  const std::string good = test::readFile(test::sourcePath("tests/data/test_mobile_arm.urdf"));
+  struct Case {
+    const char *from, *to, *needle, *where, *problem;
+  };
+  const Case cases[] = {
+      {"ixx=\"0.02\"", "ixx=\"nan\"", "ixx=\"nan\"", "link 'slider_x' > <inertial> > <inertia>, attribute 'ixx'",
+       "not a finite number"},
+      {"iyy=\"0.03\"", "iyy=\"1e9\"", "iyy=\"1e9\"", "<inertia>, attribute 'iyy'", "within +-1e6 kg m^2"},
+      {"<origin xyz=\"0.01 0 0\"", "<origin xyz=\"0.01 0 1e308\"", "xyz=\"0.01 0 1e308\"",
+       "link 'slider_x' > <inertial> > <origin>, attribute 'xyz'", "within +-1000 m"},
+      {"<origin xyz=\"0.01 0 0\"", "<origin xyz=\"0.01 0\"", "xyz=\"0.01 0\"", "<origin>, attribute 'xyz'",
+       "must be 3 numbers"},
+      {"rpy=\"0.1 0.2 0.3\"", "rpy=\"0.1 0.2 inf\"", "rpy=\"0.1 0.2 inf\"", "link 'chassis' > <inertial> > <origin>",
+       "not a finite number"},
+      {"<origin xyz=\"0.1 -0.2 0.3\"", "<origin xyz=\"0.1 -2e4 0.3\"", "xyz=\"0.1 -2e4 0.3\"",
+       "joint 'move_x' > <origin>, attribute 'xyz'", "within +-1000 m"},
+      {"<axis xyz=\"0.3 0.5 0.8\"/>", "<axis xyz=\"0 0 0\"/>", "xyz=\"0 0 0\"/>", "joint 'j2' > <axis>",
+       "must not be zero"},
+      {"effort=\"80\" velocity=\"2\"", "effort=\"-80\" velocity=\"2\"", "effort=\"-80\"",
+       "<limit>, attribute 'effort'", "in [0, 1e10]"},
+      {"<origin xyz=\"0.01 0 0\"", "<origin xyz=\"0.01\t0 0\"", "xyz=\"0.01\t0 0\"", "<origin>, attribute 'xyz'",
+       "must be 3 numbers"},
+      {"effort=\"80\" velocity=\"2\"", "effort=\"80\" velocity=\"two\"", "velocity=\"two\"",
+       "<limit>, attribute 'velocity'", "not a number"},
+      {"lower=\"-2.5\" upper=\"2.5\"", "lower=\"2.5\" upper=\"-2.5\"", "upper=\"-2.5\"", "joint 'j1' > <limit>",
+       "lower > upper"},
+  };
+  for (const Case& c : cases) {
+    const std::string bad = withValue(good, c.from, c.to);
+    const std::string msg = urdfError(bad, "arm.urdf");
+    EXPECT_EQ(msg.rfind(lineColOf("arm.urdf", bad, c.needle) + ": ", 0), 0u) << c.to << ": " << msg;
+    EXPECT_NE(msg.find(c.where), std::string::npos) << c.to << ": " << msg;
+    EXPECT_NE(msg.find(c.problem), std::string::npos) << c.to << ": " << msg;
+  }
+}
+
+TEST(UrdfNumbers, EquivalentSpellingsOfValidNumbersLoadTheSameModel) {
+  const std::string good = test::readFile(test::sourcePath("tests/data/test_mobile_arm.urdf"));
+  const Model reference = loadRobotUrdf(good, "arm.urdf");
+  EXPECT_NEAR(totalMass(reference), 97.0, 1e-12);
+  for (const char* spelling : {"2", "+2.0", "2.000e0", "0.2E+1", "20e-1"}) {
+    const Model m = loadRobotUrdf(withValue(good, "<mass value=\"2.0\"/>",
+                                            std::string("<mass value=\"") + spelling + "\"/>"), "arm.urdf");
+    ASSERT_EQ(m.nv, reference.nv);
+    for (int i = 0; i < m.nv; ++i) {
+      EXPECT_EQ(m.body_inertia[i].mass, reference.body_inertia[i].mass) << spelling << " body " << i;
+      EXPECT_EQ(m.body_inertia[i].com, reference.body_inertia[i].com) << spelling << " body " << i;
+    }
+  }
+  // Vector components may be separated by several spaces, as urdfdom reads them.
+  const Model spaced = loadRobotUrdf(withValue(good, "<origin xyz=\"0.01 0 0\"", "<origin xyz=\"  0.01   0 0 \""),
+                                     "arm.urdf");
+  EXPECT_EQ(spaced.body_inertia[0].com, reference.body_inertia[0].com);
+}
+
+TEST(UrdfNumbers, ElementsUrdfdomReadsOnceAreRefusedWhenRepeated) {
+  const std::string good = test::readFile(test::sourcePath("tests/data/test_mobile_arm.urdf"));
+  const std::string bad = withValue(good, "<mass value=\"2.0\"/>", "<mass value=\"2.0\"/><mass value=\"5\"/>");
+  const std::string msg = urdfError(bad, "arm.urdf");
+  EXPECT_EQ(msg.rfind(lineColOf("arm.urdf", bad, "<mass value=\"5\"/>") + ": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("link 'slider_x' > <inertial> > <mass>: a second <mass>"), std::string::npos) << msg;
+}
+
+TEST(UrdfNumbers, ErrorsUrdfdomReportsAndCarriesOnFromAreRefused) {
+  // An <inertial> without <mass>: urdfdom reports it and drops the inertial (a massless link).
+  const std::string good = test::readFile(test::sourcePath("tests/data/test_mobile_arm.urdf"));
+  const std::string msg = urdfError(withValue(good, "<mass value=\"2.0\"/>", ""), "arm.urdf");
+  EXPECT_EQ(msg.rfind("arm.urdf: invalid URDF", 0), 0u) << msg;
+  EXPECT_NE(msg.find("mass"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("slider_x"), std::string::npos) << msg;
+}
+
+TEST(UrdfNumbers, SizeLimitsAreRefusedWithTheLimit) {
+  std::string chain = std::string(kHead) + kBase;
+  for (int k = 0; k < 1001; ++k)
+    chain += "<link name=\"x" + std::to_string(k) + "\"/>";
+  const std::string msg = urdfError(chain + "</robot>", "big.urdf");
+  EXPECT_EQ(msg.rfind(lineColOf("big.urdf", chain, "<link name=\"x995\"/>") + ": ", 0), 0u) << msg;
+  EXPECT_NE(msg.find("more than 1000 links"), std::string::npos) << msg;
+  std::string deep = std::string(kHead) + kBase + kArm;
+  for (int k = 0; k < 70; ++k) deep += "<x>";
+  const std::string deep_msg = urdfError(deep, "deep.urdf");
+  EXPECT_NE(deep_msg.find("nested more than 64 deep"), std::string::npos) << deep_msg;
+  EXPECT_EQ(deep_msg.rfind("deep.urdf:", 0), 0u) << deep_msg;
+}
+
 }  // namespace
 }  // namespace omniwbc
