@@ -4,9 +4,14 @@
 #include <fstream>
 #include <sstream>
 #include <limits>
+#include <map>
 #include <optional>
+#include <set>
+#include <vector>
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
+#include <yaml-cpp/parser.h>
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/model/inertia_check.hpp"
@@ -50,11 +55,185 @@ std::optional<double> parseExpression(std::string s) {
   if (t[op] == '/' && *b == 0.0) return std::nullopt;
   return sign * (t[op] == '*' ? *a * *b : *a / *b);
 }
+
+// ---- One pass over the parse events: what YAML::Load would accept silently ------
+// yaml-cpp keeps the first of two equal keys and ignores the second; it reads the
+// first document only; it has no merge keys (`<<` is an ordinary key to it). The
+// pass refuses each of those, keys that are not plain scalars, an alias inside its
+// own anchor, and a document that expands (through aliases) to more than
+// kMaxYamlValues values, each with the file, line and column and the field.
+
+constexpr std::size_t kMaxYamlValues = 1'000'000;
+
+class StructureCheck : public YAML::EventHandler {
+ public:
+  explicit StructureCheck(const std::string& source) : source_(source) {}
+
+  void OnDocumentStart(const YAML::Mark&) override {}
+  void OnDocumentEnd() override {}
+  void OnAnchor(const YAML::Mark&, const std::string& name) override { pending_anchor_ = name; }
+
+  void OnNull(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (keyPosition()) fail(mark, stack_.back().path, "a key must be a plain name (this one is empty)");
+    const std::string p = place();
+    value(mark, anchor, p, 1);
+    done();
+  }
+  void OnAlias(const YAML::Mark& mark, YAML::anchor_t anchor) override {
+    if (keyPosition()) fail(mark, stack_.back().path, "a key must be a plain name, not an alias");
+    const std::string p = place();
+    const std::string name = anchorName(anchor);
+    if (open_anchors_.count(anchor)) fail(mark, p, "alias *" + name + " inside its own anchor &" + name);
+    const auto size = anchor_size_.find(anchor);
+    grow(mark, p, size == anchor_size_.end() ? 1 : size->second);
+    done();
+  }
+  void OnScalar(const YAML::Mark& mark, const std::string& tag, YAML::anchor_t anchor,
+                const std::string& text) override {
+    if (keyPosition()) {
+      Container& map = stack_.back();
+      const std::string path = join(map.path, text);
+      if (anchor) fail(mark, path, "a key must be a plain name, without an anchor");
+      if (text == "<<" && tag == "?")
+        fail(mark, path, "merge keys (<<) are not supported: write the keys out (an alias *name may stand for a "
+                         "whole value)");
+      const auto [it, fresh] = map.keys.emplace(text, mark);
+      if (!fresh)
+        fail(mark, path, fmt::format("duplicate key '{}' (first at line {}:{}); each key may appear once",
+                                     text, it->second.line + 1, it->second.column + 1));
+      map.key = text;
+      map.expect_key = false;
+      grow(mark, path, 1);
+      return;
+    }
+    const std::string p = place();
+    value(mark, anchor, p, 1);
+    done();
+  }
+  void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor,
+                       YAML::EmitterStyle::value) override {
+    open(mark, anchor, false);
+  }
+  void OnSequenceEnd() override { close(); }
+  void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t anchor, YAML::EmitterStyle::value) override {
+    open(mark, anchor, true);
+  }
+  void OnMapEnd() override { close(); }
+
+ private:
+  struct Container {
+    bool map;
+    std::string path;
+    YAML::anchor_t anchor;
+    std::size_t start;  // values counted before it
+    std::map<std::string, YAML::Mark> keys;
+    std::string key;
+    bool expect_key = true;
+    std::size_t index = 0;
+  };
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& path, const std::string& problem) const {
+    std::string where = fmt::format("{}:{}:{}", source_, mark.line + 1, mark.column + 1);
+    if (!path.empty()) where += ": field '" + path + "'";
+    throw Error(where, problem);
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+  bool keyPosition() const { return !stack_.empty() && stack_.back().map && stack_.back().expect_key; }
+  /// The field path of the value that starts now.
+  std::string place() const {
+    if (stack_.empty()) return "";
+    const Container& c = stack_.back();
+    if (!c.map) return fmt::format("{}[{}]", c.path, c.index);
+    return join(c.path, c.key);
+  }
+  std::string anchorName(YAML::anchor_t anchor) const {
+    const auto it = anchor_names_.find(anchor);
+    return it == anchor_names_.end() ? std::to_string(anchor) : it->second;
+  }
+  void grow(const YAML::Mark& mark, const std::string& path, std::size_t n) {
+    values_ += n;
+    if (values_ > kMaxYamlValues)
+      fail(mark, path, fmt::format("the document has more than {} values (aliases counted as often as they are "
+                                   "used): the limit of the readers", kMaxYamlValues));
+  }
+  void bindAnchor(YAML::anchor_t anchor) {
+    if (!anchor) return;
+    anchor_names_[anchor] = pending_anchor_;
+    pending_anchor_.clear();
+  }
+  void value(const YAML::Mark& mark, YAML::anchor_t anchor, const std::string& path, std::size_t n) {
+    bindAnchor(anchor);
+    grow(mark, path, n);
+    if (anchor) anchor_size_[anchor] = n;
+  }
+  /// A value is complete: the enclosing container moves on.
+  void done() {
+    if (stack_.empty()) return;
+    Container& c = stack_.back();
+    if (c.map) c.expect_key = true;
+    else ++c.index;
+  }
+  void open(const YAML::Mark& mark, YAML::anchor_t anchor, bool map) {
+    if (keyPosition())
+      fail(mark, stack_.back().path, "a key must be a plain name, not a list or a mapping");
+    const std::string p = place();
+    bindAnchor(anchor);
+    grow(mark, p, 1);
+    if (anchor) open_anchors_.insert(anchor);
+    stack_.push_back({map, p, anchor, values_ - 1, {}, {}, true, 0});
+  }
+  void close() {
+    const Container c = std::move(stack_.back());
+    stack_.pop_back();
+    if (c.anchor) {
+      open_anchors_.erase(c.anchor);
+      anchor_size_[c.anchor] = values_ - c.start;
+    }
+    done();
+  }
+
+  const std::string& source_;
+  std::vector<Container> stack_;
+  std::map<YAML::anchor_t, std::size_t> anchor_size_;
+  std::map<YAML::anchor_t, std::string> anchor_names_;
+  std::set<YAML::anchor_t> open_anchors_;
+  std::string pending_anchor_;
+  std::size_t values_ = 0;
+};
+
+void checkStructure(const std::string& text, const std::string& source) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  StructureCheck check(source);
+  if (!parser.HandleNextDocument(check)) return;
+  // A second document: yaml-cpp's Load would read the first only.
+  struct FirstMark : YAML::EventHandler {
+    YAML::Mark mark;
+    bool seen = false;
+    void OnDocumentStart(const YAML::Mark& m) override { mark = m, seen = true; }
+    void OnDocumentEnd() override {}
+    void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+    void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+    void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnSequenceEnd() override {}
+    void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+    void OnMapEnd() override {}
+  } next;
+  if (parser.HandleNextDocument(next))
+    throw Error(fmt::format("{}:{}:{}", source, next.mark.line + 1, next.mark.column + 1),
+                "a second YAML document ('---'): a file holds one");
+}
 }  // namespace
 
 YAML::Node YamlReader::parse(const std::string& text) const {
   try {
-    return YAML::Load(text);
+    YAML::Node root = YAML::Load(text);
+    checkStructure(text, source_);
+    return root;
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}:{}", source_, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
   }

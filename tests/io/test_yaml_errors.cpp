@@ -1,8 +1,12 @@
 // Every kind of bad robot file gets an error naming the file, the field and the problem.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_loader.hpp"
+#include "omniwbc/io/safety_files.hpp"
+#include "omniwbc/io/wheel_load_file.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/sim/scenario_trajectory.hpp"
 #include "support/test_robots.hpp"
@@ -234,6 +238,179 @@ TEST(ScenarioDuration, UnknownPolicyIsRefused) {
   const std::string msg = scenarioError(twoSegments("quintic", ", duration_policy: keep"));
   EXPECT_NE(msg.find("trajectory.segments[1].duration_policy"), std::string::npos) << msg;
   EXPECT_NE(msg.find("refuse, stretch"), std::string::npos) << msg;
+}
+
+
+// ---- The structure of YAML files (issue 17, item 1): duplicate keys, merge keys,
+// aliases, documents. Checked once in the shared parse, so every reader has it. ----
+
+/// "file:line:col" of the `nth` (0-based) occurrence of `needle`, counted here from the text.
+std::string lineColOfNth(const std::string& file, const std::string& text, const std::string& needle, int nth) {
+  std::size_t at = text.find(needle);
+  for (int k = 0; k < nth && at != std::string::npos; ++k) at = text.find(needle, at + 1);
+  EXPECT_NE(at, std::string::npos) << "test setup: '" << needle << "' (" << nth << ") not in the text";
+  if (at == std::string::npos) return "?";
+  int line = 1;
+  std::size_t line_start = 0;
+  for (std::size_t k = 0; k < at; ++k)
+    if (text[k] == '\n') ++line, line_start = k + 1;
+  return file + ":" + std::to_string(line) + ":" + std::to_string(at - line_start + 1);
+}
+
+template <class Load>
+std::string errorOf(Load&& load) {
+  try {
+    load();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// The message starts with file:line:col of the needle's nth occurrence and holds every fragment.
+void expectAt(const std::string& msg, const std::string& where, std::initializer_list<std::string> fragments) {
+  EXPECT_EQ(msg.rfind(where + ": ", 0), 0u) << "expected at " << where << ": " << msg;
+  for (const auto& f : fragments) EXPECT_NE(msg.find(f), std::string::npos) << "'" << f << "' not in: " << msg;
+}
+
+std::vector<std::string> shippedYamlFiles(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(test::sourcePath(dir)))
+    if (e.is_regular_file() && e.path().extension() == ".yaml") out.push_back(e.path().string());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+TEST(YamlStructure, EveryShippedFileStillLoads) {
+  int n = 0;
+  for (const std::string& f : shippedYamlFiles("robots")) {
+    EXPECT_NO_THROW(loadRobot(f)) << f;
+    ++n;
+  }
+  for (const std::string& f : shippedYamlFiles("scenarios")) {
+    EXPECT_NO_THROW({
+      const std::vector<Scenario> s = loadScenarios(f);
+      EXPECT_FALSE(s.empty()) << f;
+    }) << f;
+    ++n;
+  }
+  for (const std::string& f : shippedYamlFiles("examples/identification")) {
+    EXPECT_NO_THROW(loadWheelLoadExperiment(f)) << f;
+    ++n;
+  }
+  for (const std::string& f : shippedYamlFiles("examples/safety")) {
+    EXPECT_NO_THROW(loadSafetyCheck(f)) << f;
+    ++n;
+  }
+  EXPECT_GE(n, 19);  // 2 robots, 15 scenarios, 2 examples today
+}
+
+TEST(YamlStructure, DuplicateKeysAreRefusedAtTheSecondWithTheField) {
+  // Robot: the name, an inertial's mass, the whole arm block (yaml-cpp kept the first, silently).
+  {
+    const std::string t = replaced(robot(), "name: rbkairos_panda\n", "name: rbkairos_panda\nname: other\n");
+    expectAt(errorOf([&] { loadRobotYaml(t, "r.yaml"); }), lineColOfNth("r.yaml", t, "name: other", 0),
+             {"field 'name'", "duplicate key 'name'",
+              "(first at line " + replaced(lineColOfNth("r", t, "name: rbkairos_panda", 0), "r:", "") + ")"});
+  }
+  {
+    const std::string t = replaced(robot(), "mass: 4.970684", "mass: 4.970684, mass: 40");
+    expectAt(errorOf([&] { loadRobotYaml(t, "r.yaml"); }), lineColOfNth("r.yaml", t, "mass: 40", 0),
+             {"field 'arm.joints[0].inertial.mass'", "duplicate key 'mass'"});
+  }
+  {
+    const std::string t = robot() + "arm:\n  name: second\n";
+    expectAt(errorOf([&] { loadRobotYaml(t, "r.yaml"); }), lineColOfNth("r.yaml", t, "arm:", 1),
+             {"field 'arm'", "duplicate key 'arm'"});
+  }
+  // Scenario: the duration.
+  {
+    const std::string t = std::string(kScenario) + "duration: 100\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "s.yaml", "."); }), lineColOfNth("s.yaml", t, "duration:", 1),
+             {"field 'duration'", "duplicate key 'duration'"});
+  }
+  // Safety request: moving; a point of interest's key in the robot's list.
+  {
+    const std::string t = test::readFile(test::sourcePath("examples/safety/person_near_tool.yaml")) + "moving: arm\n";
+    expectAt(errorOf([&] { loadSafetyCheckYaml(t, "q.yaml", test::sourcePath("examples/safety")); }),
+             lineColOfNth("q.yaml", t, "moving:", 1), {"field 'moving'", "duplicate key 'moving'"});
+  }
+  {
+    const std::string t = replaced(robot(), "{name: elbow, frame: panda_link4,", "{name: elbow, frame: panda_link4, frame: panda_link3,");
+    expectAt(errorOf([&] { loadRobotYaml(t, "r.yaml"); }), lineColOfNth("r.yaml", t, "frame: panda_link3", 0),
+             {"field 'points_of_interest[2].frame'", "duplicate key 'frame'"});
+  }
+  // Wheel loads: a wheel's load in a phase.
+  {
+    const std::string path = test::sourcePath("examples/identification/thesis_wheel_loads.yaml");
+    const std::string t = replaced(test::readFile(path), "contact_model: round_wheel\n",
+                                   "contact_model: round_wheel\ncontact_model: fixed_contact\n");
+    expectAt(errorOf([&] { parseWheelLoadExperiment(t, "w.yaml"); }), lineColOfNth("w.yaml", t, "contact_model: fixed", 0),
+             {"field 'contact_model'", "duplicate key 'contact_model'"});
+  }
+  // Safety curves.
+  {
+    const std::string t = "curves:\n  - {name: a, region: chest, points: [[1, 1], [2, 0.5]], name: b}\n";
+    expectAt(errorOf([&] { loadSafetyCurvesYaml(t, "c.yaml"); }), lineColOfNth("c.yaml", t, "name: b", 0),
+             {"field 'curves[0].name'", "duplicate key 'name'"});
+  }
+}
+
+TEST(YamlStructure, AliasesExpandAsIfWrittenOut) {
+  // The shipped oscillation scenario reuses two segments by alias; written out it is the same run.
+  const std::string path = test::sourcePath("scenarios/safety/thesis_5_3_base_oscillation.yaml");
+  const std::string text = test::readFile(path);
+  const std::string forth = "{offset: [1.5, 0, 0], law: trapezoid, limits: {v_max: 0.5, a_max: 0.5}, pause: 0.3}";
+  const std::string back = "{offset: [-1.5, 0, 0], law: trapezoid, limits: {v_max: 0.5, a_max: 0.5}, pause: 0.3}";
+  std::string out = replaced(replaced(text, "&forth " + forth, forth), "&back " + back, back);
+  for (std::size_t at; (at = out.find("*forth")) != std::string::npos;) out.replace(at, 6, forth);
+  for (std::size_t at; (at = out.find("*back")) != std::string::npos;) out.replace(at, 5, back);
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  const Scenario a = loadScenariosYaml(text, "a.yaml", dir)[0], b = loadScenariosYaml(out, "b.yaml", dir)[0];
+  ASSERT_EQ(a.trajectory.size(), 8u);
+  ASSERT_EQ(b.trajectory.size(), 8u);
+  for (std::size_t k = 0; k < 8; ++k) {
+    EXPECT_EQ(a.trajectory[k].offset, b.trajectory[k].offset) << k;
+    EXPECT_EQ(a.trajectory[k].pause, b.trajectory[k].pause) << k;
+  }
+}
+
+TEST(YamlStructure, MergeKeysSelfAliasesAliasKeysAndExpansionBombsAreRefused) {
+  {
+    const std::string t = std::string(kScenario) +
+                          "trajectory:\n  segments:\n    - &s {offset: [0.1, 0, 0], duration: 1}\n    - {<<: *s, pause: 1}\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "m.yaml", "."); }), lineColOfNth("m.yaml", t, "<<", 0),
+             {"field 'trajectory.segments[1].<<'", "merge keys (<<) are not supported"});
+  }
+  {
+    const std::string t = std::string(kScenario) + "trajectory: &t {segments: [*t]}\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "self.yaml", "."); }), lineColOfNth("self.yaml", t, "*t", 0),
+             {"field 'trajectory.segments[0]'", "alias *t inside its own anchor &t"});
+  }
+  {
+    const std::string t = std::string(kScenario) + "k: &k duration\n*k : 3\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "key.yaml", "."); }), lineColOfNth("key.yaml", t, "*k", 0),
+             {"a key must be a plain name, not an alias"});
+  }
+  {
+    // Ten levels of ten aliases each: 10^10 values if expanded (fits in kilobytes).
+    std::string t = std::string(kScenario) + "l0: &l0 [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n";
+    for (int k = 1; k <= 9; ++k) {
+      const std::string prev = "*l" + std::to_string(k - 1);
+      t += "l" + std::to_string(k) + ": &l" + std::to_string(k) + " [" + prev;
+      for (int j = 1; j < 10; ++j) t += ", " + prev;
+      t += "]\n";
+    }
+    const std::string msg = errorOf([&] { loadScenariosYaml(t, "bomb.yaml", "."); });
+    EXPECT_EQ(msg.rfind("bomb.yaml:", 0), 0u) << msg;
+    EXPECT_NE(msg.find("more than 1000000 values"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("field 'l"), std::string::npos) << msg;
+  }
+  {
+    const std::string t = std::string(kScenario) + "---\nduration: 5\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "two.yaml", "."); }), lineColOfNth("two.yaml", t, "---", 0),
+             {"a second YAML document"});
+  }
 }
 
 }  // namespace
