@@ -49,6 +49,8 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
       throw Error("posture.q_desired", std::string("forward kinematics failed: ") + toString(s));
   if (cfg_.shaping.enabled) Lambda_d_inv_ = cfg_.shaping.Lambda_d.llt().solve(Mat6::Identity());
   K_sqrt_ = symmetricSqrt(cfg_.impedance.K);
+  tau_applied_ = Eigen::VectorXd::Zero(nv);
+  if (cfg_.observer.enabled) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
 }
 
 void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -58,6 +60,11 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   arm_.reset(q.tail(model_.armDofs()), qd.tail(model_.armDofs()));
   cycle_ = 0;
   have_prev_ = false;  // the torque-rate limit restarts from the next command
+  if (observer_) {
+    observer_.emplace(model_, Eigen::VectorXd::Constant(model_.armDofs(), cfg_.observer.gain));  // restarts
+    out_.external_wrench.setZero();
+    out_.external_wrench_valid = false;
+  }
 }
 
 Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
@@ -204,6 +211,7 @@ Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (s == Status::Ok) s = runLaw(q, qd, desired, wrench_ext);
   if (s != Status::Ok) safeOutput(s);
   out_.status = s;
+  tau_applied_ = out_.tau;  // what the robot applies until the next cycle (the observer's input)
   ++cycle_;
   return s;
 }
@@ -223,6 +231,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   Vec6 mu_v = Vec6::Zero();
   bool have_cv = false;
   if (const Status s = modelTerms(q, qd, desired); s != Status::Ok) return s;
+  observe(q, qd);
   if (const Status s = feedForward(qd, admittance_now, mu_v, have_cv); s != Status::Ok) return fail(s, "feed-forward mu v");
   if (const Status s = primaryTask(wrench_ext, mu_v); s != Status::Ok) return fail(s, "impedance law");
   if (const Status s = secondaryTask(q, qd, desired); s != Status::Ok) return fail(s, "null-space posture task");
@@ -342,7 +351,12 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
     const Eigen::Vector3d damping_force = base_.dampingForce(phi, cfg_.base_virtual_damping);
     if (!have_cv)
       if (const Status s = coriolisProduct(model_, data_, y_base_, c_base_); s != Status::Ok) return s;
-    if (const Status s = admittanceAccelerationFrom(data_, c_base_.head<3>(), out_.tau.head<3>(),
+    // With the observer: the estimated push on the task frame acts on the base
+    // as on a torque-controlled one (J_v^T F-hat), so the whole body yields F/K.
+    Eigen::Vector3d tau_v = out_.tau.head<3>();
+    if (cfg_.mode == Bodies::Whole && cfg_.observer.feed_base && out_.external_wrench_valid)
+      tau_v.noalias() += data_.J.leftCols<3>().transpose() * out_.external_wrench;
+    if (const Status s = admittanceAccelerationFrom(data_, c_base_.head<3>(), tau_v,
                                                     out_.base_acceleration, damping_force);
         s != Status::Ok)
       return s;
@@ -352,6 +366,21 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
   out_.base_twist = base_.bodyTwist(phi);
   if (!model_.wheels.empty()) return base_.wheelSpeeds(model_, phi, out_.wheel_speeds);
   return Status::Ok;
+}
+
+// The generalized-momentum observer (estimation/momentum_observer.hpp): its
+// residual from the torques of the last cycle, and the external wrench at the
+// task frame. Needs M, g, J of modelTerms; forms C (coriolisMatrix, which
+// recomputes the same placements and velocities). A failure only invalidates
+// the estimate: the law runs on without it.
+void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  out_.external_wrench_valid = false;
+  if (!observer_) return;
+  if (coriolisMatrix(model_, data_, q, qd) != Status::Ok) return;
+  if (observer_->update(data_, qd, tau_applied_, cfg_.dt) != Status::Ok) return;
+  out_.external_wrench_valid =
+      observer_->wrenchAt(data_.J, cfg_.observer.wrench_damping, out_.external_wrench) == Status::Ok;
 }
 
 void Controller::armInterface() noexcept {

@@ -120,6 +120,10 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
     c.task_space.damping = 1e-3;
     c.task_space.threshold = 1e-6;
   }
+  require(std::isfinite(c.observer.gain) && c.observer.gain > 0, "observer.gain", "must be positive and finite");
+  require(std::isfinite(c.observer.wrench_damping) && c.observer.wrench_damping >= 0, "observer.wrench_damping",
+          "must be finite and >= 0");
+  if (c.observer.enabled) require(model.armDofs() > 0, "observer.enabled", "the observer needs an arm");
   if (c.arm_interface != ArmInterface::Torque)
     require(c.mode != Bodies::Base, "arm_interface", "a velocity/position arm needs mode arm or whole");
   return c;

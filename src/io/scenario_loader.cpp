@@ -140,7 +140,7 @@ class ScenarioReader {
   void readController(const YAML::Node& n, const Model& m, Scenario& s) const {
     r_.allowOnly(n, "controller", {"mode", "frame", "rate_hz", "stiffness", "damping_ratio", "damping_design",
                                    "feed_forward", "posture", "inertia_shaping", "base", "arm_interface",
-                                   "limits", "singularity_damping"});
+                                   "limits", "singularity_damping", "observer"});
     ControllerConfig& c = s.controller;
     c.mode = r_.choice<Bodies>(r_.require(n, "mode", "controller"), "controller.mode",
                                {{"base", Bodies::Base}, {"arm", Bodies::Arm}, {"whole", Bodies::Whole}});
@@ -204,6 +204,14 @@ class ScenarioReader {
                                           "must divide controller.rate_hz into whole cycles");
         s.base_rate_given = true;
       }
+    }
+    if (const YAML::Node o = n["observer"]) {  // the momentum observer (docs/control.md)
+      r_.allowOnly(o, "controller.observer", {"enabled", "gain", "feed_base", "wrench_damping"});
+      c.observer.enabled = o["enabled"] ? flag(o["enabled"], "controller.observer.enabled") : true;
+      if (o["gain"]) c.observer.gain = r_.positive(o["gain"], "controller.observer.gain");
+      if (o["feed_base"]) c.observer.feed_base = flag(o["feed_base"], "controller.observer.feed_base");
+      if (o["wrench_damping"])
+        c.observer.wrench_damping = r_.nonNegative(o["wrench_damping"], "controller.observer.wrench_damping");
     }
     if (n["arm_interface"])
       c.arm_interface = r_.choice<ArmInterface>(n["arm_interface"], "controller.arm_interface",

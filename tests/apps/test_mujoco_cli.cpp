@@ -90,6 +90,36 @@ TEST(CliMujoco, Ur5eWholeBodyPushIsStableAndDeflectsByFOverK) {
   }
 }
 
+// Issue 20, item 2, on MuJoCo: with the momentum observer feeding the base
+// admittance the whole body yields F/K within 1 % on both robots (measured
+// 0.2001 m for the Panda at K = 500, 0.04989 m for the UR5e; without it 0.198 m).
+TEST(CliMujoco, ObserverMakesTheWholeBodyYieldFOverKOnBothRobots) {
+  struct Case {
+    const char* file;
+    const char* variant;
+    const char* label;
+    double F, K;
+  };
+  for (const Case& c : {Case{"scenarios/thesis/whole_body_push.yaml", " --variant K=500", "K=500", 100, 500},
+                        Case{"scenarios/mujoco/ur5e_whole_body_push.yaml", "", "observer", 60, 1200}}) {
+    const std::string out = freshDir(std::string("observer_") + c.label);
+    fs::create_directories(out);
+    std::string text = test::readFile(test::sourcePath(c.file));
+    text.replace(text.find("  damping_ratio: 1\n"), 18, "  damping_ratio: 1\n  observer: {enabled: true}\n");
+    const std::string ur5e = "../../robots/rbkairos_ur5e.yaml";
+    if (const auto at = text.find(ur5e); at != std::string::npos)
+      text.replace(at, ur5e.size(), test::sourcePath("robots/rbkairos_ur5e.yaml"));
+    std::ofstream(out + "/observer.yaml") << text;
+    const CliResult r = run("sim " + out + "/observer.yaml --engine mujoco" + c.variant +
+                            " --no-plots --no-frames --quiet --out " + out);
+    ASSERT_EQ(r.status, 0) << c.file << ": " << r.err;
+    const nlohmann::json m = metrics(out);
+    const auto& v = m.at("variants").at(c.label);
+    EXPECT_TRUE(v.at("stable").get<bool>()) << c.file;
+    EXPECT_NEAR(v.at("disturbance_deflection_m").get<double>(), c.F / c.K, 0.01 * c.F / c.K) << c.file;
+  }
+}
+
 // From 50 to 1000 Nm/rad: stable, the push deflects by F/K and the tool comes back.
 TEST(CliMujoco, RotationalStiffnessFrom50To1000IsStable) {
   const std::string out = freshDir("mujoco_rotational");

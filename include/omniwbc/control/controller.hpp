@@ -11,9 +11,12 @@
 // output: base velocity command 0, arm torque = gravity compensation at the
 // last valid configuration (the torque-rate limit still applies), and the
 // status says why. The controller never emits NaN.
+#include <optional>
+
 #include <cstdint>
 
 #include "omniwbc/control/controller_config.hpp"
+#include "omniwbc/estimation/momentum_observer.hpp"
 #include "omniwbc/control/pose_error.hpp"
 #include "omniwbc/spatial/jacobi_eigen.hpp"
 
@@ -35,6 +38,10 @@ struct ControllerOutput {
   std::uint32_t limits = 0;         ///< LimitFlag bits that clipped this cycle
   double condition = 0;             ///< conditioning of Lambda^-1
   bool safe_output = false;         ///< the safe output replaced the law
+  /// With ControllerConfig::observer: the estimated external wrench at the task
+  /// frame ([force; moment], S axes) and whether it is valid this cycle.
+  Vec6 external_wrench = Vec6::Zero();
+  bool external_wrench_valid = false;
 };
 
 /// A stiffness the controller takes: finite (else NonFinite), symmetric and
@@ -101,6 +108,7 @@ class Controller {
   void assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now, bool have_cv) noexcept;
   void armInterface() noexcept;
+  void observe(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status fail(Status s, const char* stage, int index = -1) noexcept;
   Controller(const Model& model, ModelPtr owner, ControllerConfig config);
   /// arm_torque_set: out_.tau already holds the arm's hold torque (else gravity at q_valid_).
@@ -124,6 +132,8 @@ class Controller {
   Eigen::VectorXd q_ref_, qd_ref_;  // posture reference (base entries follow the task)
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
+  std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
+  Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
   long cycle_ = 0;
   bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
 };

@@ -33,6 +33,18 @@ struct InertiaShaping {
   Mat6 Lambda_d = Mat6::Identity();  ///< desired task inertia in D axes, SPD
 };
 
+/// The generalized-momentum observer of the external torques on the arm
+/// (estimation/momentum_observer.hpp, docs/control.md "External-force observer").
+struct ObserverConfig {
+  bool enabled = false;
+  double gain = 100.0;           ///< K_O, 1/s, every arm joint (time constant 1/K_O)
+  /// Whole mode: the estimated external wrench at the task frame enters the base
+  /// admittance (eq. 3.13) as J_v^T F-hat, as if the base were torque-controlled,
+  /// so the whole body yields F/K (issue 20); without it only the arm yields.
+  bool feed_base = true;
+  double wrench_damping = 1e-2;  ///< lambda of the wrench estimate (m), >= 0
+};
+
 struct ControllerConfig {
   Bodies mode = Bodies::Whole;  ///< Base (arm held), Arm (base held) or Whole
   int frame = -1;               ///< task frame; -1: the tool for Arm/Whole, V for Base
@@ -49,6 +61,7 @@ struct ControllerConfig {
   ArmInterface arm_interface = ArmInterface::Torque;
   bool limit_torque = true;       ///< clip to the model's tau_max
   bool limit_torque_rate = true;  ///< clip to the model's taud_max (1000 Nm/s on the Panda)
+  ObserverConfig observer;
 };
 
 /// The posture task whole-body mode gets when no gains are given (both kp and kd
