@@ -28,6 +28,8 @@ Eigen::VectorXd parseVector(const std::string& text, Eigen::Index expected, cons
     if (used != token.size()) throw UsageError(fmt::format("{}: '{}' is not a number", option, token));
     if (!std::isfinite(v)) throw UsageError(fmt::format("{}: value {} is {} (must be finite)", option,
                                                         values.size() + 1, token));
+    if (std::abs(v) > kMaxOptionValue)
+      throw UsageError(fmt::format("{}: value {} is {} (must be within +-1e6)", option, values.size() + 1, token));
     values.push_back(v);
   }
   if (static_cast<Eigen::Index>(values.size()) != expected)

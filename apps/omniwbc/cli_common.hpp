@@ -22,7 +22,10 @@ inline void check(Status s, const char* call) {
   if (s != Status::Ok) throw UsageError(std::string(call) + " failed on this input: " + toString(s));
 }
 
-/// Parses "v1 v2 ..." (spaces or commas) into exactly `expected` finite numbers.
+/// The largest magnitude of a number given on the command line (docs/cli.md): keeps
+/// every product the commands form (C(q, qd) qd, M qdd) finite.
+inline constexpr double kMaxOptionValue = 1e6;
+/// Parses "v1 v2 ..." (spaces or commas) into exactly `expected` finite numbers within +-kMaxOptionValue.
 Eigen::VectorXd parseVector(const std::string& text, Eigen::Index expected, const std::string& option);
 
 /// Loads --robot (YAML or URDF), or the embedded default when empty.

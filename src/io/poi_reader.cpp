@@ -24,7 +24,7 @@ std::vector<PointOfInterest> readPointsOfInterest(const YamlReader& r, const YAM
     if (f < 0) r.fail(n["frame"], p + ".frame", "unknown link or frame '" + frame + "' (the robot has: " + model.frameNames() + ")");
     const Frame& fr = model.frames[f];
     poi.body = fr.body;
-    poi.point = fr.placement.act(n["point"] ? r.vec3(n["point"], p + ".point") : Vec3::Zero());
+    poi.point = fr.placement.act(n["point"] ? r.position(n["point"], p + ".point") : Vec3::Zero());
     if (n["along_motion"]) poi.along_motion = r.boolean(n["along_motion"], p + ".along_motion");
     if (n["direction"] && poi.along_motion) r.fail(n["direction"], p + ".direction", "give a direction or along_motion: true, not both");
     if (!poi.along_motion) {
@@ -34,7 +34,7 @@ std::vector<PointOfInterest> readPointsOfInterest(const YamlReader& r, const YAM
     }
     if (n["primitive"]) poi.primitive = r.primitive(n["primitive"], p + ".primitive");
     if (n["size"]) {
-      poi.size = r.number(n["size"], p + ".size");
+      poi.size = r.length(n["size"], p + ".size");
       if (poi.size < 0) r.fail(n["size"], p + ".size", "must not be negative");
     }
     if (n["region"]) poi.region = r.region(n["region"], p + ".region");

@@ -289,12 +289,33 @@ void YamlReader::allowOnly(const YAML::Node& map, const std::string& path, const
   }
 }
 
-double YamlReader::number(const YAML::Node& node, const std::string& path, bool allow_inf) const {
+double YamlReader::finiteNumber(const YAML::Node& node, const std::string& path, bool allow_inf) const {
   if (!node.IsScalar()) fail(node, path, "must be a number");
   const auto v = parseExpression(node.Scalar());
   if (!v) fail(node, path, "'" + node.Scalar() + "' is not a number");
   if (std::isnan(*v) || (!allow_inf && std::isinf(*v))) fail(node, path, "must be a finite number");
   return *v;
+}
+
+std::string YamlReader::boundText(double bound) {
+  const double e = std::round(std::log10(bound));
+  if (bound >= 1e4 && bound == std::pow(10.0, e)) return fmt::format("1e{}", static_cast<int>(e));
+  return fmt::format("{:g}", bound);
+}
+
+double YamlReader::number(const YAML::Node& node, const std::string& path, bool allow_inf) const {
+  const double v = finiteNumber(node, path, allow_inf);
+  if (std::isfinite(v) && std::abs(v) > kMaxNumber)
+    fail(node, path, fmt::format("{} is out of range: a number must be within +-{}{}", node.Scalar(),
+                                 boundText(kMaxNumber), allow_inf ? " (or .inf)" : ""));
+  return v;
+}
+
+double YamlReader::bounded(const YAML::Node& node, const std::string& path, double bound, const char* unit) const {
+  const double v = finiteNumber(node, path, false);
+  if (std::abs(v) > bound)
+    fail(node, path, fmt::format("{} is out of range: must be within +-{} {}", node.Scalar(), boundText(bound), unit));
+  return v;
 }
 
 double YamlReader::positive(const YAML::Node& node, const std::string& path, const char* problem) const {
@@ -362,16 +383,25 @@ Vec3 YamlReader::vec3(const YAML::Node& node, const std::string& path) const {
   return {number(node[0], path + "[0]"), number(node[1], path + "[1]"), number(node[2], path + "[2]")};
 }
 
+Vec3 YamlReader::vec3(const YAML::Node& node, const std::string& path, double bound, const char* unit) const {
+  if (!node.IsSequence() || node.size() != 3) fail(node, path, "must be a list of 3 numbers");
+  return {bounded(node[0], path + "[0]", bound, unit), bounded(node[1], path + "[1]", bound, unit),
+          bounded(node[2], path + "[2]", bound, unit)};
+}
+
 Inertia YamlReader::inertial(const YAML::Node& node, const std::string& path) const {
   allowOnly(node, path, {"mass", "com", "inertia"});
   Inertia in;
-  in.mass = number(require(node, "mass", path), join(path, "mass"));
-  in.com = vec3(require(node, "com", path), join(path, "com"));
+  in.mass = finiteNumber(require(node, "mass", path), join(path, "mass"), false);
+  if (in.mass > kMaxMass)
+    fail(node["mass"], join(path, "mass"),
+         fmt::format("{} is out of range: a mass must be at most {} kg", node["mass"].Scalar(), boundText(kMaxMass)));
+  in.com = position(require(node, "com", path), join(path, "com"));
   const YAML::Node I = require(node, "inertia", path);
   const std::string ip = join(path, "inertia");
   if (!I.IsSequence() || I.size() != 6) fail(I, ip, "must be a list of 6 numbers [ixx, ixy, ixz, iyy, iyz, izz]");
   double v[6];
-  for (int i = 0; i < 6; ++i) v[i] = number(I[i], fmt::format("{}[{}]", ip, i));
+  for (int i = 0; i < 6; ++i) v[i] = bounded(I[i], fmt::format("{}[{}]", ip, i), kMaxInertia, "kg m^2");
   in.I_com << v[0], v[1], v[2], v[1], v[3], v[4], v[2], v[4], v[5];
   try {
     checkInertia(in, "");

@@ -27,8 +27,27 @@ class YamlReader {
   void requireMap(const YAML::Node& node, const std::string& path) const;
   void requireSequence(const YAML::Node& node, const std::string& path) const;
 
-  /// A number: a literal, .inf, or a simple expression of pi such as -pi/2 or 0.5*pi.
+  /// The ranges every reader shares (docs/robot-format.md, "Ranges").
+  static constexpr double kMaxNumber = 1e9;    ///< any number read (limits may also be .inf)
+  static constexpr double kMaxLength = 1e3;    ///< m: positions, offsets, sizes, heights, radii
+  static constexpr double kMaxAngle = 1e3;     ///< rad: DH angles, rpy, roller angles
+  static constexpr double kMaxMass = 1e6;      ///< kg
+  static constexpr double kMaxInertia = 1e6;   ///< kg m^2, each entry
+  static constexpr double kMaxGravity = 1e3;   ///< m/s^2, each component
+
+  /// A number: a literal, .inf, or a simple expression of pi such as -pi/2 or 0.5*pi;
+  /// finite (or +-inf if allowed) and within +-kMaxNumber.
   double number(const YAML::Node& node, const std::string& path, bool allow_inf = false) const;
+  /// A number within +-bound, the message naming the unit: "must be within +-1000 m".
+  double bounded(const YAML::Node& node, const std::string& path, double bound, const char* unit) const;
+  /// A length in metres within +-kMaxLength.
+  double length(const YAML::Node& node, const std::string& path) const {
+    return bounded(node, path, kMaxLength, "m");
+  }
+  /// An angle in radians within +-kMaxAngle.
+  double angle(const YAML::Node& node, const std::string& path) const {
+    return bounded(node, path, kMaxAngle, "rad");
+  }
   /// A number > 0; `problem` is the message otherwise.
   double positive(const YAML::Node& node, const std::string& path, const char* problem = "must be positive") const;
   /// A number >= 0; `problem` is the message otherwise.
@@ -65,8 +84,16 @@ class YamlReader {
   /// An ISO/TS 15066 body region by its file name ("chest", "upper_arm", ...).
   BodyRegion region(const YAML::Node& node, const std::string& path) const;
   Vec3 vec3(const YAML::Node& node, const std::string& path) const;
-  /// {mass, com [3], inertia [ixx, ixy, ixz, iyy, iyz, izz]}, validated.
+  /// Three numbers, each within +-bound (unit for the message).
+  Vec3 vec3(const YAML::Node& node, const std::string& path, double bound, const char* unit) const;
+  /// Three lengths in metres (a position), each within +-kMaxLength.
+  Vec3 position(const YAML::Node& node, const std::string& path) const { return vec3(node, path, kMaxLength, "m"); }
+  /// {mass, com [3], inertia [ixx, ixy, ixz, iyy, iyz, izz]}, validated: mass in [0, kMaxMass],
+  /// com a position, each inertia entry within +-kMaxInertia, physically valid (checkInertia).
   Inertia inertial(const YAML::Node& node, const std::string& path) const;
+
+  /// "1e9" for 1e9, "1000" for 1000.
+  static std::string boundText(double bound);
 
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
@@ -74,6 +101,9 @@ class YamlReader {
   const std::string& source() const { return source_; }
 
  private:
+  /// A number, finite (or +-inf if allowed), without a bound on its magnitude.
+  double finiteNumber(const YAML::Node& node, const std::string& path, bool allow_inf) const;
+
   std::string source_;
 };
 

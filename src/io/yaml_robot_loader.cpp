@@ -21,8 +21,8 @@ enum class DhConvention { Modified, Standard };
 
 /// Reads the xyz and rpy keys of a mapping (other keys are checked by the caller).
 SE3 readPose(const YamlReader& rd, const YAML::Node& n, const std::string& path) {
-  return {rpyToRotation(rd.vec3(rd.require(n, "rpy", path), YamlReader::join(path, "rpy"))),
-          rd.vec3(rd.require(n, "xyz", path), YamlReader::join(path, "xyz"))};
+  return {rpyToRotation(rd.vec3(rd.require(n, "rpy", path), YamlReader::join(path, "rpy"), YamlReader::kMaxAngle, "rad")),
+          rd.position(rd.require(n, "xyz", path), YamlReader::join(path, "xyz"))};
 }
 
 JointLimits readLimits(const YamlReader& rd, const YAML::Node& n, const std::string& path) {
@@ -124,9 +124,9 @@ std::string readBase(const YamlReader& rd, const YAML::Node& root, ModelBuilder&
   const YAML::Node base = rd.require(root, "base", "");
   rd.allowOnly(base, "base", {"name", "height", "inertial", "wheels"});
   const std::string chassis = rd.text(rd.require(base, "name", "base"), "base.name");
-  const double h = rd.number(rd.require(base, "height", "base"), "base.height");
+  const double h = rd.length(rd.require(base, "height", "base"), "base.height");
   b.addPlanarBase(h, chassis);
-  b.setGravity(rd.vec3(rd.require(root, "gravity", ""), "gravity"));
+  b.setGravity(rd.vec3(rd.require(root, "gravity", ""), "gravity", YamlReader::kMaxGravity, "m/s^2"));
   b.addInertia(Model::kChassisBody, rd.inertial(rd.require(base, "inertial", "base"), "base.inertial"));
   return chassis;
 }
@@ -141,9 +141,10 @@ void readWheels(const YamlReader& rd, const YAML::Node& base, ModelBuilder& b) {
     rd.allowOnly(w, p, {"name", "position", "radius", "roller_angle", "inertial"});
     MecanumWheel mw;
     mw.name = rd.text(rd.require(w, "name", p), p + ".name");
-    mw.position = rd.vec3(rd.require(w, "position", p), p + ".position");
-    mw.radius = rd.positive(rd.require(w, "radius", p), p + ".radius", "must be > 0");
-    mw.roller_angle = rd.number(rd.require(w, "roller_angle", p), p + ".roller_angle");
+    mw.position = rd.position(rd.require(w, "position", p), p + ".position");
+    mw.radius = rd.length(rd.require(w, "radius", p), p + ".radius");
+    if (!(mw.radius > 0)) rd.fail(w["radius"], p + ".radius", "must be > 0");
+    mw.roller_angle = rd.angle(rd.require(w, "roller_angle", p), p + ".roller_angle");
     if (w["inertial"]) mw.inertia = rd.inertial(w["inertial"], p + ".inertial");
     b.addWheel(mw);
     b.addFrame(mw.name, Model::kChassisBody, SE3(Mat3::Identity(), mw.position));
@@ -188,10 +189,10 @@ ArmRow readArmRow(const YamlReader& rd, const YAML::Node& node, const std::strin
   const YAML::Node dh = rd.require(r.node, "dh", r.path);
   const std::string dp = r.path + ".dh";
   rd.allowOnly(dh, dp, {"a", "d", "alpha", "theta"});
-  r.a = rd.number(rd.require(dh, "a", dp), dp + ".a");
-  r.d = rd.number(rd.require(dh, "d", dp), dp + ".d");
-  r.alpha = rd.number(rd.require(dh, "alpha", dp), dp + ".alpha");
-  r.theta = rd.number(rd.require(dh, "theta", dp), dp + ".theta");
+  r.a = rd.length(rd.require(dh, "a", dp), dp + ".a");
+  r.d = rd.length(rd.require(dh, "d", dp), dp + ".d");
+  r.alpha = rd.angle(rd.require(dh, "alpha", dp), dp + ".alpha");
+  r.theta = rd.angle(rd.require(dh, "theta", dp), dp + ".theta");
   r.limits = readLimits(rd, rd.require(r.node, "limits", r.path), r.path + ".limits");
   r.inertia = rd.inertial(rd.require(r.node, "inertial", r.path), r.path + ".inertial");
   return r;

@@ -5,6 +5,9 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <algorithm>
+#include <cmath>
 
 #include <unistd.h>
 
@@ -239,6 +242,56 @@ TEST(CliIdentify, InertiaRecoversAPayloadFromACsvLog) {
   EXPECT_EQ(j["parameters"].size(), 10u);
   expectUsageError("identify inertia --log /nonexistent.csv", "cannot open motion log");
   expectUsageError("identify inertia --log x.csv --target legs", "--target");
+}
+
+
+// Issue 17, item 1: numbers beyond the documented ranges are refused (exit 2) by
+// `dyn` and `info`, and at the bounds every number printed is finite.
+TEST(CliRanges, HugeOptionValuesAndRobotNumbersAreRefusedAndTheBoundsGiveFiniteOutput) {
+  const CliResult qd = run("dyn --q \"" + kQ + "\" --qd \"1e200 0 0 0 0 0 0 0 0 0\" --json");
+  EXPECT_EQ(qd.status, 2) << qd.out;  // before: JSON with null, exit 0
+  EXPECT_NE(qd.err.find("--qd: value 1 is 1e200 (must be within +-1e6)"), std::string::npos) << qd.err;
+  const std::string robot = test::readFile(test::sourcePath("robots/rbkairos_panda.yaml"));
+  const std::string path = freshDir("ranges") + ".yaml";
+  auto write = [&](const std::string& from, const std::string& to) {
+    std::string t = robot;
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    t.replace(at, from.size(), to);
+    std::ofstream(path) << t;
+    return t;
+  };
+  const std::string t = write("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e308]");
+  const auto at = t.find("-1e308");
+  const int line = 1 + static_cast<int>(std::count(t.begin(), t.begin() + static_cast<long>(at), '\n'));
+  const int col = static_cast<int>(at - t.rfind('\n', at));
+  const CliResult info = run("info --robot " + path);
+  EXPECT_EQ(info.status, 2) << info.out;
+  EXPECT_NE(info.err.find(path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": field 'gravity[2]'"),
+            std::string::npos)
+      << info.err;
+  // At the bounds (gravity 1000 m/s^2, every q and qd 1e6): finite numbers, no null.
+  write("gravity: [0, 0, -9.81]", "gravity: [0, 0, -1000]");
+  const std::string edge = "\"1e6 1e6 1e6 1e6 1e6 1e6 1e6 1e6 1e6 1e6\"";
+  const CliResult dyn = run("dyn --robot " + path + " --q " + edge + " --qd " + edge + " --json");
+  std::remove(path.c_str());
+  ASSERT_EQ(dyn.status, 0) << dyn.err;
+  const auto j = nlohmann::json::parse(dyn.out);
+  int numbers = 0;
+  std::function<void(const nlohmann::json&, const std::string&)> walk = [&](const nlohmann::json& v,
+                                                                           const std::string& where) {
+    if (v.is_array() || v.is_object()) {
+      for (auto it = v.begin(); it != v.end(); ++it) walk(*it, where + (v.is_object() ? "." + it.key() : "[]"));
+    } else {
+      EXPECT_FALSE(v.is_null()) << where;
+      if (v.is_number()) {
+        EXPECT_TRUE(std::isfinite(v.get<double>())) << where;
+        ++numbers;
+      }
+    }
+  };
+  for (const char* k : {"mass_matrix", "coriolis_matrix", "gravity", "bias", "lambda", "mu", "jbar"}) walk(j[k], k);
+  EXPECT_GT(numbers, 300);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 // Every kind of bad robot file gets an error naming the file, the field and the problem.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "omniwbc/core/error.hpp"
@@ -410,6 +411,98 @@ TEST(YamlStructure, MergeKeysSelfAliasesAliasKeysAndExpansionBombsAreRefused) {
     const std::string t = std::string(kScenario) + "---\nduration: 5\n";
     expectAt(errorOf([&] { loadScenariosYaml(t, "two.yaml", "."); }), lineColOfNth("two.yaml", t, "---", 0),
              {"a second YAML document"});
+  }
+}
+
+
+// ---- Ranges (issue 17, item 1): every number finite and within its documented
+// range, refused naming file:line:col and the field. Before, 1e308 loaded and
+// `info`/`dyn` printed NaN or null with exit 0. ---------------------------------
+
+struct RangeCase {
+  std::string from, to, value, field, problem;
+};
+
+TEST(YamlRanges, RobotNumbersOutOfRangeAreRefusedAtTheValue) {
+  const RangeCase cases[] = {
+      {"gravity: [0, 0, -9.81]", "gravity: [0, 0, -1e308]", "-1e308", "gravity[2]", "within +-1000 m/s^2"},
+      {"height: 0.345", "height: 1e308", "1e308", "base.height", "within +-1000 m"},
+      {"position: [0.21528, 0.2690, -0.218]", "position: [0.21528, 2e3, -0.218]", "2e3", "base.wheels[0].position[1]",
+       "within +-1000 m"},
+      {"radius: 0.127", "radius: 1e308", "1e308", "base.wheels[0].radius", "within +-1000 m"},
+      {"roller_angle: -pi/4", "roller_angle: -1e300*pi", "-1e300*pi", "base.wheels[0].roller_angle",
+       "within +-1000 rad"},
+      {"mass: 4.970684", "mass: 1e308", "1e308", "arm.joints[0].inertial.mass", "at most 1e6 kg"},
+      {"mass: 4.970684", "mass: 2e6", "2e6", "arm.joints[0].inertial.mass", "at most 1e6 kg"},
+      {"d: 0.333", "d: 1e308", "1e308", "arm.joints[0].dh.d", "within +-1000 m"},
+      {"q_max: 2.8973, qd_max: 2.1750, qdd_max: 15", "q_max: 1e308, qd_max: 2.1750, qdd_max: 15", "1e308",
+       "arm.joints[0].limits.q_max", "within +-1e9 (or .inf)"},
+      {"qd_max: 2.1750, qdd_max: 15", "qd_max: 1e12, qdd_max: 15", "1e12", "arm.joints[0].limits.qd_max",
+       "within +-1e9"},
+      {"mount: {xyz: [-0.2731, 0, 0.34362]", "mount: {xyz: [-0.2731, 0, 1e308]", "1e308", "arm.mount.xyz[2]",
+       "within +-1000 m"},
+      {"rpy: [0, 0, -pi]}", "rpy: [0, 0, 1e300]}", "1e300", "arm.mount.rpy[2]", "within +-1000 rad"},
+      {"inertia: [7.962e-3, -3.925e-3, 1.0254e-2, 2.811e-2, 7.04e-4, 2.5995e-2]",
+       "inertia: [7.962e-3, -3.925e-3, 1.0254e-2, 2e7, 7.04e-4, 2.5995e-2]", "2e7", "arm.joints[1].inertial.inertia[3]",
+       "within +-1e6 kg m^2"},
+      {"point: [0, 0, 0.05]", "point: [0, 0, 1e308]", "1e308", "points_of_interest[1].point[2]", "within +-1000 m"},
+  };
+  for (const RangeCase& c : cases) {
+    const std::string t = replaced(robot(), c.from, c.to);
+    // The value's own line and column, found in the mutated text.
+    const auto line_at = t.find(c.to);
+    const std::string where = lineColOfNth("r.yaml", t, c.value, 0);
+    ASSERT_NE(line_at, std::string::npos);
+    ASSERT_GE(t.find(c.value), line_at) << "test setup: the value must first occur in the replaced text";
+    expectAt(errorOf([&] { loadRobotYaml(t, "r.yaml"); }), where,
+             {"field '" + c.field + "'", c.value + " is out of range", c.problem});
+  }
+}
+
+TEST(YamlRanges, ValuesAtTheBoundsStillLoad) {
+  std::string t = replaced(robot(), "gravity: [0, 0, -9.81]", "gravity: [0, 0, -1000]");
+  t = replaced(t, "mass: 4.970684", "mass: 1e6");
+  t = replaced(t, "d: 0.333", "d: 1000");
+  t = replaced(t, "q_max: 2.8973, qd_max: 2.1750", "q_max: 1e9, qd_max: .inf");
+  const Model m = loadRobotYaml(t, "edge.yaml");
+  EXPECT_EQ(m.gravity[2], -1000.0);
+  EXPECT_EQ(m.limits[Model::kBaseDofs].q_max, 1e9);
+  EXPECT_TRUE(std::isinf(m.limits[Model::kBaseDofs].qd_max));
+  const Model reference = loadDefaultRobot();
+  EXPECT_EQ(m.nv, reference.nv);
+  double mass = 0, reference_mass = 0;
+  for (int i = 0; i < m.nv; ++i) mass += m.body_inertia[i].mass, reference_mass += reference.body_inertia[i].mass;
+  EXPECT_NEAR(mass - reference_mass, 1e6 - 4.970684, 1e-6);
+}
+
+TEST(YamlRanges, ScenarioRequestAndWheelLoadNumbersOutOfRangeAreRefused) {
+  {
+    const std::string t = replaced(kScenario, "duration: 1", "duration: 1e308");
+    expectAt(errorOf([&] { loadScenariosYaml(t, "s.yaml", "."); }), lineColOfNth("s.yaml", t, "1e308", 0),
+             {"field 'duration'", "1e308 is out of range", "within +-1e9"});
+  }
+  {
+    const std::string t = std::string(kScenario) + "trajectory:\n  segments:\n    - {offset: [1e300, 0, 0], duration: 2}\n";
+    expectAt(errorOf([&] { loadScenariosYaml(t, "s.yaml", "."); }), lineColOfNth("s.yaml", t, "1e300", 0),
+             {"field 'trajectory.segments[0].offset[0]'", "out of range"});
+  }
+  {
+    const std::string t = replaced(test::readFile(test::sourcePath("examples/safety/person_near_tool.yaml")),
+                                   "twist: [0.5, 0, 0,", "twist: [1e155, 0, 0,");
+    expectAt(errorOf([&] { loadSafetyCheckYaml(t, "q.yaml", test::sourcePath("examples/safety")); }),
+             lineColOfNth("q.yaml", t, "1e155", 0), {"field 'twist[0]'", "out of range"});
+  }
+  {
+    const std::string path = test::sourcePath("examples/identification/thesis_wheel_loads.yaml");
+    const std::string text = test::readFile(path);
+    const auto at = text.find("loads:");
+    ASSERT_NE(at, std::string::npos);
+    const auto num = text.find_first_of("0123456789", text.find('[', at));
+    const auto end = text.find_first_of(",]", num);
+    std::string t = text;
+    t.replace(num, end - num, "1e308");
+    expectAt(errorOf([&] { parseWheelLoadExperiment(t, "w.yaml"); }), lineColOfNth("w.yaml", t, "1e308", 0),
+             {"field 'phases[0].loads.", "1e308 is out of range"});
   }
 }
 
