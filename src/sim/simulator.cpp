@@ -33,6 +33,30 @@ std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 Simulator::Simulator(ModelPtr model, const Scenario& scenario, const EngineFactory& engine)
     : Simulator(modelOf(model, "Simulator"), model, scenario, engine) {}
 
+namespace {
+// The log is held in memory for the whole run (one row per plant step): a run
+// is refused up front when its steps or its log exceed the limits of
+// docs/simulator.md, rather than failing in the middle with std::bad_alloc.
+void checkRunSize(const Scenario& scenario, int log_width) {
+  constexpr double kMaxSteps = 1e8;
+  constexpr double kMaxLogBytes = 2.0 * 1024 * 1024 * 1024;  // 2 GiB
+  const double dt = scenario.plant.dt, duration = scenario.duration;
+  const double steps = duration / dt;
+  if (!(steps <= kMaxSteps))
+    throw Error(scenario.source, cat("duration / plant.dt = ", general(steps, 4), " steps, more than the limit of 1e8 (",
+                                      "duration ", general(duration, 6), " s, plant.dt ", general(dt, 6),
+                                      " s): shorten the run or raise plant.dt"));
+  const double row_bytes = 8.0 * static_cast<double>(log_width);
+  const double bytes = (steps + 1) * row_bytes;
+  if (!(bytes <= kMaxLogBytes))
+    throw Error(scenario.source,
+                cat("the run's log would take ", general(bytes / (1024.0 * 1024 * 1024), 4), " GiB (",
+                    general(steps, 4), " steps of ", log_width, " values), more than the limit of 2 GiB: at plant.dt ",
+                    general(dt, 6), " s this robot can run at most ", general((kMaxLogBytes / row_bytes - 1) * dt, 4),
+                    " s (duration ", general(duration, 6), " s)"));
+}
+}  // namespace
+
 Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
     : Simulator(modelOf(scenario.model, "Simulator (the scenario has no model)"), scenario.model, scenario, engine) {}
 
@@ -64,7 +88,9 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
     for (const PointOfInterest& p : smu_->pois()) poi_names.push_back(p.name);
   }
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
+  checkRunSize(scenario_, log_.width);
 }
+
 
 void Simulator::updateTruth() {
   if (truth_current_) return;

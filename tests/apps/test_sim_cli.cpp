@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include <nlohmann/json.hpp>
 
@@ -117,6 +118,52 @@ TEST(CliDemo, RunsTheWholeBodyPushAndPrintsTheSummary) {
   EXPECT_TRUE(fs::exists(out + "/plots/external_force.png"));
   const auto metrics = nlohmann::json::parse(test::readFile(out + "/metrics.json"));
   for (const auto& [label, v] : metrics.at("variants").items()) EXPECT_TRUE(v.at("stable").get<bool>()) << label;
+}
+
+
+// Issue 17 (a run's size): the log is kept in memory, one row per plant step; a
+// duration of 1e5 s or a dt of 1e-12 s ended in "internal error: std::bad_alloc".
+// Now refused before the run, exit 2, naming the file and the limit.
+TEST(CliSim, RunsBeyondTheStepAndLogLimitsAreRefusedBeforeTheyStart) {
+  const std::string dir = freshDir("sim_limits");
+  fs::create_directories(dir);
+  const std::string base = R"(start:
+  q: [0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]
+controller:
+  mode: arm
+  stiffness: [1500, 1500, 1500, 100, 100, 100]
+)";
+  struct Case {
+    std::string extra, fragment;
+  };
+  const Case cases[] = {
+      {"duration: 1e5\n", "more than the limit of 2 GiB: at plant.dt 0.001 s this robot can run at most"},
+      {"duration: 1\nplant: {dt: 1e-12}\n", "= 1e+12 steps, more than the limit of 1e8"},
+  };
+  for (const Case& c : cases) {
+    const std::string file = dir + "/big.yaml";
+    std::ofstream(file) << base << c.extra;
+    const CliResult r = run("sim " + file + " --out " + dir + "/out --no-plots");
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_EQ(r.err.find("internal error"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(file + ": "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
+  }
+  // The longest duration the message states is the 2 GiB of 8-byte values of its
+  // rows ("steps of W values") at 1 kHz; a short run of the same file still runs.
+  std::ofstream(dir + "/big.yaml") << base << "duration: 1e5\n";
+  const CliResult r = run("sim " + dir + "/big.yaml --out " + dir + "/out --no-plots");
+  const auto at = r.err.find("can run at most ");
+  const auto w = r.err.find(" steps of ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  ASSERT_NE(w, std::string::npos) << r.err;
+  const double longest = std::stod(r.err.substr(at + 16));
+  const double width = std::stod(r.err.substr(w + 10));
+  EXPECT_NEAR(longest, (2.0 * 1024 * 1024 * 1024 / (8 * width) - 1) * 1e-3, 1.0) << r.err;
+  EXPECT_GT(longest, 600.0) << r.err;
+  std::ofstream(dir + "/short.yaml") << base << "duration: 0.01\n";
+  const CliResult ok = run("sim " + dir + "/short.yaml --out " + dir + "/out_ok --no-plots");
+  EXPECT_EQ(ok.status, 0) << ok.err;
 }
 
 }  // namespace
