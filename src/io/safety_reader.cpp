@@ -49,7 +49,10 @@ SafetySetup readSafetySetup(const YamlReader& r, const YAML::Node& n, const std:
   nonneg("distance_threshold", s.config.distance_threshold);
   nonneg("hysteresis", s.config.hysteresis);
   nonneg("approach_speed", s.config.approach_speed);
-  nonneg("max_rate_change", s.config.max_rate_change);
+  // A rate change of 0 would make the look-ahead (approach_speed / max_rate_change) infinite.
+  if (n["max_rate_change"])
+    s.config.max_rate_change = r.positive(n["max_rate_change"], YamlReader::join(path, "max_rate_change"),
+                                          "must be > 0 (the look-ahead is approach_speed / max_rate_change)");
   if (n["speed_margin"])
     s.config.speed_margin = r.inRange(n["speed_margin"], YamlReader::join(path, "speed_margin"), 0, 1, "(]");
   if (n["still_speed"]) s.config.still_speed = r.positive(n["still_speed"], YamlReader::join(path, "still_speed"));
@@ -116,6 +119,10 @@ SafetyCheck loadSafetyCheckYaml(const std::string& text, const std::string& sour
     for (int i = 0; i < model.nv; ++i) c.request.measured_rates[i] = r.number(qd[i], fmt::format("qd[{}]", i));
   }
   if (const YAML::Node tr = root["time_rate"]) c.request.time_rate = r.inRange(tr, "time_rate", 0, 1, "[]");
+  // Required: a request without it (e.g. a truncated file) must not read as "nobody
+  // near"; `humans: []` says so explicitly.
+  if (!root["humans"] || root["humans"].IsNull())
+    r.fail(root, "humans", "is missing (the people's positions, [[x, y, z], ...]; write humans: [] for nobody)");
   if (const YAML::Node h = root["humans"]) {
     r.requireSequence(h, "humans");
     c.request.humans.resize(3, static_cast<Eigen::Index>(h.size()));

@@ -506,5 +506,41 @@ TEST(YamlRanges, ScenarioRequestAndWheelLoadNumbersOutOfRangeAreRefused) {
   }
 }
 
+
+// ---- Required sections (issue 17, item 1): a truncated request is not "nobody
+// near"; a rate change of 0 (an infinite look-ahead) is refused. --------------
+
+TEST(YamlRequired, SafetyRequestWithoutHumansIsRefusedAndAnEmptyListIsNobody) {
+  const std::string dir = test::sourcePath("examples/safety");
+  const std::string text = test::readFile(dir + "/person_near_tool.yaml");
+  const std::string humans_line = text.substr(text.find("humans:"), text.find('\n', text.find("humans:")) - text.find("humans:") + 1);
+  const SafetyCheck full = loadSafetyCheckYaml(text, "q.yaml", dir);
+  EXPECT_EQ(full.request.humans.cols(), 1);
+  const std::string msg = errorOf([&] { loadSafetyCheckYaml(replaced(text, humans_line, ""), "q.yaml", dir); });
+  EXPECT_EQ(msg.rfind("q.yaml:", 0), 0u) << msg;  // before: s = 1, nobody near
+  EXPECT_NE(msg.find("field 'humans': is missing"), std::string::npos) << msg;
+  const SafetyCheck nobody = loadSafetyCheckYaml(replaced(text, humans_line, "humans: []\n"), "q.yaml", dir);
+  EXPECT_EQ(nobody.request.humans.cols(), 0);
+  EXPECT_EQ(nobody.request.q, full.request.q);
+  EXPECT_EQ(nobody.request.twist, full.request.twist);
+}
+
+TEST(YamlRequired, ZeroMaxRateChangeIsRefusedInRequestsAndScenarios) {
+  const std::string dir = test::sourcePath("examples/safety");
+  const std::string request = test::readFile(dir + "/person_near_tool.yaml") + "max_rate_change: 0\n";
+  // The value's line and column: the key's, moved past "max_rate_change: ".
+  auto valueAt = [](const std::string& file, const std::string& text) {
+    const std::string key = lineColOfNth(file, text, "max_rate_change: 0", 0);
+    const auto colon = key.rfind(':');
+    return key.substr(0, colon + 1) + std::to_string(std::stoi(key.substr(colon + 1)) + 17);
+  };
+  expectAt(errorOf([&] { loadSafetyCheckYaml(request, "q.yaml", dir); }), valueAt("q.yaml", request),
+           {"field 'max_rate_change'", "must be > 0"});
+  const std::string path = test::sourcePath("scenarios/safety/thesis_5_3_base_oscillation.yaml");
+  const std::string scenario = replaced(test::readFile(path), "max_rate_change: 2.0", "max_rate_change: 0");
+  expectAt(errorOf([&] { loadScenariosYaml(scenario, "s.yaml", std::filesystem::path(path).parent_path().string()); }),
+           valueAt("s.yaml", scenario), {"field 'safety.max_rate_change'", "must be > 0"});
+}
+
 }  // namespace
 }  // namespace omniwbc
