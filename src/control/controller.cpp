@@ -145,6 +145,8 @@ Status Controller::setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp,
                                    const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept {
   if (kp.size() != model_.nv || kd.size() != model_.nv) return Status::InvalidSize;
   if (!kp.allFinite() || !kd.allFinite() || (kp.array() < 0).any() || (kd.array() < 0).any()) return Status::NonFinite;
+  // Whole mode damps the self-motion of every coordinate (completeConfig, issue 15).
+  if (cfg_.mode == Bodies::Whole && !(kd.array() > 0).all()) return Status::Singular;
   cfg_.posture.kp = kp;
   cfg_.posture.kd = kd;
   return Status::Ok;

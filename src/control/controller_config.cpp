@@ -68,7 +68,8 @@ void applyDefaultPostureGains(const Model& model, PostureGains& posture) {
   const int nb = model.n_base, na = model.armDofs();
   posture.kp.resize(model.nv);
   posture.kd.resize(model.nv);
-  posture.kp.head(nb).setConstant(posture.base_follows_task ? 16.0 : 0.0);  // 1/s^2: omega = 4 rad/s
+  posture.base_follows_task = nb > 0;
+  posture.kp.head(nb).setConstant(16.0);   // 1/s^2: omega = 4 rad/s
   posture.kd.head(nb).setConstant(8.0);    // 1/s: 2 omega, critically damped
   posture.kp.tail(na).setConstant(400.0);  // omega = 20 rad/s
   posture.kd.tail(na).setConstant(40.0);

@@ -12,10 +12,27 @@ namespace {
 /// The configuration of one mode from the starting one: the task frame given
 /// applies to the start mode and to the other mode of the same kind (arm and
 /// whole share the tool); the base-following posture is the whole body's only.
-ControllerConfig configFor(ControllerConfig c, Bodies mode) {
+/// Whole mode from a base or arm start gets the posture task it needs (issue
+/// 15: every coordinate damped): on, and the default kd (and kp, if none) of
+/// applyDefaultPostureGains where the start gave 0.
+ControllerConfig configFor(ControllerConfig c, Bodies mode, const Model& model) {
   const bool same_kind = (c.mode == Bodies::Base) == (mode == Bodies::Base);
   if (!same_kind) c.frame = -1;
   if (mode != Bodies::Whole) c.posture.base_follows_task = false;
+  if (mode == Bodies::Whole && c.mode != Bodies::Whole) {
+    PostureGains d = c.posture;
+    applyDefaultPostureGains(model, d);
+    const bool none = c.posture.kp.size() == 0 && c.posture.kd.size() == 0;
+    if (!c.posture.enabled || none) {
+      c.posture.kp = d.kp;
+      c.posture.kd = d.kd;
+      c.posture.base_follows_task = d.base_follows_task;
+    } else if (c.posture.kd.size() == model.nv) {
+      for (int i = 0; i < model.nv; ++i)
+        if (!(c.posture.kd[i] > 0)) c.posture.kd[i] = d.kd[i];
+    }
+    c.posture.enabled = true;
+  }
   c.mode = mode;
   return c;
 }
@@ -27,12 +44,13 @@ ModeSwitchingController::ModeSwitchingController(ModelPtr model, ControllerConfi
     throw Error("mode switch", cat("blend_time must be positive, not ", blend_time));
   for (Bodies b : {Bodies::Base, Bodies::Arm, Bodies::Whole}) {
     if (b == config.mode) {
-      ctl_[index(b)] = std::make_unique<Controller>(model, configFor(config, b));
+      ctl_[index(b)] = std::make_unique<Controller>(model, configFor(config, b, *model));
       continue;
     }
     try {  // a mode the robot or the configuration cannot have (no arm, a velocity arm for Base)
-      ctl_[index(b)] = std::make_unique<Controller>(model, configFor(config, b));
-    } catch (const Error&) {
+      ctl_[index(b)] = std::make_unique<Controller>(model, configFor(config, b, *model));
+    } catch (const Error& e) {
+      unavailable_[index(b)] = e.what();
     }
   }
   blend_cycles_ = std::max(1L, std::lround(blend_time / active().config().dt));
@@ -137,9 +155,10 @@ Status ModeSwitchingController::setDampingRatio(const Vec6& xi) noexcept {
 
 Status ModeSwitchingController::setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp,
                                                 const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept {
-  for (const auto& c : ctl_)
-    if (c)
-      if (const Status s = c->setPostureGains(kp, kd); s != Status::Ok) return s;
+  // Whole mode first: it checks the most (every kd > 0), so a refusal changes nothing.
+  for (const Bodies b : {Bodies::Whole, Bodies::Arm, Bodies::Base})
+    if (ctl_[index(b)])
+      if (const Status s = ctl_[index(b)]->setPostureGains(kp, kd); s != Status::Ok) return s;
   return Status::Ok;
 }
 

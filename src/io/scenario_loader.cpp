@@ -173,8 +173,10 @@ class ScenarioReader {
       // Neither gain given: whole-body mode takes the library's defaults
       // (applyDefaultPostureGains) with the base following the task unless the
       // file says otherwise; the other modes none.
-      if (c.mode == Bodies::Whole && !p["kp"] && !p["kd"] && !p["base_follows_task"])
-        c.posture.base_follows_task = m.n_base > 0;
+      if (c.mode == Bodies::Whole && !p["kp"] && !p["kd"] && p["base_follows_task"] &&
+          !c.posture.base_follows_task)
+        r_.fail(p["base_follows_task"], "controller.posture.base_follows_task",
+                "false needs posture gains (kp, kd): the defaults follow the task with the base (docs/control.md)");
       if (p["kp"] || p["kd"] || c.mode != Bodies::Whole) {
         c.posture.kp = p["kp"] ? vector(p["kp"], "controller.posture.kp", m.nv) : Eigen::VectorXd::Zero(m.nv);
         c.posture.kd = p["kd"] ? vector(p["kd"], "controller.posture.kd", m.nv) : Eigen::VectorXd::Zero(m.nv);

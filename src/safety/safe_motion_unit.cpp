@@ -142,6 +142,8 @@ Status checkRequest(const Model& model, std::size_t n_pois, const SafetyRequest&
   if (res.pois.size() != n_pois || req.q.size() != model.nv) return Status::InvalidSize;
   if (!req.q.allFinite() || !req.twist.allFinite() || !req.humans.allFinite()) return Status::NonFinite;
   if (req.measured_rates.size() != 0 && req.measured_rates.size() != model.nv) return Status::InvalidSize;
+  // A non-finite measured rate is a sensor fault: stop (never the prediction alone).
+  if (!req.measured_rates.allFinite()) return Status::NonFinite;
   if (std::isinf(req.time_rate)) return Status::NonFinite;
   if (model.n_base == 0 && req.moving != Bodies::Arm) return Status::InvalidSize;
   return Status::Ok;

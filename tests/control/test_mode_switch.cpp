@@ -12,9 +12,11 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/io/robot_loader.hpp"
+#include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/sim/plant.hpp"
 #include "support/alloc_counter.hpp"
+#include "support/test_robots.hpp"
 
 namespace omniwbc {
 namespace {
@@ -185,6 +187,29 @@ TEST(ModeSwitch, RefusesBadRequestsAndNamesTheMode) {
   EXPECT_EQ(s.setStiffness(200 * Mat6::Identity()), Status::Ok);
   for (Bodies b : {Bodies::Base, Bodies::Arm, Bodies::Whole})
     EXPECT_DOUBLE_EQ(s.controller(b).config().impedance.K(0, 0), 200.0);
+}
+
+// Whole mode from a base-mode start (the base-only thesis scenarios give the
+// base no posture damping, which whole mode refuses on its own): the switch
+// fills the default damping and whole mode is there; zero damping set live in
+// whole mode is refused and changes no mode's gains.
+TEST(ModeSwitch, WholeModeFromABaseStartGetsItsDampingAndRefusesNone) {
+  const auto scenarios = loadScenarios(test::sourcePath("scenarios/thesis/base_only.yaml"));
+  ASSERT_EQ(scenarios.size(), 1u);
+  const Scenario& s = scenarios[0];
+  ASSERT_EQ(s.controller.mode, Bodies::Base);
+  ModeSwitchingController msc(s.model, s.controller, 0.5);
+  EXPECT_EQ(msc.unavailableReason(Bodies::Whole), "");
+  const ControllerConfig& whole = msc.controller(Bodies::Whole).config();
+  EXPECT_GT(whole.posture.kd.minCoeff(), 0.0);
+  EXPECT_TRUE(whole.posture.enabled);
+  const Eigen::VectorXd q = s.q0, qd = Eigen::VectorXd::Zero(s.model->nv);
+  EXPECT_EQ(msc.requestMode(Bodies::Whole, q, qd), Status::Ok);
+  const Eigen::VectorXd kd_before = msc.controller(Bodies::Arm).config().posture.kd;
+  Eigen::VectorXd kp = whole.posture.kp, kd = whole.posture.kd;
+  kd[4] = 0.0;
+  EXPECT_EQ(msc.setPostureGains(kp, kd), Status::Singular);
+  EXPECT_EQ(msc.controller(Bodies::Arm).config().posture.kd, kd_before);
 }
 
 TEST(ModeSwitch, LiveGainsReachEveryModeAndActOnTheLaw) {

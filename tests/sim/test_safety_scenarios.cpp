@@ -266,11 +266,11 @@ TEST(SafeMotionUnitMeasured, TheMeasuredSpeedReferredToTheNominalTwistBoundsTheS
   u.req.time_rate = std::numeric_limits<double>::quiet_NaN();
   ASSERT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
   EXPECT_NEAR(u.res.pois[static_cast<std::size_t>(corner)].v_u, 0.4, 1e-12);
-  // A NaN in the measured rates: none (the prediction alone); a wrong size: refused.
+  // A NaN in the measured rates is a sensor fault: refused, scaling 0 (never
+  // the prediction alone); a wrong size: refused.
   u.req.measured_rates[3] = std::numeric_limits<double>::quiet_NaN();
-  ASSERT_EQ(u.smu->evaluate(u.req, u.res), Status::Ok);
-  EXPECT_LT(u.res.pois[static_cast<std::size_t>(corner)].v_u, 1e-12);
-  EXPECT_EQ(u.res.scaling, 1.0);
+  EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::NonFinite);
+  EXPECT_EQ(u.res.scaling, 0.0);
   u.req.measured_rates = Eigen::VectorXd::Zero(4);
   EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::InvalidSize);
   EXPECT_EQ(u.res.scaling, 0.0);

@@ -97,7 +97,8 @@ TEST(ScenarioFile, ErrorsNameTheFileTheLineAndTheField) {
        "field 'trajectory.segments[0].rotation.axis': must not be zero"},
       {m + "variants:\n  - {name: a, set: {duration: 2}}\n  - {name: a, set: {duration: 3}}\n", "'a' is used twice"},
       {m + "variants:\n  - {name: a, set: {duration: 0}}\n", "field 'duration': must be positive"},
-      {replaced(m, "mode: whole", "mode: base\n  posture: {kd: [1,1,1,1,1,1,1,1,1,1]}"), "base mode holds the arm"},
+      {replaced(replaced(m, "mode: whole", "mode: base"), "    kp: [0, 0, 0,  50, 50, 50, 50, 10, 10, 10]\n", ""),
+       "base mode holds the arm"},
       {"duration: [1\n", "test.yaml:"},
       {replaced(m, "duration: 1", "robot: no/such/robot.yaml\nduration: 1"), "cannot open robot file"},
   };
@@ -378,8 +379,10 @@ TEST(WholeBodyDefaults, Ur5eSettlesWithoutAPostureBlock) {
 }
 
 // Whole-body mode refuses a posture task that leaves a coordinate undamped,
-// naming the entry; the defaults keep a base_follows_task: false given in the
-// file (and then put no stiffness on the base).
+// naming the entry, and base_follows_task: false without gains (the defaults
+// follow the task: with a fixed base reference they wound the arm up by 6 rad,
+// measured on this motion). The bare ControllerConfig's defaults (the C++ API
+// and Python) are the scenario file's: simulated, they settle.
 TEST(WholeBodyDefaults, UndampedSelfMotionIsRefusedAndTheFlagIsKept) {
   const std::string whole = replaced(replaced(kWholeBodyNoPosture, "ROBOT", "default"), "START",
                                      "[0, 0, 0,  0, 0, 0, -2.3, 0, 2.4, 0.8]");
@@ -400,11 +403,19 @@ TEST(WholeBodyDefaults, UndampedSelfMotionIsRefusedAndTheFlagIsKept) {
   EXPECT_NE(error(undamped).find("entry 5"), std::string::npos) << error(undamped);
   const std::string fixed_base =
       replaced(whole, "  damping_ratio: 1", "  damping_ratio: 1\n  posture: {base_follows_task: false}");
-  const auto s = loadScenariosYaml(fixed_base, "t.yaml", test::sourcePath("."));
+  EXPECT_NE(error(fixed_base).find("base_follows_task"), std::string::npos) << error(fixed_base);
+  auto s = loadScenariosYaml(whole, "t.yaml", test::sourcePath("."));
+  s[0].controller.posture = PostureGains{};  // as a bare ControllerConfig has it
   const ControllerConfig c = completeConfig(*s[0].model, s[0].controller);
-  EXPECT_FALSE(c.posture.base_follows_task);
-  EXPECT_EQ(c.posture.kp.head(3).norm(), 0.0);
+  EXPECT_TRUE(c.posture.base_follows_task);
   EXPECT_GT(c.posture.kd.minCoeff(), 0.0);
+  Simulator sim(s[0]);
+  const SimResult r = sim.run();
+  const SimMetrics mt = computeMetrics(sim, r);
+  std::printf("measured: the bare ControllerConfig's default posture: stable %d, final error %.3g m, posture "
+              "deviation at most %.3g rad\n", mt.stable, mt.final_position_error_m, mt.max_posture_deviation_rad);
+  EXPECT_TRUE(mt.stable);
+  EXPECT_LT(mt.final_position_error_m, 1e-3);
 }
 
 }  // namespace

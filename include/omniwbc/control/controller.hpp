@@ -80,7 +80,8 @@ class Controller {
   Status setStiffness(const Mat6& K) noexcept;
   /// xi per task axis, finite and > 0 (else NonFinite / Singular).
   Status setDampingRatio(const Vec6& xi) noexcept;
-  /// The posture task's kp (1/s^2) and kd (1/s), nv each, finite and >= 0.
+  /// The posture task's kp (1/s^2) and kd (1/s), nv each, finite and >= 0 (else
+  /// NonFinite); in whole mode every kd > 0 (else Singular: the self-motion needs damping).
   Status setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp, const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept;
 
   /// With PostureGains::base_follows_task: the base rates (S) the posture

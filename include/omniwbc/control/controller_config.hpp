@@ -66,12 +66,11 @@ struct ControllerConfig {
 
 /// The posture task whole-body mode gets when no gains are given (both kp and kd
 /// empty): critically damped, M-weighted gains (eq. 3.11), kp = 400 1/s^2 and
-/// kd = 40 1/s on the arm joints, kd = 8 1/s on the base, and on the base
-/// kp = 16 1/s^2 if base_follows_task (the gains of the shipped whole-body
-/// scenarios), 0 otherwise (a fixed base reference would pull against the task:
-/// the base is then only damped, as in the thesis). docs/control.md, "Defaults
-/// of whole-body mode". base_follows_task and q_desired are left as given (the
-/// scenario reader turns base_follows_task on when the file gives no posture).
+/// kd = 40 1/s on the arm joints, kp = 16 1/s^2 and kd = 8 1/s on the base, and
+/// base_follows_task on (the shipped whole-body scenarios' choice): with a fixed
+/// base reference the same gains wind the arm up by 6 rad on the thesis' 3 m
+/// motion (measured), so the defaults come with base following. q_desired is
+/// left as given. docs/control.md, "Defaults of whole-body mode".
 void applyDefaultPostureGains(const Model& model, PostureGains& posture);
 
 /// Checks a configuration against a model; throws omniwbc::Error naming the field.

@@ -11,6 +11,8 @@
 //
 // The set point is the caller's: after a switch it is a pose of the new mode's
 // task frame (frame()), e.g. the pose that frame has now (a hold).
+#include <string>
+
 #include "omniwbc/control/controller.hpp"
 
 namespace omniwbc {
@@ -55,6 +57,8 @@ class ModeSwitchingController {
   int frame() const noexcept { return active().config().frame; }
   const Controller& active() const noexcept { return controller(mode_); }
   const Controller& controller(Bodies mode) const noexcept { return *ctl_[index(mode)]; }
+  /// Why a mode has no controller (the configuration's error), "" if it has one.
+  const std::string& unavailableReason(Bodies mode) const noexcept { return unavailable_[index(mode)]; }
 
  private:
   static int index(Bodies mode) noexcept { return static_cast<int>(mode); }
@@ -62,6 +66,7 @@ class ModeSwitchingController {
   void blendOutputs(const ControllerOutput& old, const ControllerOutput& now, double a) noexcept;
 
   std::unique_ptr<Controller> ctl_[3];
+  std::string unavailable_[3];
   Bodies mode_;
   int from_ = -1;              // the outgoing mode's index while blending
   bool ran_ = false;           // update() has run: there are commands to blend from

@@ -72,7 +72,7 @@ struct SafetyRequest {
   /// and the arm rates that make up the rest of the twist (J-bar of the arm);
   /// without them, J-bar twist of the whole body (minimum kinetic energy).
   Eigen::Vector3d base_rates = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-  /// Optional (empty or any NaN = none): the measured joint rates (nv). Each
+  /// Optional (empty = none; a NaN or Inf entry: NonFinite, scaling 0): the measured joint rates (nv). Each
   /// POI's speed is then the larger of the predicted one and the measured one
   /// referred to the nominal twist (divided by time_rate): the conservative
   /// bound where the controller's split cannot be predicted (docs/safety.md).

@@ -134,19 +134,27 @@ std::string ControllerAdapter::setGains(const LiveGains& g) {
   if (!(xi.array() > 0).all()) return "damping ratio refused: must be > 0";
   if (const Status s = ctl_.setStiffness(K); s != Status::Ok) return cat("stiffness refused: ", toString(s));
   if (const Status s = ctl_.setDampingRatio(xi); s != Status::Ok) return cat("damping ratio refused: ", toString(s));
-  if (const Status s = ctl_.setPostureGains(kp, kd); s != Status::Ok) return cat("posture gains refused: ", toString(s));
+  if (const Status s = ctl_.setPostureGains(kp, kd); s != Status::Ok)
+    return s == Status::Singular
+               ? std::string("posture gains refused: whole mode needs damping on every joint (nullspace_stiffness > 0)")
+               : cat("posture gains refused: ", toString(s));
   return {};
+}
+
+std::string ControllerAdapter::unavailable(Bodies mode) const {
+  const std::string& why = ctl_.unavailableReason(mode);
+  return cat("mode ", modeName(mode), " is not available", why.empty() ? std::string(" for this robot") : ": " + why);
 }
 
 std::string ControllerAdapter::setMode(Bodies mode) {
   if (mode == ctl_.mode()) return {};
   if (!started_) {  // the start mode: no law ran yet, nothing to blend
     const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
-    return s == Status::Ok ? std::string() : cat("mode ", modeName(mode), " is not available for this robot");
+    return s == Status::Ok ? std::string() : unavailable(mode);
   }
   const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
   if (s == Status::NotAvailable)
-    return ctl_.blending() ? "a switch is still blending" : cat("mode ", modeName(mode), " is not available for this robot");
+    return ctl_.blending() ? "a switch is still blending" : unavailable(mode);
   if (s != Status::Ok) return cat("refused: ", toString(s));
   path_.reset();  // the new task frame holds where it is
   holdCurrentPose();

@@ -85,6 +85,7 @@ class ControllerAdapter {
 
  private:
   std::string startPath(PoseTrajectorySpec spec);
+  std::string unavailable(Bodies mode) const;
   void holdCurrentPose() noexcept;
   void advanceSetPoint(double dt, ros::WallTime now) noexcept;
   void fillCommands() noexcept;
