@@ -72,6 +72,7 @@ std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g)
   spec.duration = g.duration;
   spec.law = g.law == "quintic" ? TimeLaw::Quintic : TimeLaw::Trapezoid;
   spec.limits = params_.limits;
+  spec.duration_policy = params_.duration_policy;
   return startPath(spec);
 }
 

@@ -30,6 +30,9 @@ struct ControllerParams {
   int state_every = 10;              ///< ~state every this many cycles
   std::string world_frame = "odom";
   PathLimits limits;                 ///< of ~equilibrium_pose paths
+  /// A ~trajectory goal whose duration the limits cannot meet: refused with the
+  /// shortest duration that would do (as scenario files), or stretched to it.
+  DurationPolicy duration_policy = DurationPolicy::Refuse;
   double translational_stiffness = -1, rotational_stiffness = -1;  ///< < 0: the scenario's
   /// Send tau - g(q) on ~arm_effort_command: for an arm whose own controller
   /// already compensates gravity (franka_hw does), so that it is not counted twice.

@@ -56,6 +56,16 @@ ControllerParams readParams(const ros::NodeHandle& pnh) {
   pnh.param("path_a_max", p.limits.a_max, p.limits.a_max);
   pnh.param("path_w_max", p.limits.w_max, p.limits.w_max);
   pnh.param("path_alpha_max", p.limits.alpha_max, p.limits.alpha_max);
+  std::string policy = "refuse";
+  pnh.param("duration_policy", policy, policy);
+  if (policy == "refuse")
+    p.duration_policy = DurationPolicy::Refuse;
+  else if (policy == "stretch")
+    p.duration_policy = DurationPolicy::Stretch;
+  else if (policy == "keep")
+    p.duration_policy = DurationPolicy::Keep;
+  else
+    throw Error("~duration_policy", "'" + policy + "' is not one of: refuse, stretch, keep");
   pnh.param("translational_stiffness", p.translational_stiffness, -1.0);  // franka_ros' names; < 0: the scenario's
   pnh.param("rotational_stiffness", p.rotational_stiffness, -1.0);
   pnh.param("subtract_gravity", p.subtract_gravity, p.subtract_gravity);

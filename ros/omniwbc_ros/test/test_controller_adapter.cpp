@@ -138,6 +138,31 @@ TEST(ControllerAdapter, GoalWithADurationArrivesOnTime) {
   }
   EXPECT_NEAR(cycles * 1e-3, 2.0, 2e-3);
   EXPECT_NEAR(a.state().desired_pose.position.z, g.pose.position.z, 1e-9);
+  // A duration the path limits (v_max 0.5 m/s) cannot meet: 1 m in 1 s is
+  // refused, naming the limit; with ~duration_policy stretch it runs longer.
+  g.pose.position.z += 1.0;
+  g.duration = 1.0;
+  const std::string why = a.trajectory(g);
+  EXPECT_NE(why.find("v_max"), std::string::npos) << why;
+  ControllerParams stretch;
+  stretch.duration_policy = DurationPolicy::Stretch;
+  ControllerAdapter b(r.sc, stretch);
+  b.jointStates(r.js);
+  b.odometry(r.odom);
+  ASSERT_TRUE(b.cycle(ros::WallTime::now()));
+  b.fillState(ros::Time(0.0));
+  g.pose = b.state().desired_pose;
+  g.pose.position.z += 1.0;
+  ASSERT_EQ(b.trajectory(g), "");
+  int stretched = 0;
+  for (; stretched < 10000; ++stretched) {
+    b.jointStates(r.js);
+    b.odometry(r.odom);
+    b.cycle(ros::WallTime::now());
+    b.fillState(ros::Time(stretched * 1e-3));
+    if (!b.state().trajectory_active) break;
+  }
+  EXPECT_GT(stretched * 1e-3, 15.0 / 8.0 / 0.5 - 0.01);  // the quintic's peak 15/(8T) m/s per m within 0.5 m/s
 }
 
 }  // namespace
