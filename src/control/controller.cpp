@@ -61,7 +61,7 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   cycle_ = 0;
   have_prev_ = false;  // the torque-rate limit restarts from the next command
   if (observer_) {
-    observer_.emplace(model_, Eigen::VectorXd::Constant(model_.armDofs(), cfg_.observer.gain));  // restarts
+    observer_->restart();  // reset() is noexcept and may run in the loop: no new observer
     out_.external_wrench.setZero();
     out_.external_wrench_valid = false;
   }

@@ -14,7 +14,7 @@ MomentumObserver::MomentumObserver(const Model& model, Eigen::VectorXd gains)
   for (Eigen::Index i = 0; i < gains_.size(); ++i)
     if (!std::isfinite(gains_[i]) || !(gains_[i] > 0))
       throw Error("observer.gain", cat("entry ", i, " must be positive and finite"));
-  p0_ = s_ = r_ = beta_ = tau_prev_ = p_ = Eigen::VectorXd::Zero(n_);
+  p0_ = s_ = r_ = beta_ = beta_now_ = p_ = Eigen::VectorXd::Zero(n_);
 }
 
 Status MomentumObserver::reset(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
@@ -26,7 +26,6 @@ Status MomentumObserver::reset(const Data& data, const Eigen::Ref<const Eigen::V
   beta_.noalias() = data.C.rightCols(n_).transpose() * qd;  // (C^T qd)_a
   beta_ -= data.gravity.tail(n_);
   if (!p0_.allFinite() || !beta_.allFinite()) return Status::NonFinite;
-  tau_prev_.setZero();
   started_ = true;
   return Status::Ok;
 }
@@ -34,27 +33,24 @@ Status MomentumObserver::reset(const Data& data, const Eigen::Ref<const Eigen::V
 Status MomentumObserver::update(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
                                 const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept {
   if (tau_applied.size() != data.M.cols() || !(dt > 0)) {
-    started_ = false;
-    r_.setZero();
+    restart();
     return Status::InvalidSize;
   }
   if (!started_) return reset(data, qd);
   if (!tau_applied.allFinite()) {
-    started_ = false;
-    r_.setZero();
+    restart();
     return Status::NonFinite;
   }
   // s_k = s_{k-1} + dt (tau_{k-1} + (beta_{k-1} + beta_k) / 2 + r_{k-1}): the
   // torque is held over the step (exact), beta by the trapezoid rule.
-  tau_prev_.noalias() = data.C.rightCols(n_).transpose() * qd;  // beta_k, in tau_prev_ as scratch
-  tau_prev_ -= data.gravity.tail(n_);
-  s_ += dt * (tau_applied.tail(n_) + 0.5 * (beta_ + tau_prev_) + r_);
-  beta_ = tau_prev_;
+  beta_now_.noalias() = data.C.rightCols(n_).transpose() * qd;
+  beta_now_ -= data.gravity.tail(n_);
+  s_ += dt * (tau_applied.tail(n_) + 0.5 * (beta_ + beta_now_) + r_);
+  beta_ = beta_now_;
   p_.noalias() = data.M.bottomRows(n_) * qd;
   r_ = gains_.cwiseProduct(p_ - p0_ - s_);
   if (!r_.allFinite() || !beta_.allFinite()) {
-    started_ = false;
-    r_.setZero();
+    restart();
     return Status::NonFinite;
   }
   return Status::Ok;

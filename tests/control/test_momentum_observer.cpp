@@ -147,7 +147,10 @@ TEST(MomentumObserver, ControllerWithTheObserverCommandsTheSameWithoutAPushAndAl
   }
   EXPECT_TRUE(a.output().external_wrench_valid);
   test::AllocationScope scope;
-  for (int k = 0; k < 200; ++k) (void)a.update(q, qd, goal);
+  for (int k = 0; k < 200; ++k) {
+    if (k == 100) a.reset(q, qd);  // restarts the observer, in the loop too
+    (void)a.update(q, qd, goal);
+  }
   EXPECT_EQ(scope.count(), 0u);
 }
 

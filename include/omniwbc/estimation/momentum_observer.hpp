@@ -40,6 +40,11 @@ class MomentumObserver {
   /// r, one entry per arm joint (N m): the estimate of tau_ext,a.
   const Eigen::VectorXd& residual() const noexcept { return r_; }
   bool started() const noexcept { return started_; }
+  /// Forget the integral: the next update() restarts at its state (no allocation).
+  void restart() noexcept {
+    started_ = false;
+    r_.setZero();
+  }
 
   /// The wrench [f; m] (S axes, at the frame's origin) whose arm torques
   /// J_a^T F best explain the residual: F = (J_a J_a^T + lambda^2 I)^-1 J_a r,
@@ -49,7 +54,7 @@ class MomentumObserver {
 
  private:
   int n_base_ = 0, n_ = 0;
-  Eigen::VectorXd gains_, p0_, s_, r_, beta_, tau_prev_, p_;
+  Eigen::VectorXd gains_, p0_, s_, r_, beta_, beta_now_, p_;
   bool started_ = false;
 };
 
