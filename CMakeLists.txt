@@ -73,12 +73,15 @@ add_library(omniwbc_core
   src/sim/sim_log.cpp
   src/sim/simulator.cpp
   src/sim/metrics.cpp
+  src/sim/sweep.cpp
+  src/sim/sweep_runner.cpp
 )
 add_library(omniwbc::core ALIAS omniwbc_core)
 set_target_properties(omniwbc_core PROPERTIES EXPORT_NAME core)
 target_include_directories(omniwbc_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# (std::thread in the sweep runner needs no library: glibc >= 2.34 holds pthreads.)
 target_link_libraries(omniwbc_core PUBLIC Eigen3::Eigen)
 # No errno from math functions: lets the compiler fuse sin/cos and inline sqrt.
 target_compile_options(omniwbc_core PRIVATE -Wall -Wextra -Wpedantic -fno-math-errno)
@@ -98,6 +101,9 @@ add_library(omniwbc_io
   src/io/wheel_load_file.cpp
   src/io/motion_log.cpp
   src/io/run_files.cpp
+  src/io/sweep_reader.cpp
+  src/io/sweep_study.cpp
+  src/io/sweep_table.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/default_robot.cpp
 )
 add_library(omniwbc::io ALIAS omniwbc_io)
@@ -161,8 +167,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/repo
 
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
-  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_safety.cpp
-  apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp
+  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_sweep.cpp apps/omniwbc/cmd_safety.cpp
+  apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp apps/omniwbc/report/sweep_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE
   OMNIWBC_DEMO_SCENARIO="${CMAKE_CURRENT_SOURCE_DIR}/scenarios/thesis/whole_body_push.yaml")

@@ -13,6 +13,7 @@
 #include "cli_common.hpp"
 #include "commands.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/io/sweep_study.hpp"
 #include "omniwbc/core/error.hpp"
 #ifdef OMNIWBC_HAS_MUJOCO
 #include "omniwbc/mujoco/mujoco_engine.hpp"
@@ -31,6 +32,7 @@ struct SimOptions {
   std::string scenario;
   std::string out = "omniwbc-out";
   std::vector<std::string> variants;  // empty = all
+  long run = -1;                      // >= 0: that run of the file's sweep (docs/sweeps.md)
   std::string engine = "builtin";  // builtin, mujoco or both
   bool quiet = false;
   bool plots = true;
@@ -70,6 +72,15 @@ class Progress {
 
 /// The scenario file's variants, or those --variant names, in the order asked.
 std::vector<Scenario> selectVariants(const SimOptions& opt) {
+  if (opt.run >= 0) {  // one run of a sweep, replayed with the full report
+    if (!opt.variants.empty()) throw UsageError("--run and --variant do not go together");
+    try {
+      const SweepStudy study = SweepStudy::load(opt.scenario);
+      return {study.scenarioFor(drawRun(study.spec(), opt.run))};
+    } catch (const Error& e) {
+      throw UsageError(e.what());
+    }
+  }
   std::vector<Scenario> scenarios;
   try {
     scenarios = loadScenarios(opt.scenario);
@@ -219,6 +230,7 @@ void addSimCommand(CLI::App& app) {
   sim->add_option("scenario", opt->scenario, "scenario file (YAML, docs/scenario-format.md)")->required();
   sim->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
   sim->add_option("--variant", opt->variants, "run only these variants (repeatable)");
+  sim->add_option("--run", opt->run, "run only this run of the file's sweep (its index in runs.csv), with the full report");
   sim->add_option("--engine", opt->engine, "builtin, mujoco (rollers on a floor, docs/mujoco.md) or both (side by side)")
       ->capture_default_str();
   sim->add_flag("--quiet", opt->quiet, "no progress and no table");

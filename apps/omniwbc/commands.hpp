@@ -7,6 +7,7 @@ namespace omniwbc::cli {
 void addKinCommand(CLI::App& app);
 void addDemoCommand(CLI::App& app);
 void addSimCommand(CLI::App& app);
+void addSweepCommand(CLI::App& app);
 void addInfoCommand(CLI::App& app);
 void addSafetyCommand(CLI::App& app);
 void addDynCommand(CLI::App& app);

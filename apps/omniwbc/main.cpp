@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   omniwbc::cli::addExportCommand(app);
   omniwbc::cli::addIdentifyCommand(app);
   omniwbc::cli::addSimCommand(app);
+  omniwbc::cli::addSweepCommand(app);
   omniwbc::cli::addDemoCommand(app);
   omniwbc::cli::addInfoCommand(app);
   omniwbc::cli::addSafetyCommand(app);

@@ -246,6 +246,7 @@ ComResult identifyCom(const WheelLoadExperiment& e) {
     const Eigen::Vector4d d = (yp - ym) / (2 * h);
     worst.value += d.cwiseAbs() * p.worst;                       // (a) linear worst case
     gum.value += (d * p.standard).cwiseAbs2();                   // (b) GUM, uncorrelated inputs
+    gum.covariance += (d * p.standard) * (d * p.standard).transpose();
   }
   gum.value = gum.value.cwiseSqrt();
   worst.low = y0 - worst.value;
@@ -273,7 +274,11 @@ ComResult identifyCom(const WheelLoadExperiment& e) {
   Eigen::Vector4d mean_s = Eigen::Vector4d::Zero();
   for (const auto& s : samples) mean_s += s;
   mean_s /= static_cast<double>(samples.size());
-  for (const auto& s : samples) mc.value += (s - mean_s).cwiseAbs2();
+  for (const auto& s : samples) {
+    mc.value += (s - mean_s).cwiseAbs2();
+    mc.covariance += (s - mean_s) * (s - mean_s).transpose();
+  }
+  mc.covariance /= static_cast<double>(samples.size() - 1);
   mc.value = (mc.value / static_cast<double>(samples.size() - 1)).cwiseSqrt();
   for (int c = 0; c < 4; ++c) {
     std::vector<double> v;

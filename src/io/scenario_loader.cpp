@@ -11,6 +11,8 @@
 
 #include "yaml_reader.hpp"
 #include "safety_reader.hpp"
+#include "scenario_tree_reader.hpp"
+#include "sweep_reader.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
@@ -31,13 +33,14 @@ YAML::Node merged(const YAML::Node& base, const YAML::Node& over) {
   return out;
 }
 
-class ScenarioReader {
+class ScenarioReader final : public detail::ScenarioTreeReader {
  public:
   ScenarioReader(const YamlReader& r, std::string base_dir) : r_(r), base_dir_(std::move(base_dir)) {}
 
-  Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) {
+  Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) override {
     r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
-                            "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "mujoco", "variants"});
+                            "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "mujoco", "variants",
+                            "sweep"});
     Scenario s;
     s.name = name;
     s.variant = variant;
@@ -56,6 +59,7 @@ class ScenarioReader {
     s.duration = r_.positive(r_.require(root, "duration", ""), "duration");
     readStart(r_.require(root, "start", ""), model, s);
     readPlant(root["plant"], s);
+    readModelError(root["plant"], model, s);
     readController(r_.require(root, "controller", ""), model, s);
     if (root["trajectory"]) readTrajectory(root["trajectory"], s);
     if (root["disturbances"]) readDisturbances(root["disturbances"], model, s);
@@ -122,7 +126,7 @@ class ScenarioReader {
   void readPlant(const YAML::Node& n, Scenario& s) const {
     if (!n) return;
     r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "velocity_limits",
-                              "divergence_speed"});
+                              "divergence_speed", "chassis_error", "payload"});
     PlantConfig& p = s.plant;
     if (n["dt"]) p.dt = r_.positive(n["dt"], "plant.dt");
     if (p.dt > 0.01) r_.fail(n["dt"], "plant.dt", "must be at most 0.01 s");
@@ -135,6 +139,31 @@ class ScenarioReader {
     if (n["torque_limits"]) p.torque_limits = flag(n["torque_limits"], "plant.torque_limits");
     if (n["velocity_limits"]) p.velocity_limits = flag(n["velocity_limits"], "plant.velocity_limits");
     if (n["divergence_speed"]) p.divergence_speed = r_.positive(n["divergence_speed"], "plant.divergence_speed");
+  }
+
+  /// The true robot against the file's (ModelError): plant.chassis_error and plant.payload.
+  void readModelError(const YAML::Node& n, const Model& m, Scenario& s) const {
+    if (!n) return;
+    ModelError& e = s.model_error;
+    if (const YAML::Node c = n["chassis_error"]) {
+      r_.allowOnly(c, "plant.chassis_error", {"mass", "com"});
+      if (m.n_base == 0) r_.fail(c, "plant.chassis_error", "the robot has no chassis (a fixed-base arm)");
+      const double m0 = m.body_inertia[Model::kChassisBody].mass;
+      if (c["mass"]) {
+        e.chassis_mass = r_.bounded(c["mass"], "plant.chassis_error.mass", YamlReader::kMaxMass, "kg");
+        if (!(m0 + e.chassis_mass > 0.0))
+          r_.fail(c["mass"], "plant.chassis_error.mass",
+                  fmt::format("{} kg leaves the chassis ({} kg) without a positive mass", e.chassis_mass, m0));
+      }
+      if (c["com"]) e.chassis_com = r_.position(c["com"], "plant.chassis_error.com");
+    }
+    if (const YAML::Node p = n["payload"]) {
+      r_.allowOnly(p, "plant.payload", {"mass", "frame", "point"});
+      e.payload_mass = r_.nonNegative(r_.require(p, "mass", "plant.payload"), "plant.payload.mass");
+      if (e.payload_mass > YamlReader::kMaxMass) r_.fail(p["mass"], "plant.payload.mass", "must be at most 1e6 kg");
+      e.payload_frame = p["frame"] ? frameOf(m, p["frame"], "plant.payload.frame") : m.tool_frame;
+      if (p["point"]) e.payload_point = r_.position(p["point"], "plant.payload.point");
+    }
   }
 
   void readController(const YAML::Node& n, const Model& m, Scenario& s) const {
@@ -471,6 +500,10 @@ class ScenarioReader {
 
 }  // namespace
 
+std::unique_ptr<detail::ScenarioTreeReader> detail::makeScenarioTreeReader(const YamlReader& r, std::string base_dir) {
+  return std::make_unique<ScenarioReader>(r, std::move(base_dir));
+}
+
 ModelPtr scenarioModel(const Scenario& scenario) {
   if (scenario.model) return scenario.model;
   Model m = scenario.robot_path.empty() ? loadDefaultRobot() : loadRobot(scenario.robot_path);
@@ -488,6 +521,10 @@ std::vector<Scenario> loadScenariosYaml(const std::string& text, const std::stri
   ScenarioReader reader(r, base_dir);
   std::vector<Scenario> out;
   const YAML::Node variants = root["variants"];
+  if (const YAML::Node sweep = root["sweep"]) {  // a study: its nominal scenario here, its runs by SweepStudy
+    if (variants) r.fail(variants, "variants", "a file with a sweep cannot list variants (give the sweep a values: list)");
+    detail::readSweepSpec(r, sweep, base_dir);
+  }
   if (!variants) {
     out.push_back(reader.read(root, name, ""));
     return out;

@@ -21,6 +21,15 @@ PlantConfig plantOf(const Scenario& s) {
   return p;
 }
 
+/// The robot the engine simulates: the controller's, or the scenario's true robot (ModelError).
+ModelPtr plantModel(const ModelPtr& model, const Scenario& s) {
+  return s.model_error.any() ? shareModel(trueModel(*model, s.model_error)) : model;
+}
+
+std::unique_ptr<Engine> makeEngine(const ModelPtr& model, const Scenario& s, const EngineFactory& factory) {
+  return factory ? factory(model, s) : std::make_unique<BuiltinEngine>(model, plantOf(s));
+}
+
 std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   Eigen::IOFormat f(4, Eigen::DontAlignCols, " ", " ");
   std::ostringstream os;
@@ -62,7 +71,7 @@ Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
 
 Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine)
     : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
-      engine_(engine ? engine(owner_, scenario) : std::make_unique<BuiltinEngine>(owner_, plantOf(scenario))),
+      engine_(makeEngine(plantModel(owner_, scenario), scenario, engine)),
       wrenches_(scenario.disturbances.size()),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {

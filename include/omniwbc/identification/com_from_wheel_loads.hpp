@@ -84,6 +84,9 @@ struct ComUncertainty {
   Eigen::Vector4d value = Eigen::Vector4d::Zero();  ///< half-width (worst case) or standard deviation
   Eigen::Vector4d low = Eigen::Vector4d::Zero();    ///< Monte Carlo 95 % interval
   Eigen::Vector4d high = Eigen::Vector4d::Zero();
+  /// gum: the first-order covariance of (mass, com) (uncorrelated inputs, correlated
+  /// outputs); monte_carlo: the samples' covariance; worst_case: zero.
+  Eigen::Matrix4d covariance = Eigen::Matrix4d::Zero();
 };
 
 struct ComResult {

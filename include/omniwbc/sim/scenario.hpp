@@ -87,6 +87,22 @@ struct ScenarioMujoco {
   bool video = true;                     ///< and an MP4 if ffmpeg is installed
 };
 
+/// How the simulated robot differs from the controller's model (plant.chassis_error,
+/// plant.payload in docs/scenario-format.md): the engine runs on the robot with
+/// these changes, the controller and the Safe Motion Unit on the file's robot.
+struct ModelError {
+  double chassis_mass = 0.0;              ///< kg added to the chassis
+  Vec3 chassis_com = Vec3::Zero();        ///< m added to the chassis COM, in V
+  double payload_mass = 0.0;              ///< kg: a point mass carried by a frame's body
+  int payload_frame = -1;                 ///< frame it is fixed to (-1: the tool frame)
+  Vec3 payload_point = Vec3::Zero();      ///< its position in that frame, m
+  bool any() const { return chassis_mass != 0.0 || !chassis_com.isZero(0.0) || payload_mass != 0.0; }
+};
+
+/// The robot the engine simulates: `nominal` with the error applied. Throws
+/// omniwbc::Error naming the field when the chassis mass would not stay positive.
+Model trueModel(const Model& nominal, const ModelError& error);
+
 enum class EngineKind { Builtin, Mujoco };
 
 struct Scenario {
@@ -102,6 +118,7 @@ struct Scenario {
   ControllerConfig controller;
   double controller_rate_hz = 1000.0;    ///< the controller runs every plant_dt * k
   PlantConfig plant;
+  ModelError model_error;                ///< the simulated robot against the controller's model
   double trajectory_start = 0.0;         ///< s before the first leg starts
   std::vector<TrajectorySegment> trajectory;
   std::vector<WrenchProfile> disturbances;
