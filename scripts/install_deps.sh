@@ -39,6 +39,9 @@ PKGS=(
   # rviz (sim.launch rviz:=true), the links' TF from the exported URDF, tf2 in the
   # Python tests (ros.sim_tf), and the screenshot's virtual display (scripts/ros_screenshot.sh)
   rviz ros-robot-state-publisher python3-tf2-ros xvfb xauth
+  # sweeps on a batch system (docs/sweeps.md): Slurm 22.05 and its MUNGE authentication,
+  # for the single-node test cluster of scripts/slurm/local_cluster.sh (no systemd units used)
+  slurmctld slurmd slurm-client munge
 )
 missing=()
 for p in "${PKGS[@]}"; do
