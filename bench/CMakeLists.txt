@@ -9,3 +9,10 @@ target_link_libraries(omniwbc_bench PRIVATE omniwbc omniwbc_mujoco omniwbc_peers
 target_compile_definitions(omniwbc_bench PRIVATE OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(omniwbc_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 omniwbc_enable_ipo(omniwbc_bench)
+
+# The sweep's speed (docs/sweeps.md): 1 and 2 threads on the shipped push study.
+add_executable(omniwbc_bench_sweep bench_sweep.cpp)
+target_link_libraries(omniwbc_bench_sweep PRIVATE omniwbc benchmark::benchmark)
+target_compile_definitions(omniwbc_bench_sweep PRIVATE OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set_target_properties(omniwbc_bench_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+omniwbc_enable_ipo(omniwbc_bench_sweep)

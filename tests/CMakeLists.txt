@@ -35,7 +35,7 @@ omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
   control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp
   control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp)
-omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp)
+omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
 omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)
@@ -44,15 +44,22 @@ if(OMNIWBC_WITH_MUJOCO)
   target_compile_definitions(test_safety_scenarios PRIVATE OMNIWBC_TEST_MUJOCO=1)
 endif()
 if(OMNIWBC_WITH_MUJOCO)
-  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp)
+  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp
+    apps/test_sweep_cli.cpp)
   omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
   target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
   omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)
   target_link_libraries(test_wheel_joints PRIVATE omniwbc_peers)
 else()
-  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp)
+  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_sweep_cli.cpp)
 endif()
 add_dependencies(test_cli omniwbc_cli)
+# A sharded sweep as a Slurm array job on a single-node cluster the test starts
+# (Debian's slurmctld/slurmd and munge, loopback only): merged = one machine.
+add_test(NAME sweep.slurm_array
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep/slurm_array_test.sh $<TARGET_FILE:omniwbc_cli>
+          ${PROJECT_SOURCE_DIR}/tests/data/sweep_small.yaml)
+set_tests_properties(sweep.slurm_array PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77)
 
 add_test(NAME install.find_package_consumer
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install/run.sh ${PROJECT_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/install_check)

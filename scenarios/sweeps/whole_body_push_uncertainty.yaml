@@ -41,7 +41,9 @@ outputs:
 sweep:
   samples: 200          # per base rate: 5 x 200 = 1000 runs
   seed: 2026
-  tolerance: {final_position: 0.001, final_orientation: 0.01}
+  # The task: the tool back within 2 cm and 0.05 rad of its goal. An unmodelled payload m
+  # sags the tool by m g / K (3 kg: 5.9 cm at K = 500 N/m), which the report shows.
+  tolerance: {final_position: 0.02, final_orientation: 0.05}
   parameters:
     chassis:            # columns chassis.mass, chassis.com_x, .com_y, .com_z: deviations from the robot file
       identification: ../../examples/identification/thesis_wheel_loads.yaml
