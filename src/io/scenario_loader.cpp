@@ -417,6 +417,42 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     if (n["seed"]) s.sensors.seed = static_cast<unsigned>(r_.nonNegative(n["seed"], "sensors.seed"));
   }
 
+  /// A person walking straight at a point from a direction (docs/scenario-format.md):
+  /// from `distance` away at `speed`, stopping `stop` short of it, staying, then
+  /// walking back out the way they came.
+  HumanPath readApproach(const YAML::Node& a, const std::string& p) const {
+    r_.allowOnly(a, p, {"to", "direction", "distance", "stop", "speed", "start", "stay"});
+    const YAML::Node to = r_.require(a, "to", p);
+    if (!to.IsSequence() || to.size() != 2) r_.fail(to, p + ".to", "must be [x, y] in S");
+    const Vec3 target(r_.length(to[0], p + ".to[0]"), r_.length(to[1], p + ".to[1]"), 0.0);
+    const double dir = r_.angle(r_.require(a, "direction", p), p + ".direction");
+    const double distance = a["distance"] ? r_.positive(a["distance"], p + ".distance") : 3.0;
+    const double stop = a["stop"] ? r_.nonNegative(a["stop"], p + ".stop") : 0.75;
+    if (!(stop < distance)) r_.fail(a["stop"], p + ".stop", "must be less than the distance");
+    if (distance > YamlReader::kMaxLength) r_.fail(a["distance"], p + ".distance", "must be at most 1000 m");
+    const double speed = r_.inRange(r_.require(a, "speed", p), p + ".speed", 0.0, 10.0, "(]");
+    const double start = a["start"] ? r_.nonNegative(a["start"], p + ".start") : 0.0;
+    const double stay = a["stay"] ? r_.nonNegative(a["stay"], p + ".stay") : 5.0;
+    // The person comes from `direction` (the angle in S of where they start, seen from the point).
+    const Vec3 u(std::cos(dir), std::sin(dir), 0.0);
+    const Vec3 far = target + distance * u, near = target + stop * u;
+    const double walk = (distance - stop) / speed;
+    HumanPath hp;
+    hp.times = {start, start + walk};
+    hp.positions = {far, near};
+    if (stay > 0) {
+      hp.times.push_back(start + walk + stay);
+      hp.positions.push_back(near);
+    }
+    hp.times.push_back(hp.times.back() + walk);
+    hp.positions.push_back(far);
+    if (start > 0) {
+      hp.times.insert(hp.times.begin(), 0.0);
+      hp.positions.insert(hp.positions.begin(), far);
+    }
+    return hp;
+  }
+
   void readSafety(const YAML::Node& n, const Model& m, Scenario& s) const {
     s.safety.enabled = true;
     s.safety.setup = detail::readSafetySetup(r_, n, "safety", m, base_dir_, {"humans"});
@@ -425,7 +461,12 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
       r_.requireSequence(h, "safety.humans");
       for (std::size_t i = 0; i < h.size(); ++i) {
         const std::string p = fmt::format("safety.humans[{}]", i);
-        r_.allowOnly(h[i], p, {"path"});
+        r_.allowOnly(h[i], p, {"path", "approach"});
+        if (h[i]["approach"]) {
+          if (h[i]["path"]) r_.fail(h[i], p, "give a path or an approach, not both");
+          s.safety.humans.push_back(readApproach(h[i]["approach"], p + ".approach"));
+          continue;
+        }
         const YAML::Node path = r_.require(h[i], "path", p);
         r_.requireSequence(path, p + ".path");
         HumanPath hp;

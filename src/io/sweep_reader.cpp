@@ -1,6 +1,7 @@
 // The sweep section of a scenario file (docs/sweeps.md).
 #include "sweep_reader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -114,9 +115,11 @@ SweepDistribution readDistribution(const YamlReader& r, const YAML::Node& n, con
     d.joint_mean = Eigen::Vector4d::Zero();
     d.joint_chol = llt.matrixL();
     const std::string name = p.names.front();
-    const std::string target = p.paths.empty() ? "plant.chassis_error" : p.paths.front();
+    if (p.paths.size() == 1 && p.paths.front().size() != 1)
+      r.fail(n["path"], path + ".path", "an identification sets one field (plant.chassis_error by default)");
+    const std::string target = p.paths.empty() ? "plant.chassis_error" : p.paths.front().front();
     p.names = {name + ".mass", name + ".com_x", name + ".com_y", name + ".com_z"};
-    p.paths = {target + ".mass", target + ".com[0]", target + ".com[1]", target + ".com[2]"};
+    p.paths = {{target + ".mass"}, {target + ".com[0]"}, {target + ".com[1]"}, {target + ".com[2]"}};
   }
   if (n["quantum"]) {
     d.quantum = r.positive(n["quantum"], path + ".quantum");
@@ -187,20 +190,35 @@ SweepSpec readSweepSpec(const YamlReader& r, const YAML::Node& n, const std::str
                           "method", "scale", "quantum"});
     SweepParameter param;
     param.names = {name};
-    if (p["path"]) param.paths = {r.text(p["path"], path + ".path")};
+    if (const YAML::Node pp = p["path"]) {  // one field, or a list of fields that take the same value
+      std::vector<std::string> fields;
+      if (pp.IsSequence()) {
+        if (pp.size() == 0) r.fail(pp, path + ".path", "must name at least one field");
+        for (std::size_t i = 0; i < pp.size(); ++i) fields.push_back(r.text(pp[i], fmt::format("{}.path[{}]", path, i)));
+      } else {
+        fields.push_back(r.text(pp, path + ".path"));
+      }
+      param.paths = {fields};
+    }
     else if (!p["identification"]) r.fail(p, path, "needs a path (the field it sets, e.g. controller.stiffness[0])");
     if ((p["method"] || p["scale"]) && !p["identification"]) r.fail(p, path, "method and scale go with identification");
     param.distribution = readDistribution(r, p, path, base_dir, param);
-    for (const std::string& target : param.paths)
+    for (const std::vector<std::string>& column : param.paths)
+      for (const std::string& target : column)
       if (tokens(target).empty()) r.fail(p["path"] ? p["path"] : p, path + ".path", "'" + target + "' is not a path like controller.stiffness[0]");
     spec.parameters.push_back(std::move(param));
   }
   // The columns must be unique and every field set once.
-  const std::vector<std::string> cols = spec.columns(), paths = spec.paths();
+  const std::vector<std::string> cols = spec.columns();
   for (std::size_t i = 0; i < cols.size(); ++i)
-    for (std::size_t j = 0; j < i; ++j) {
+    for (std::size_t j = 0; j < i; ++j)
       if (cols[i] == cols[j]) r.fail(ps, "sweep.parameters", "the column '" + cols[i] + "' is used twice");
-      if (paths[i] == paths[j]) r.fail(ps, "sweep.parameters", "the field '" + paths[i] + "' is set by two parameters");
+  std::vector<std::string> fields;
+  for (const std::vector<std::string>& column : spec.paths())
+    for (const std::string& f : column) {
+      if (std::find(fields.begin(), fields.end(), f) != fields.end())
+        r.fail(ps, "sweep.parameters", "the field '" + f + "' is set twice");
+      fields.push_back(f);
     }
   const double runs = static_cast<double>(spec.samples) * static_cast<double>(spec.gridSize());
   if (runs > static_cast<double>(kMaxRuns))

@@ -31,12 +31,14 @@ struct SweepStudy::Impl {
   /// The scenario with `values` (one per column) written into a copy of the tree.
   Scenario build(const std::vector<double>& values, const std::string& label) const {
     YAML::Node tree = YAML::Clone(root);
-    const std::vector<std::string> paths = spec.paths(), cols = spec.columns();
-    for (std::size_t i = 0; i < paths.size(); ++i) {
-      const std::string problem = detail::setAtPath(tree, paths[i], values[i]);
-      if (!problem.empty())
-        throw Error(yaml.source(), fmt::format("sweep.parameters.{}: the path '{}' {}", cols[i], paths[i], problem));
-    }
+    const std::vector<std::vector<std::string>> paths = spec.paths();
+    const std::vector<std::string> cols = spec.columns();
+    for (std::size_t i = 0; i < paths.size(); ++i)
+      for (const std::string& field : paths[i]) {
+        const std::string problem = detail::setAtPath(tree, field, values[i]);
+        if (!problem.empty())
+          throw Error(yaml.source(), fmt::format("sweep.parameters.{}: the path '{}' {}", cols[i], field, problem));
+      }
     try {
       return reader->read(tree, name, label);
     } catch (const Error& e) {

@@ -94,8 +94,8 @@ std::vector<std::string> SweepSpec::columns() const {
   return c;
 }
 
-std::vector<std::string> SweepSpec::paths() const {
-  std::vector<std::string> c;
+std::vector<std::vector<std::string>> SweepSpec::paths() const {
+  std::vector<std::vector<std::string>> c;
   for (const SweepParameter& p : parameters) c.insert(c.end(), p.paths.begin(), p.paths.end());
   return c;
 }

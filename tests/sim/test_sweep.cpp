@@ -28,7 +28,7 @@ SweepSpec oneParameter(SweepDistribution d, long samples) {
   SweepSpec s;
   s.samples = samples;
   s.seed = 11;
-  s.parameters.push_back({{"x"}, {"x"}, std::move(d)});
+  s.parameters.push_back({{"x"}, {{"x"}}, std::move(d)});
   return s;
 }
 
@@ -126,7 +126,7 @@ TEST(SweepDistributions, JointNormalReproducesTheIdentificationCovariance) {
   d.joint_chol = Eigen::LLT<Eigen::Matrix4d>(gum.covariance).matrixL();
   SweepSpec s = oneParameter(d, kN);
   s.parameters[0].names = {"m", "x", "y", "z"};
-  s.parameters[0].paths = {"a", "b", "c", "d"};
+  s.parameters[0].paths = {{"a"}, {"b"}, {"c"}, {"d"}};
   Eigen::MatrixXd X(kN, 4);
   for (long i = 0; i < kN; ++i) X.row(i) = Eigen::Map<const Eigen::RowVector4d>(drawRun(s, i).values.data());
   const Eigen::RowVectorXd m = X.colwise().mean();
@@ -149,7 +149,7 @@ TEST(SweepGrid, EveryCombinationAppearsSamplesTimes) {
   u.kind = SweepDistribution::Kind::Uniform;
   u.low = 0;
   u.high = 1;
-  s.parameters = {{{"a"}, {"a"}, a}, {{"u"}, {"u"}, u}, {{"b"}, {"b"}, b}};
+  s.parameters = {{{"a"}, {{"a"}}, a}, {{"u"}, {{"u"}}, u}, {{"b"}, {{"b"}}, b}};
   ASSERT_EQ(s.gridSize(), 6);
   ASSERT_EQ(s.runs(), 18);
   std::map<std::pair<double, double>, int> count;
@@ -231,7 +231,7 @@ sweep:
   samples: 4
   seed: 3
   parameters:
-    K: {path: "controller.stiffness[2]", values: [500, 2000]}
+    K: {path: ["controller.stiffness[2]", "controller.stiffness[1]"], values: [500, 2000]}
     payload: {path: plant.payload.mass, uniform: [0, 2]}
     delay: {path: sensors.delay, uniform: [0, 0.003], quantum: 0.001}
 )";
@@ -261,6 +261,7 @@ TEST(SweepStudyFile, EachRunGetsItsValuesAtTheirPaths) {
     const Scenario s = study.scenarioFor(run);
     EXPECT_EQ(s.variant, "run " + std::to_string(i));
     EXPECT_DOUBLE_EQ(s.controller.impedance.K(2, 2), run.values[0]);
+    EXPECT_DOUBLE_EQ(s.controller.impedance.K(1, 1), run.values[0]);  // a column may set several fields
     EXPECT_DOUBLE_EQ(s.controller.impedance.K(0, 0), 1000);  // untouched
     EXPECT_DOUBLE_EQ(s.model_error.payload_mass, run.values[1]);
     EXPECT_EQ(s.model_error.payload_frame, s.model->tool_frame);
@@ -290,13 +291,15 @@ TEST(SweepStudyFile, BadSectionsAreRefusedWithTheField) {
       {"controller.stiffness[2]", "controller.stiffness[9]", "past the end"},
       {"\"controller.stiffness[2]\"", "controller", "not a number"},
       {"controller.stiffness[2]", "controller..x", "not a path"},
+      {"[\"controller.stiffness[2]\", \"controller.stiffness[1]\"]", "[]", "at least one field"},
+      {"\"controller.stiffness[1]\"]", "\"controller.stiffness[2]\"]", "set twice"},
       {"values: [500, 2000]", "values: []", "at least one value"},
       {"uniform: [0, 2]", "uniform: [2, 0]", "low < high"},
       {"uniform: [0, 2]", "uniform: [0, 2], normal: {mean: 0, std: 1}", "exactly one of"},
       {"samples: 4", "samples: 0", "sweep.samples"},
       {"samples: 4", "samples: 4\n  color: red", "color"},
       {"payload: {path: plant.payload.mass, uniform: [0, 2]}", "payload: {uniform: [0, 2]}", "needs a path"},
-      {"delay: {path: sensors.delay", "delay: {path: plant.payload.mass", "set by two parameters"},
+      {"delay: {path: sensors.delay", "delay: {path: plant.payload.mass", "set twice"},
   };
   for (const Case& c : cases) {
     const std::string e = studyError(replaced(kStudy, c.from, c.to));

@@ -242,6 +242,7 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
       figure("success_map.png", 700, 560);
       g += fmt::format(
           "set title 'success fraction over {} x {}'\nset xlabel '{}'\nset ylabel '{}'\nset logscale xy\n"
+          "set offsets graph 0.08, graph 0.08, graph 0.14, graph 0.08\n"
           "set palette defined (0 '#c0392b', 0.5 '#f1c40f', 1 '#27ae60')\nset cbrange [0:1]\nset cblabel 'success'\n"
           "plot 'plots/map.dat' using 1:2:3 with points pt 5 ps 4 lc palette notitle, "
           "'' using 1:2:(sprintf('%.0f%%', 100*$3)) with labels offset 0,1.6 notitle\nunset logscale xy\n",

@@ -34,11 +34,11 @@ struct SweepDistribution {
 };
 
 /// One varied parameter: a name (the column in runs.csv) and where it goes in
-/// the scenario file (a path like controller.stiffness[0]); a JointNormal has
-/// one name and path per component.
+/// the scenario file (a path like controller.stiffness[0], or several that
+/// take the same value); a JointNormal has one name and path per component.
 struct SweepParameter {
   std::vector<std::string> names;
-  std::vector<std::string> paths;
+  std::vector<std::vector<std::string>> paths;  ///< per column, the fields it sets
   SweepDistribution distribution;
 };
 
@@ -60,7 +60,7 @@ struct SweepSpec {
   long runs() const { return gridSize() * samples; }
   /// Every column name, in order.
   std::vector<std::string> columns() const;
-  std::vector<std::string> paths() const;
+  std::vector<std::vector<std::string>> paths() const;
 };
 
 /// One run of a study: its index, the seed of its random stream and the
