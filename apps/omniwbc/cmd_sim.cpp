@@ -33,6 +33,7 @@ struct SimOptions {
   std::string out = "omniwbc-out";
   std::vector<std::string> variants;  // empty = all
   long run = -1;                      // >= 0: that run of the file's sweep (docs/sweeps.md)
+  bool run_given = false;
   std::string engine = "builtin";  // builtin, mujoco or both
   bool quiet = false;
   bool plots = true;
@@ -72,7 +73,8 @@ class Progress {
 
 /// The scenario file's variants, or those --variant names, in the order asked.
 std::vector<Scenario> selectVariants(const SimOptions& opt) {
-  if (opt.run >= 0) {  // one run of a sweep, replayed with the full report
+  if (opt.run_given) {  // one run of a sweep, replayed with the full report
+    if (opt.run < 0) throw UsageError(fmt::format("--run {}: a run index is 0 or more", opt.run));
     if (!opt.variants.empty()) throw UsageError("--run and --variant do not go together");
     try {
       const SweepStudy study = SweepStudy::load(opt.scenario);
@@ -230,7 +232,8 @@ void addSimCommand(CLI::App& app) {
   sim->add_option("scenario", opt->scenario, "scenario file (YAML, docs/scenario-format.md)")->required();
   sim->add_option("--out", opt->out, "output folder (created)")->capture_default_str();
   sim->add_option("--variant", opt->variants, "run only these variants (repeatable)");
-  sim->add_option("--run", opt->run, "run only this run of the file's sweep (its index in runs.csv), with the full report");
+  sim->add_option("--run", opt->run, "run only this run of the file's sweep (its index in runs.csv), with the full report")
+      ->each([opt](const std::string&) { opt->run_given = true; });
   sim->add_option("--engine", opt->engine, "builtin, mujoco (rollers on a floor, docs/mujoco.md) or both (side by side)")
       ->capture_default_str();
   sim->add_flag("--quiet", opt->quiet, "no progress and no table");

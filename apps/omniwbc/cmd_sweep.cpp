@@ -49,7 +49,7 @@ struct SweepOptions {
   std::string shard;
   bool resume = false, force = false, quiet = false, report = true, plots = true;
   std::string keep_logs = "none";
-  std::string engine = "builtin";
+  std::string engine;  // "" = the study's sweep.engine, else builtin
 };
 
 /// "K/N" with 0 <= K < N.
@@ -171,12 +171,22 @@ EngineFactory engineOf(const std::string& name) {
   throw UsageError("--engine must be builtin or mujoco, got '" + name + "'");
 }
 
+/// The report; a failure is a usage error naming the folder (never "internal error").
+report::SweepSummary sweepReport(const std::string& dir, bool plots, bool quiet) {
+  try {
+    return report::writeSweepReport(dir, plots, quiet ? nullptr : &std::cerr);
+  } catch (const Error& e) {
+    throw UsageError(e.what());
+  } catch (const std::exception& e) {  // a malformed sweep.json (nlohmann's exceptions)
+    throw UsageError(fmt::format("{}: not a sweep folder: {}", dir, e.what()));
+  }
+}
+
 int runSweepCommand(const SweepOptions& opt) {
   if (opt.scenario.empty()) throw UsageError("sweep: give a scenario file (or: sweep merge, sweep report)");
   if (opt.keep_logs != "none" && opt.keep_logs != "failed" && opt.keep_logs != "all")
     throw UsageError("--keep-logs must be none, failed or all, got '" + opt.keep_logs + "'");
-  if (opt.jobs < 0) throw UsageError("--jobs must be at least 1 (0: one per core)");
-  const EngineFactory factory = engineOf(opt.engine);
+  if (opt.jobs < 0 || opt.jobs > 256) throw UsageError("--jobs must be 1 to 256 (0: one per core)");
   const auto [k, n] = parseShard(opt.shard);
   SweepStudy study = [&] {
     try {
@@ -186,13 +196,29 @@ int runSweepCommand(const SweepOptions& opt) {
     }
   }();
   const SweepSpec& spec = study.spec();
+  SweepOptions resolved = opt;
+  if (resolved.engine.empty()) resolved.engine = spec.engine.empty() ? "builtin" : spec.engine;
+  const EngineFactory factory = engineOf(resolved.engine);
+  const EngineKind kind = resolved.engine == "mujoco" ? EngineKind::Mujoco : EngineKind::Builtin;
+  auto scenarioOf = [&](const SweepRun& run) {
+    Scenario s = forEngine(study.scenarioFor(run), kind);
+    s.mujoco.frames = false;
+    s.mujoco.video = false;
+    return s;
+  };
+  // Run 0 is built on its engine before anything runs: a study no run of which can start fails here.
+  try {
+    Simulator probe(scenarioOf(drawRun(spec, 0)), factory);
+  } catch (const Error& e) {
+    throw UsageError(fmt::format("{}: run 0 cannot start: {}", opt.scenario, e.what()));
+  }
   const fs::path dir(opt.out);
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec || !fs::is_directory(dir)) throw UsageError(fmt::format("--out {}: cannot create the folder ({})", opt.out, ec.message()));
   FolderLock lock(dir);
   const fs::path csv = dir / "runs.csv", meta = dir / "sweep.json";
-  const json info = studyJson(study, opt, k, n);
+  const json info = studyJson(study, resolved, k, n);
   const std::string header = sweepHeader(spec);
   SweepTable done_table;
   done_table.header = header;
@@ -203,12 +229,14 @@ int runSweepCommand(const SweepOptions& opt) {
         throw UsageError(fmt::format("--resume: {} holds a run with another {} ({} against {})", opt.out, key,
                                      old.value(key, json()).dump(), info[key].dump()));
     if (fs::exists(csv)) {
+      std::string unfinished;
       try {
-        done_table = readSweepTable(csv.string());
+        done_table = readSweepTable(csv.string(), &unfinished);
       } catch (const Error& e) {
         throw UsageError(e.what());
       }
       if (done_table.header != header) throw UsageError(csv.string() + ": its columns are not this study's");
+      if (!unfinished.empty() && !opt.quiet) std::cerr << "omniwbc sweep: " << csv.string() << ": " << unfinished << "\n";
     }
   } else if (fs::exists(csv) || fs::exists(meta)) {
     if (!opt.force)
@@ -240,25 +268,19 @@ int runSweepCommand(const SweepOptions& opt) {
   long finished = 0, failed = 0;
   std::string write_error;
   SweepCallbacks cb;
-  cb.scenario = [&](const SweepRun& run) {
-    Scenario s = forEngine(study.scenarioFor(run), opt.engine == "mujoco" ? EngineKind::Mujoco : EngineKind::Builtin);
-    s.mujoco.frames = false;
-    s.mujoco.video = false;
-    return s;
+  long refused = 0;
+  cb.scenario = scenarioOf;
+  cb.after_run = [&](const SweepOutcome& o, const Simulator& sim) {  // in the run's thread, unlocked
+    if (keep_all || (keep_failed && !o.success))
+      report::writeFileAtomically((dir / "logs" / fmt::format("run_{:06}.csv", o.run.index)).string(),
+                                  report::csvLog(sim, sim.scenario().outputs.log_rate_hz));
   };
-  cb.finished = [&](const SweepOutcome& o, const Simulator* sim) {
+  cb.finished = [&](const SweepOutcome& o, const Simulator*) {
     ++finished;
     if (!o.success) ++failed;
+    if (o.end == "refused") ++refused;
     rows << sweepRow(o) << "\n" << std::flush;
     if (!rows && write_error.empty()) write_error = csv.string() + ": write failed (disk full?)";
-    if (sim && (keep_all || (keep_failed && !o.success))) {
-      try {
-        report::writeFileAtomically((dir / "logs" / fmt::format("run_{:06}.csv", o.run.index)).string(),
-                                    report::csvLog(*sim, sim->scenario().outputs.log_rate_hz));
-      } catch (const Error& e) {
-        if (write_error.empty()) write_error = e.what();
-      }
-    }
     progress.update(finished, failed);
   };
   SweepRunnerOptions ro;
@@ -266,15 +288,20 @@ int runSweepCommand(const SweepOptions& opt) {
   ro.engine = factory;
   ro.stop = &g_stop;
   g_stop = false;
-  auto old_handler = std::signal(SIGINT, onInterrupt);
+  // Ctrl-C, and SIGTERM (what a batch system sends at its time limit or on scancel):
+  // the runs in flight finish, every finished row is kept.
+  auto old_int = std::signal(SIGINT, onInterrupt);
+  auto old_term = std::signal(SIGTERM, onInterrupt);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     runSweep(spec, todo, cb, ro);
   } catch (...) {
-    std::signal(SIGINT, old_handler);
+    std::signal(SIGINT, old_int);
+    std::signal(SIGTERM, old_term);
     throw;
   }
-  std::signal(SIGINT, old_handler);
+  std::signal(SIGINT, old_int);
+  std::signal(SIGTERM, old_term);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rows.close();
   progress.finish();
@@ -297,8 +324,12 @@ int runSweepCommand(const SweepOptions& opt) {
     return 130;
   }
   if (opt.report && n == 1) {
-    const report::SweepSummary summary = report::writeSweepReport(opt.out, opt.plots);
+    const report::SweepSummary summary = sweepReport(opt.out, opt.plots, opt.quiet);
     if (!opt.quiet) report::printSweepSummary(std::cout, summary, opt.out);
+  }
+  if (finished > 0 && refused == finished) {
+    std::cerr << fmt::format("omniwbc sweep: every run was refused (see the message column of {})\n", csv.string());
+    return 3;
   }
   return 0;
 }
@@ -318,10 +349,19 @@ int mergeCommand(const MergeOptions& opt) {
   long n = 0, runs = 0;
   for (const std::string& s : opt.shards) {
     const json m = readJson(fs::path(s) / "sweep.json");
+    long mk = -1, mn = 0;
+    try {
+      mk = m.at("shard").at(0).get<long>();
+      mn = m.at("shard").at(1).get<long>();
+      if (first.is_null()) runs = m.at("runs").get<long>();
+    } catch (const std::exception& e) {
+      throw UsageError(fmt::format("{}/sweep.json: not a sweep's ({})", s, e.what()));
+    }
+    if (mn < 1 || mk < 0 || mk >= mn || runs < 0)
+      throw UsageError(fmt::format("{}/sweep.json: shard {}/{} of {} runs does not exist", s, mk, mn, runs));
     if (first.is_null()) {
       first = m;
-      n = m.at("shard").at(1).get<long>();
-      runs = m.at("runs").get<long>();
+      n = mn;
     }
     for (const char* key : {"fingerprint", "engine", "runs"})
       if (m.value(key, json()) != first.value(key, json()))
@@ -364,7 +404,9 @@ int mergeCommand(const MergeOptions& opt) {
                                  absent.empty() ? "; resume the shards with --resume" : "; shards not given:" + shards));
   }
   const fs::path dir(opt.out);
-  fs::create_directories(dir);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) throw UsageError(fmt::format("--out {}: cannot create the folder ({})", opt.out, ec.message()));
   FolderLock lock(dir);
   if ((fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.json")) && !opt.force)
     throw UsageError(fmt::format("--out {} holds an earlier sweep: --force to replace it", opt.out));
@@ -375,7 +417,7 @@ int mergeCommand(const MergeOptions& opt) {
   report::writeFileAtomically((dir / "runs.csv").string(), sweepTableText(merged));
   if (!opt.quiet) std::cerr << fmt::format("omniwbc sweep merge: {} runs from {} shards into {}\n", runs, n, (dir / "runs.csv").string());
   if (opt.report) {
-    const report::SweepSummary summary = report::writeSweepReport(opt.out, opt.plots);
+    const report::SweepSummary summary = sweepReport(opt.out, opt.plots, opt.quiet);
     if (!opt.quiet) report::printSweepSummary(std::cout, summary, opt.out);
   }
   return 0;
@@ -391,7 +433,7 @@ void addSweepCommand(CLI::App& app) {
   sweep->add_option("--jobs", opt->jobs, "threads (default: one per core)");
   sweep->add_option("--shard", opt->shard, "run only shard K of N (0 <= K < N: runs i with i % N == K)");
   sweep->add_option("--keep-logs", opt->keep_logs, "none, failed or all: each such run's CSV log in logs/")->capture_default_str();
-  sweep->add_option("--engine", opt->engine, "builtin or mujoco")->capture_default_str();
+  sweep->add_option("--engine", opt->engine, "builtin or mujoco (default: the study's sweep.engine, else builtin)");
   sweep->add_flag("--resume", opt->resume, "continue an interrupted sweep in --out (its finished rows are kept)");
   sweep->add_flag("--force", opt->force, "replace an earlier sweep in --out");
   sweep->add_flag("--quiet", opt->quiet, "no progress and no summary");
@@ -417,7 +459,7 @@ void addSweepCommand(CLI::App& app) {
   rep->add_option("folder", ropt->first, "a sweep's --out folder")->required();
   rep->add_flag("--no-plots", [ropt](std::int64_t) { ropt->second = false; }, "without the gnuplot figures");
   rep->callback([ropt] {
-    const report::SweepSummary summary = report::writeSweepReport(ropt->first, ropt->second);
+    const report::SweepSummary summary = sweepReport(ropt->first, ropt->second, false);
     report::printSweepSummary(std::cout, summary, ropt->first);
   });
 

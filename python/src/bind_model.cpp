@@ -45,7 +45,8 @@ void bindModel(py::module_& m) {
       .value("UnknownIndex", Status::UnknownIndex)
       .value("Singular", Status::Singular)
       .value("NotAvailable", Status::NotAvailable)
-      .value("NotUnitQuaternion", Status::NotUnitQuaternion);
+      .value("NotUnitQuaternion", Status::NotUnitQuaternion)
+      .value("OutOfRange", Status::OutOfRange);
 
   py::class_<Model, ModelHandle>(m, "Model", "A robot: the constant kinematic tree (load_robot)")
       .def_readonly("name", &Model::name)

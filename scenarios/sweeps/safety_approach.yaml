@@ -2,7 +2,9 @@
 # (docs/sweeps.md): the base carries a 2.5 m whole-body motion (as in
 # scenarios/safety/base_corner_approach.yaml) while a person walks straight
 # at the middle of its path from any direction, at 0.2 to 1 m/s (the unit's
-# approach_speed), stops 0.6 to 1.5 m short of it, stays 3 s and walks away.
+# approach_speed), arriving 1 to 5 s after the start (as the robot passes),
+# stops 0.3 to 0.9 m short of it, stays 3 s and walks away; every run brings
+# the person within the unit's 1 m threshold of some POI.
 # What must hold in every run: no plant step with a POI faster than its safe
 # speed while the person is within the threshold (safety_violation_steps = 0),
 # and the motion completes once the person has left.
@@ -36,7 +38,7 @@ safety:
   distance_threshold: 1.0
   approach_speed: 1.0
   humans:
-    - approach: {to: [1.25, 0], direction: 0, distance: 3.5, stop: 1.0, speed: 1.0, start: 0, stay: 3}
+    - approach: {to: [1.25, 0], direction: 0, distance: 3.5, stop: 0.6, speed: 1.0, arrive: 3, stay: 3}
 outputs:
   plots: false
   animation: false
@@ -53,4 +55,7 @@ sweep:
       uniform: [0.2, 1.0]
     stop:
       path: safety.humans[0].approach.stop
-      uniform: [0.6, 1.5]
+      uniform: [0.3, 0.9]
+    arrive:
+      path: safety.humans[0].approach.arrive
+      uniform: [1, 5]

@@ -3,7 +3,7 @@
 # translational K_t and rotational K_r stiffness, on the physics engine with
 # mecanum rollers on a floor. The report's success map shows where the robot
 # stays stable and recovers (back within 1 cm and 0.05 rad of the goal, at rest).
-#   omniwbc sweep scenarios/sweeps/stiffness_map_mujoco.yaml --engine mujoco --out out/stiffness_map
+#   omniwbc sweep scenarios/sweeps/stiffness_map_mujoco.yaml --out out/stiffness_map   (--engine builtin to compare)
 description: "Stability map over K_t x K_r: whole-body push on MuJoCo with rollers"
 robot: default
 duration: 14
@@ -41,6 +41,7 @@ mujoco:
   frames: false
   video: false
 sweep:
+  engine: mujoco        # the default of --engine for this study
   samples: 1
   tolerance: {final_position: 0.01, final_orientation: 0.05}
   parameters:

@@ -11,6 +11,7 @@ const char* toString(Status s) noexcept {
     case Status::Singular: return "singular";
     case Status::NotAvailable: return "not available";
     case Status::NotUnitQuaternion: return "quaternion not of unit norm";
+    case Status::OutOfRange: return "value out of its physical range";
   }
   return "unknown status";
 }

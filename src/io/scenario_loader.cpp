@@ -421,7 +421,8 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   /// from `distance` away at `speed`, stopping `stop` short of it, staying, then
   /// walking back out the way they came.
   HumanPath readApproach(const YAML::Node& a, const std::string& p) const {
-    r_.allowOnly(a, p, {"to", "direction", "distance", "stop", "speed", "start", "stay"});
+    r_.allowOnly(a, p, {"to", "direction", "distance", "stop", "speed", "start", "arrive", "stay"});
+    if (a["start"] && a["arrive"]) r_.fail(a, p, "give start or arrive, not both");
     const YAML::Node to = r_.require(a, "to", p);
     if (!to.IsSequence() || to.size() != 2) r_.fail(to, p + ".to", "must be [x, y] in S");
     const Vec3 target(r_.length(to[0], p + ".to[0]"), r_.length(to[1], p + ".to[1]"), 0.0);
@@ -431,8 +432,9 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     if (!(stop < distance)) r_.fail(a["stop"], p + ".stop", "must be less than the distance");
     if (distance > YamlReader::kMaxLength) r_.fail(a["distance"], p + ".distance", "must be at most 1000 m");
     const double speed = r_.inRange(r_.require(a, "speed", p), p + ".speed", 0.0, 10.0, "(]");
-    const double start = a["start"] ? r_.nonNegative(a["start"], p + ".start") : 0.0;
+    double start = a["start"] ? r_.nonNegative(a["start"], p + ".start") : 0.0;
     const double stay = a["stay"] ? r_.nonNegative(a["stay"], p + ".stay") : 5.0;
+    if (a["arrive"]) start = r_.nonNegative(a["arrive"], p + ".arrive") - (distance - stop) / speed;  // may be < 0: already walking
     // The person comes from `direction` (the angle in S of where they start, seen from the point).
     const Vec3 u(std::cos(dir), std::sin(dir), 0.0);
     const Vec3 far = target + distance * u, near = target + stop * u;
@@ -446,7 +448,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     }
     hp.times.push_back(hp.times.back() + walk);
     hp.positions.push_back(far);
-    if (start > 0) {
+    if (start > 0) {  // standing at the far point until then
       hp.times.insert(hp.times.begin(), 0.0);
       hp.positions.insert(hp.positions.begin(), far);
     }

@@ -33,11 +33,16 @@ std::vector<PathToken> tokens(const std::string& path) {
       if (digits.find_first_not_of("0123456789") != std::string::npos || digits.size() > 6) return {};
       out.push_back({"", std::stol(digits)});
       i = j + 1;
-      if (i < path.size() && path[i] == '.') ++i;
+      if (i < path.size() && path[i] != '.' && path[i] != '[') return {};  // "a[0]b"
+      if (i < path.size() && path[i] == '.') {
+        if (++i == path.size()) return {};
+      }
     } else {
       const std::size_t j = path.find_first_of(".[", i);
       const std::string key = path.substr(i, j == std::string::npos ? std::string::npos : j - i);
-      if (key.empty()) return {};
+      if (key.empty() || key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_") !=
+                              std::string::npos)
+        return {};
       out.push_back({key, -1});
       if (j == std::string::npos) break;
       i = path[j] == '.' ? j + 1 : j;
@@ -45,6 +50,13 @@ std::vector<PathToken> tokens(const std::string& path) {
     }
   }
   return out;
+}
+
+/// The path written one way: "a.b[2]" for "a.b[02]" (tokens() checked it).
+std::string canonical(const std::vector<PathToken>& t) {
+  std::string s;
+  for (const PathToken& k : t) s += k.index < 0 ? (s.empty() ? "" : ".") + k.key : fmt::format("[{}]", k.index);
+  return s;
 }
 
 SweepDistribution readDistribution(const YamlReader& r, const YAML::Node& n, const std::string& path,
@@ -122,9 +134,11 @@ SweepDistribution readDistribution(const YamlReader& r, const YAML::Node& n, con
     p.paths = {{target + ".mass"}, {target + ".com[0]"}, {target + ".com[1]"}, {target + ".com[2]"}};
   }
   if (n["quantum"]) {
+    if (d.kind == Kind::Fixed || d.kind == Kind::Values || d.kind == Kind::JointNormal)
+      r.fail(n["quantum"], path + ".quantum", "goes with uniform, normal or truncated_normal");
     d.quantum = r.positive(n["quantum"], path + ".quantum");
-    if (d.kind == Kind::Uniform && std::floor(d.high / d.quantum) * d.quantum < d.low)
-      r.fail(n["quantum"], path + ".quantum", "no multiple of it lies in [low, high]");
+    if ((d.kind == Kind::Uniform || d.kind == Kind::TruncatedNormal) && quantumLow(d) > quantumHigh(d))
+      r.fail(n["quantum"], path + ".quantum", fmt::format("no multiple of {} lies in [{}, {}]", d.quantum, d.low, d.high));
   }
   return d;
 }
@@ -163,10 +177,12 @@ std::string setAtPath(YAML::Node root, const std::string& path, double value) {
 
 SweepSpec readSweepSpec(const YamlReader& r, const YAML::Node& n, const std::string& base_dir) {
   r.requireMap(n, "sweep");
-  r.allowOnly(n, "sweep", {"samples", "seed", "tolerance", "parameters"});
+  r.allowOnly(n, "sweep", {"samples", "seed", "tolerance", "parameters", "engine"});
   SweepSpec spec;
+  if (n["engine"])
+    spec.engine = r.choice<std::string>(n["engine"], "sweep.engine", {{"builtin", "builtin"}, {"mujoco", "mujoco"}});
   if (n["samples"]) spec.samples = r.wholeNumber(n["samples"], "sweep.samples", 1, static_cast<int>(kMaxRuns));
-  if (n["seed"]) spec.seed = static_cast<std::uint64_t>(r.wholeNumber(n["seed"], "sweep.seed", 0, 2'000'000'000));
+  if (n["seed"]) spec.seed = static_cast<std::uint64_t>(r.wholeNumber(n["seed"], "sweep.seed", 0, 1'000'000'000));
   if (const YAML::Node t = n["tolerance"]) {
     r.allowOnly(t, "sweep.tolerance", {"final_position", "final_orientation", "safety_violation_steps"});
     if (t["final_position"]) spec.tolerance.final_position_m = r.positive(t["final_position"], "sweep.tolerance.final_position");
@@ -182,7 +198,7 @@ SweepSpec readSweepSpec(const YamlReader& r, const YAML::Node& n, const std::str
   for (const auto& kv : ps) {
     const std::string name = kv.first.as<std::string>();
     const std::string path = "sweep.parameters." + name;
-    if (name.empty() || name.find_first_of(",\"\n\r") != std::string::npos)
+    if (name.empty() || name.find_first_of(",\"'\n\r") != std::string::npos)
       r.fail(kv.second, path, "a parameter's name must not be empty or hold commas, quotes or line breaks");
     const YAML::Node& p = kv.second;
     r.requireMap(p, path);
@@ -203,9 +219,15 @@ SweepSpec readSweepSpec(const YamlReader& r, const YAML::Node& n, const std::str
     else if (!p["identification"]) r.fail(p, path, "needs a path (the field it sets, e.g. controller.stiffness[0])");
     if ((p["method"] || p["scale"]) && !p["identification"]) r.fail(p, path, "method and scale go with identification");
     param.distribution = readDistribution(r, p, path, base_dir, param);
-    for (const std::vector<std::string>& column : param.paths)
-      for (const std::string& target : column)
-      if (tokens(target).empty()) r.fail(p["path"] ? p["path"] : p, path + ".path", "'" + target + "' is not a path like controller.stiffness[0]");
+    for (std::vector<std::string>& column : param.paths)
+      for (std::string& target : column) {
+        const std::vector<PathToken> t = tokens(target);
+        if (t.empty() || t.front().index >= 0)
+          r.fail(p["path"] ? p["path"] : p, path + ".path", "'" + target + "' is not a path like controller.stiffness[0]");
+        if (t.front().key == "sweep" || t.front().key == "variants" || t.front().key == "name")
+          r.fail(p["path"] ? p["path"] : p, path + ".path", "'" + target + "': a sweep sets fields of the scenario, not of '" + t.front().key + "'");
+        target = canonical(t);
+      }
     spec.parameters.push_back(std::move(param));
   }
   // The columns must be unique and every field set once.

@@ -18,7 +18,7 @@ namespace omniwbc {
 struct SweepStudy::Impl {
   detail::YamlReader yaml;
   std::unique_ptr<detail::ScenarioTreeReader> reader;
-  YAML::Node root;  // the file without its sweep section
+  std::string text;  // the file: parsed again for each run (a clone would lose the line:col of its errors)
   SweepSpec spec;
   std::string name, fingerprint;
   Scenario nominal;
@@ -29,8 +29,11 @@ struct SweepStudy::Impl {
   }
 
   /// The scenario with `values` (one per column) written into a copy of the tree.
+  bool seed_swept = false;  // a parameter sets sensors.seed: the run's seed does not replace it
+
   Scenario build(const std::vector<double>& values, const std::string& label) const {
-    YAML::Node tree = YAML::Clone(root);
+    YAML::Node tree = yaml.parse(text);
+    tree.remove("sweep");
     const std::vector<std::vector<std::string>> paths = spec.paths();
     const std::vector<std::string> cols = spec.columns();
     for (std::size_t i = 0; i < paths.size(); ++i)
@@ -81,10 +84,20 @@ SweepStudy SweepStudy::fromYaml(const std::string& text, const std::string& sour
   impl->spec = detail::readSweepSpec(r, sweep, base_dir);
   impl->name = std::filesystem::path(source_name).stem().string();
   if (root["name"]) impl->name = r.text(root["name"], "name");
-  impl->fingerprint = fnv1a(text);
-  impl->root = YAML::Clone(root);
-  impl->root.remove("sweep");
-  impl->nominal = impl->reader->read(impl->root, impl->name, "");
+  impl->text = text;
+  impl->nominal = impl->reader->read(root, impl->name, "");
+  // The fingerprint: the file, the robot file and every identification file it reads.
+  std::string all = text;
+  if (!impl->nominal.robot_path.empty()) all += detail::readTextFile(impl->nominal.robot_path, "robot file");
+  for (const char* key : {"identification"})
+    for (const auto& kv : sweep["parameters"])
+      if (kv.second.IsMap() && kv.second[key]) {
+        const std::filesystem::path fp(kv.second[key].as<std::string>());
+        all += detail::readTextFile(fp.is_absolute() ? fp.string() : (std::filesystem::path(base_dir) / fp).string(), "identification file");
+      }
+  impl->fingerprint = fnv1a(all);
+  for (const std::vector<std::string>& column : impl->spec.paths())
+    for (const std::string& f : column) impl->seed_swept = impl->seed_swept || f == "sensors.seed";
   // Run 0, and each parameter at its ends with the others as in run 0: a
   // study whose range the reader refuses fails here, not in the middle.
   const SweepRun first = drawRun(impl->spec, 0);
@@ -120,7 +133,8 @@ const Scenario& SweepStudy::nominal() const { return impl_->nominal; }
 Scenario SweepStudy::scenarioFor(const SweepRun& run) const {
   std::lock_guard<std::mutex> lock(impl_->mutex);
   Scenario s = impl_->build(run.values, fmt::format("run {}", run.index));
-  s.sensors.seed = static_cast<unsigned>(run.seed >> 33) | 1u;  // each run its own noise, fixed by the run
+  // Each draw its own sensor noise, fixed by the run's seed (32 bits of it), unless swept.
+  if (!impl_->seed_swept) s.sensors.seed = static_cast<unsigned>((run.seed >> 32) ^ (run.seed & 0xffffffffULL));
   return s;
 }
 

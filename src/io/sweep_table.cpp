@@ -1,6 +1,7 @@
 // runs.csv of a sweep (docs/sweeps.md).
 #include "omniwbc/io/sweep_table.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -69,21 +70,38 @@ std::vector<std::string> csvFields(const std::string& line) {
   return f;
 }
 
-SweepTable readSweepTable(const std::string& path) {
-  std::ifstream in(path);
+SweepTable readSweepTable(const std::string& path, std::string* unfinished) {
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(path, "cannot open the sweep's runs.csv");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string all = buffer.str();
+  std::vector<std::string> lines;
+  std::size_t at = 0;
+  while (at < all.size()) {
+    const std::size_t nl = all.find('\n', at);
+    lines.push_back(all.substr(at, nl == std::string::npos ? std::string::npos : nl - at));
+    at = nl == std::string::npos ? all.size() : nl + 1;
+  }
+  const bool cut = !all.empty() && all.back() != '\n';  // the last line has no end
   SweepTable t;
-  std::string line;
-  if (!std::getline(in, t.header) || t.header.rfind("index,seed", 0) != 0)
+  if (lines.empty() || lines[0].rfind("index,seed", 0) != 0)
     throw Error(path, "line 1: not a sweep's runs.csv (the header must start with index,seed)");
+  t.header = lines[0];
   const std::size_t width = csvFields(t.header).size();
   std::map<long, int> line_of;
-  int n = 1;
-  while (std::getline(in, line)) {
-    ++n;
+  for (std::size_t k = 1; k < lines.size(); ++k) {
+    const int n = static_cast<int>(k) + 1;
+    const std::string& line = lines[k];
     if (line.empty()) continue;
     const std::vector<std::string> f = csvFields(line);
-    if (f.size() != width)
+    const bool open_quote = std::count(line.begin(), line.end(), '"') % 2 != 0;
+    const bool last = k + 1 == lines.size();
+    if (unfinished && last && (cut || open_quote || f.size() != width)) {
+      *unfinished = fmt::format("line {} was cut short (a run stopped while writing it): dropped, its run runs again", n);
+      break;
+    }
+    if (f.size() != width || open_quote)
       throw Error(path, fmt::format("line {}: {} fields, the header has {} (a truncated row?)", n, f.size(), width));
     long index = -1;
     try {

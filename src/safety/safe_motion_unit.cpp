@@ -145,6 +145,15 @@ Status checkRequest(const Model& model, std::size_t n_pois, const SafetyRequest&
   // A non-finite measured rate is a sensor fault: stop (never the prediction alone).
   if (!req.measured_rates.allFinite()) return Status::NonFinite;
   if (std::isinf(req.time_rate)) return Status::NonFinite;
+  // Finite but absurd: no robot moves at 1e155 m/s, no person stands 1e300 m away;
+  // such numbers overflow the speeds and masses below (docs/safety.md, "Bad requests").
+  constexpr double kMaxRate = 1e3, kMaxPosition = 1e6;  // m/s or rad/s; m
+  auto beyond = [](const auto& v, double bound) { return v.size() > 0 && v.cwiseAbs().maxCoeff() > bound; };
+  if (beyond(req.twist, kMaxRate) || beyond(req.measured_rates, kMaxRate) ||
+      (req.base_rates.allFinite() && beyond(req.base_rates, kMaxRate)) || beyond(req.q, kMaxPosition) ||
+      beyond(req.humans, kMaxPosition) ||
+      req.time_rate > kMaxRate)
+    return Status::OutOfRange;
   if (model.n_base == 0 && req.moving != Bodies::Arm) return Status::InvalidSize;
   return Status::Ok;
 }
@@ -344,6 +353,10 @@ Status SafeMotionUnit::evaluate(const SafetyRequest& req, SafetyResponse& res) n
     if (!moves) continue;
     if (Status s = poiDirectionAndMass(model_, data_, cfg_, ws, p, J_, r); s != Status::Ok) return fail(s);
     poiScaling(cfg_, *curve_of_[i], p, rate_divisor, r);
+    // An active POI must have a finite mass, speed and scaling, or nothing is "safe".
+    if (r.active && !(std::isfinite(r.reflected_mass) && std::isfinite(r.v_u) && std::isfinite(r.v_safe) &&
+                      r.scaling >= 0.0 && r.scaling <= 1.0))
+      return fail(Status::NonFinite);
     if (measured && r.active && r.v_safe > 0 && std::isfinite(r.v_safe))
       worst_measured = std::max(worst_measured, r.v_measured * rate_divisor / r.v_safe);
     if (r.scaling < s_min) {

@@ -47,8 +47,8 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
     // changes little, and this saves a second CRBA per step).
     if (!have_M_)
       if (Status s = crba(model_, data_, q_); s != Status::Ok) return s;
-    tau_applied_.head(nb).noalias() =
-        data_.M.topLeftCorner(nb, nb) * ((v_cmd.head(nb) - qd_.head(nb)) / cfg_.base_time_constant);
+    tau_applied_.head(nb).noalias() = cfg_.base_gain_scale.head(nb).asDiagonal() * data_.M.topLeftCorner(nb, nb) *
+                                      ((v_cmd.head(nb) - qd_.head(nb)) / cfg_.base_time_constant);
   }
   if (nb > 0 && cfg_.base_drive == BaseDrive::Locked) {
     // M_a qdd_a = tau_a + tau_ext,a - b_a with qd_v = qdd_v = 0.

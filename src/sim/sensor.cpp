@@ -30,8 +30,8 @@ void Sensor::measure(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   const Eigen::VectorXd& qd_old = qd_line_[head_];
   for (Eigen::Index i = 0; i < q.size(); ++i) {
     double a = q_old[i], b = qd_old[i];
-    if (cfg_.noise_q > 0) a += cfg_.noise_q * normal_(rng_);
-    if (cfg_.noise_qd > 0) b += cfg_.noise_qd * normal_(rng_);
+    if (cfg_.noise_q > 0) a += cfg_.noise_q * rng_.normal();
+    if (cfg_.noise_qd > 0) b += cfg_.noise_qd * rng_.normal();
     q_meas_[i] = quantise(a, cfg_.quantum_q);
     qd_meas_[i] = cfg_.differentiate_qd ? (q_meas_[i] - q_prev_[i]) / dt_ : quantise(b, cfg_.quantum_qd);
     q_prev_[i] = q_meas_[i];

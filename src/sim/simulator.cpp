@@ -15,9 +15,16 @@
 namespace omniwbc {
 namespace {
 
-PlantConfig plantOf(const Scenario& s) {
+/// The plant's settings; with a model error, the base loop keeps the gain it was
+/// tuned with on the controller's model (diag M_vv nominal / true at the start).
+PlantConfig plantOf(const Scenario& s, const Model& nominal, const Model& truth) {
   PlantConfig p = s.plant;
   if (s.controller.mode == Bodies::Arm && p.base_drive == BaseDrive::Velocity) p.base_drive = BaseDrive::Locked;
+  if (&nominal != &truth && nominal.n_base > 0 && s.q0.size() == nominal.nv) {
+    Data dn(nominal), dt(truth);
+    if (crba(nominal, dn, s.q0) == Status::Ok && crba(truth, dt, s.q0) == Status::Ok)
+      for (int i = 0; i < 3; ++i) p.base_gain_scale[i] = dn.M(i, i) / dt.M(i, i);
+  }
   return p;
 }
 
@@ -26,8 +33,9 @@ ModelPtr plantModel(const ModelPtr& model, const Scenario& s) {
   return s.model_error.any() ? shareModel(trueModel(*model, s.model_error)) : model;
 }
 
-std::unique_ptr<Engine> makeEngine(const ModelPtr& model, const Scenario& s, const EngineFactory& factory) {
-  return factory ? factory(model, s) : std::make_unique<BuiltinEngine>(model, plantOf(s));
+std::unique_ptr<Engine> makeEngine(const ModelPtr& nominal, const ModelPtr& model, const Scenario& s,
+                                   const EngineFactory& factory) {
+  return factory ? factory(model, s) : std::make_unique<BuiltinEngine>(model, plantOf(s, *nominal, *model));
 }
 
 std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
@@ -71,7 +79,7 @@ Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
 
 Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine)
     : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
-      engine_(makeEngine(plantModel(owner_, scenario), scenario, engine)),
+      engine_(makeEngine(owner_, plantModel(owner_, scenario), scenario, engine)),
       wrenches_(scenario.disturbances.size()),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {

@@ -2,7 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
+
+#include <cstdio>
+#include <cstdlib>
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/core/text.hpp"
@@ -36,18 +40,26 @@ double truncatedNormal(SweepRandom& rng, double mean, double sd, double lo, doub
   return std::clamp(mean + sd * 0.5 * (x0 + x1), lo, hi);
 }
 
+/// k * quantum, with the product's rounding noise removed (0.1 * 3 is 0.3, not 0.30000000000000004).
+double multiple(long k, double quantum) {
+  const double v = static_cast<double>(k) * quantum;
+  char text[40];
+  std::snprintf(text, sizeof text, "%.15g", v);
+  return v == 0.0 ? 0.0 : std::strtod(text, nullptr);
+}
+
+/// The nearest multiple of the quantum; within [low, high] for the bounded kinds.
 double quantize(double x, const SweepDistribution& d) {
   if (d.quantum <= 0) return x;
-  double v = std::round(x / d.quantum) * d.quantum;
-  const bool bounded = d.kind == SweepDistribution::Kind::Uniform || d.kind == SweepDistribution::Kind::TruncatedNormal;
-  if (bounded) {
-    if (v > d.high) v -= d.quantum;
-    if (v < d.low) v += d.quantum;
-  }
-  return v;
+  long k = std::lround(x / d.quantum);
+  if (d.kind == SweepDistribution::Kind::TruncatedNormal) k = std::clamp(k, quantumLow(d), quantumHigh(d));
+  return multiple(k, d.quantum);
 }
 
 }  // namespace
+
+long quantumLow(const SweepDistribution& d) { return static_cast<long>(std::ceil(d.low / d.quantum - 1e-9)); }
+long quantumHigh(const SweepDistribution& d) { return static_cast<long>(std::floor(d.high / d.quantum + 1e-9)); }
 
 SweepRandom::SweepRandom(std::uint64_t seed) {
   for (std::uint64_t& s : s_) s = splitmix64(seed);
@@ -82,10 +94,15 @@ double SweepRandom::normal() {
 }
 
 long SweepSpec::gridSize() const {
-  long g = 1;
+  double g = 1;  // in double: a product past 2^63 is caught, not wrapped
   for (const SweepParameter& p : parameters)
-    if (p.distribution.kind == SweepDistribution::Kind::Values) g *= static_cast<long>(p.distribution.values.size());
-  return g;
+    if (p.distribution.kind == SweepDistribution::Kind::Values) g *= static_cast<double>(p.distribution.values.size());
+  return g > 9e18 ? std::numeric_limits<long>::max() : static_cast<long>(g);
+}
+
+long SweepSpec::runs() const {
+  const double r = static_cast<double>(gridSize()) * static_cast<double>(samples);
+  return r > 9e18 ? std::numeric_limits<long>::max() : gridSize() * samples;
 }
 
 std::vector<std::string> SweepSpec::columns() const {
@@ -106,7 +123,10 @@ SweepRun drawRun(const SweepSpec& spec, long index) {
     throw Error("sweep", cat("run ", index, " does not exist (the study has runs 0 to ", runs - 1, ")"));
   SweepRun run;
   run.index = index;
-  std::uint64_t mix = spec.seed ^ (0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(index + 1));
+  // Common random numbers: draw k of every grid point uses the same stream (seeded
+  // by seed and k), so grid points differ only by their grid values.
+  const long draw = index % spec.samples;
+  std::uint64_t mix = spec.seed ^ (0xD1B54A32D192ED03ULL * static_cast<std::uint64_t>(draw + 1));
   run.seed = splitmix64(mix);
   SweepRandom rng(run.seed);
   long grid = index / spec.samples;  // mixed radix over the Values parameters, first parameter slowest
@@ -124,7 +144,14 @@ SweepRun drawRun(const SweepSpec& spec, long index) {
     switch (d.kind) {
       case Kind::Fixed: run.values.push_back(d.value); break;
       case Kind::Values: run.values.push_back(d.values[static_cast<std::size_t>(digit[i])]); break;
-      case Kind::Uniform: run.values.push_back(quantize(d.low + (d.high - d.low) * rng.uniform(), d)); break;
+      case Kind::Uniform:
+        if (d.quantum > 0) {  // each multiple in [low, high] equally likely (rounding would halve the ends)
+          const long lo = quantumLow(d), n = quantumHigh(d) - lo + 1;
+          run.values.push_back(multiple(lo + std::min(n - 1, static_cast<long>(rng.uniform() * static_cast<double>(n))), d.quantum));
+        } else {
+          run.values.push_back(d.low + (d.high - d.low) * rng.uniform());
+        }
+        break;
       case Kind::Normal: run.values.push_back(quantize(d.mean + d.stddev * rng.normal(), d)); break;
       case Kind::TruncatedNormal:
         run.values.push_back(quantize(truncatedNormal(rng, d.mean, d.stddev, d.low, d.high), d));

@@ -4,6 +4,7 @@
 #include <exception>
 #include <limits>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "omniwbc/core/error.hpp"
@@ -30,7 +31,8 @@ const std::vector<std::string>& sweepMetricNames() {
       "rms_position_error_m", "max_orientation_error_rad", "overshoot_ratio", "settling_time_s", "oscillations",
       "max_abs_joint_torque_nm", "final_speed", "base_travel_m", "base_velocity_tracking_rms",
       "max_posture_deviation_rad", "disturbance_deflection_m", "min_safety_scaling", "min_time_rate",
-      "max_poi_actual_ratio", "safety_violation_steps", "safe_output_cycles", "velocity_clips", "end_time_s"};
+      "max_poi_actual_ratio", "safety_violation_steps", "time_within_threshold_s", "safe_output_cycles",
+      "velocity_clips", "end_time_s"};
   return names;
 }
 
@@ -60,6 +62,7 @@ SweepOutcome sweepOutcome(const SweepRun& run, const SimResult& r, const SimMetr
                safety ? m.min_time_rate : nan,
                safety ? m.max_poi_actual_ratio : nan,
                safety ? static_cast<double>(m.safety_violation_steps) : nan,
+               safety ? m.time_within_threshold_s : nan,
                static_cast<double>(r.safe_output_cycles),
                static_cast<double>(r.velocity_clips),
                r.end_time};
@@ -119,6 +122,7 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
         const SimResult result = sim->run();
         const SimMetrics metrics = computeMetrics(*sim, result);
         const SweepOutcome o = sweepOutcome(run, result, metrics, spec.tolerance, scenario.safety.enabled);
+        if (cb.after_run) cb.after_run(o, *sim);
         std::lock_guard<std::mutex> g(lock);
         cb.finished(o, sim.get());
         ++done;
@@ -131,7 +135,11 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
   };
   std::vector<std::thread> threads;
   const int n = std::min<int>(opt.jobs, static_cast<int>(std::max<std::size_t>(1, indices.size())));
-  for (int i = 1; i < n; ++i) threads.emplace_back(worker);
+  try {
+    for (int i = 1; i < n; ++i) threads.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // Fewer threads than asked (the system refused one): the ones started do the work.
+  }
   worker();
   for (std::thread& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);

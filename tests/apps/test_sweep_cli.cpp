@@ -120,6 +120,56 @@ TEST(SweepCli, InterruptKeepsFinishedRowsAndResumeCompletesThem) {
   EXPECT_NE(other.err.find("fingerprint"), std::string::npos) << other.err;
 }
 
+TEST(SweepCli, ARowCutShortByAKillIsRunAgainOnResume) {
+  const std::string dir = freshDir("sweep_cut");
+  ASSERT_EQ(run("sweep " + kStudy + " --out " + dir + "/full --jobs 2 --quiet --no-report").status, 0);
+  ASSERT_EQ(run("sweep " + kStudy + " --out " + dir + "/cut --jobs 2 --quiet --no-report").status, 0);
+  const std::string full = text(fs::path(dir) / "full/runs.csv");
+  // The file as a kill mid-write leaves it: the last row cut in its middle, no line break.
+  for (const std::size_t keep : {full.size() - 40, full.size() - 1}) {
+    { std::ofstream(fs::path(dir) / "cut/runs.csv", std::ios::trunc) << full.substr(0, keep); }
+    const CliResult r = run("sweep " + kStudy + " --out " + dir + "/cut --jobs 2 --resume --no-report");
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_NE(r.err.find("cut short"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("1 to run"), std::string::npos) << r.err;
+    EXPECT_EQ(text(fs::path(dir) / "cut/runs.csv"), full);
+  }
+  // A row cut in the middle of the file is an error, not silently kept.
+  std::string broken = full;
+  broken.erase(full.find('\n', full.find('\n') + 1) - 5, 5);
+  { std::ofstream(fs::path(dir) / "cut/runs.csv", std::ios::trunc) << broken; }
+  const CliResult r = run("sweep " + kStudy + " --out " + dir + "/cut --resume --quiet --no-report");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("line 2"), std::string::npos) << r.err;
+}
+
+TEST(SweepCli, BadFoldersAndIndicesAreUsageErrors) {
+  const std::string dir = freshDir("sweep_bad");
+  ASSERT_EQ(run("sweep " + kStudy + " --out " + dir + "/s --shard 0/2 --jobs 1 --quiet").status, 0);
+  // A sweep.json edited to shard 0/0 (once a division by zero).
+  std::string meta = text(fs::path(dir) / "s/sweep.json");
+  const std::size_t at = meta.find("\"shard\"");
+  ASSERT_NE(at, std::string::npos);
+  meta.replace(at, meta.find(']', at) - at + 1, "\"shard\": [0, 0]");
+  { std::ofstream(fs::path(dir) / "s/sweep.json", std::ios::trunc) << meta; }
+  const CliResult z = run("sweep merge " + dir + "/s --out " + dir + "/m");
+  EXPECT_EQ(z.status, 2) << z.err;
+  EXPECT_NE(z.err.find("does not exist"), std::string::npos) << z.err;
+  { std::ofstream(dir + "/afile") << "x"; }
+  const CliResult f = run("sweep " + kStudy + " --out " + dir + "/afile --quiet");
+  EXPECT_EQ(f.status, 2) << f.err;
+  EXPECT_EQ(run("sweep report " + dir + "/nothing").status, 2);
+  const CliResult neg = run("sim " + kStudy + " --run -3 --out " + dir + "/r --quiet --no-plots");
+  EXPECT_EQ(neg.status, 2) << neg.err;
+  // A study none of whose runs can start (the log would pass 2 GiB) is refused before it runs.
+  std::string study = text(kStudy);
+  study.replace(study.find("duration: 1.5"), 13, "duration: 10000");
+  { std::ofstream(dir + "/long.yaml") << study; }
+  const CliResult l = run("sweep " + dir + "/long.yaml --out " + dir + "/l --quiet");
+  EXPECT_EQ(l.status, 2) << l.err;
+  EXPECT_NE(l.err.find("run 0 cannot start"), std::string::npos) << l.err;
+}
+
 TEST(SweepCli, ReplayingARunGivesItsRowsMetrics) {
   const std::string dir = freshDir("sweep_replay");
   ASSERT_EQ(run("sweep " + kStudy + " --out " + dir + "/s --jobs 2 --quiet --no-plots").status, 0);

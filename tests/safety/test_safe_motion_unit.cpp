@@ -4,6 +4,8 @@
 // the simulated scenarios of thesis 5.3 and of the whole body.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 
 #include "omniwbc/io/safety_files.hpp"
@@ -316,6 +318,58 @@ TEST(SafeMotionUnit, NoSmuRowAndBadInput) {
   SafetyCurveSet only;
   only.add(SafetyCurve::iso(BodyRegion::Hand));
   EXPECT_THROW(SafeMotionUnit(shareModel(m), {m.points_of_interest[0]}, only), Error);  // no chest curve
+}
+
+TEST(SafeMotionUnit, AbsurdRequestsStopAndNoAnswerIsSafeWithoutFiniteMasses) {
+  // Issue 17: a twist of 1e155 m/s gave s = 1 and "safe" with null reflected masses.
+  Unit u;
+  u.personAt(0.5, 0.0);
+  for (const double big : {1e155, 1e4}) {
+    u.req.twist << big, 0, 0, 0, 0, 0;
+    EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::OutOfRange) << big;
+    EXPECT_EQ(u.res.scaling, 0.0);
+    EXPECT_TRUE(u.res.safe_twist.isZero(0.0));
+  }
+  u.req.twist << 0.5, 0, 0, 0, 0, 0;
+  u.personAt(1e300, 0.0);
+  EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::OutOfRange);
+  u.personAt(0.5, 0.0);
+  u.req.measured_rates = Eigen::VectorXd::Constant(u.model.nv, 1e200);
+  EXPECT_EQ(u.smu->evaluate(u.req, u.res), Status::OutOfRange);
+  u.req.measured_rates.resize(0);
+  // Fuzzed requests, magnitudes from 1e-3 to 1e300: the answer is a stop with a
+  // status, or s in [0, 1] with every active POI's mass, speed and limit finite
+  // and every POI within the threshold at most at its safe speed.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> expo(-3, 300), sign(-1, 1), unit(0, 1);
+  auto value = [&] { return (sign(rng) < 0 ? -1 : 1) * std::pow(10.0, unit(rng) < 0.8 ? expo(rng) / 100 : expo(rng)); };
+  int stops = 0, answers = 0;
+  for (int k = 0; k < 20000; ++k) {
+    u.smu->reset();
+    u.req.q = ready(u.model);
+    for (int j = 0; j < 6; ++j) u.req.twist[j] = unit(rng) < 0.5 ? value() : 0.0;
+    if (unit(rng) < 0.3) u.req.q[static_cast<Eigen::Index>(rng() % u.model.nv)] = value();
+    u.personAt(value(), value());
+    const Status st = u.smu->evaluate(u.req, u.res);
+    if (st != Status::Ok) {
+      ++stops;
+      ASSERT_EQ(u.res.scaling, 0.0) << k;
+      ASSERT_TRUE(u.res.safe_twist.isZero(0.0)) << k;
+      continue;
+    }
+    ++answers;
+    ASSERT_GE(u.res.scaling, 0.0) << k;
+    ASSERT_LE(u.res.scaling, 1.0) << k;
+    ASSERT_TRUE(u.res.safe_twist.allFinite()) << k;
+    for (const PoiReport& r : u.res.pois) {
+      if (!r.active || r.row == SmuRow::VehiclePoiArmMoves) continue;
+      ASSERT_TRUE(std::isfinite(r.reflected_mass) && r.reflected_mass > 0) << k;
+      ASSERT_TRUE(std::isfinite(r.v_u) && std::isfinite(r.v_safe)) << k;
+      if (r.within_threshold) ASSERT_LE(u.res.scaling * r.v_u, r.v_safe * (1 + 1e-9) + 1e-12) << k;
+    }
+  }
+  EXPECT_GT(stops, 1000);
+  EXPECT_GT(answers, 1000);
 }
 
 TEST(SafeMotionUnit, EvaluateIsAllocationFree) {

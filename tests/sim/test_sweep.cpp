@@ -161,7 +161,9 @@ TEST(SweepGrid, EveryCombinationAppearsSamplesTimes) {
   }
   EXPECT_EQ(count.size(), 6u);
   for (const auto& [k, n] : count) EXPECT_EQ(n, 3) << k.first << " " << k.second;
-  EXPECT_EQ(us.size(), 18u);  // each run draws its own
+  // Common random numbers: draw k is the same at every grid point, so grid points differ by their grid values alone.
+  EXPECT_EQ(us.size(), 3u);
+  for (long i = 0; i + 3 < s.runs(); ++i) EXPECT_EQ(drawRun(s, i).values[1], drawRun(s, i % 3).values[1]) << i;
   EXPECT_THROW(drawRun(s, 18), Error);
   EXPECT_THROW(drawRun(s, -1), Error);
 }
@@ -266,7 +268,7 @@ TEST(SweepStudyFile, EachRunGetsItsValuesAtTheirPaths) {
     EXPECT_DOUBLE_EQ(s.model_error.payload_mass, run.values[1]);
     EXPECT_EQ(s.model_error.payload_frame, s.model->tool_frame);
     EXPECT_NEAR(s.sensors.delay, run.values[2], 1e-15);
-    EXPECT_EQ(s.sensors.seed, static_cast<unsigned>(run.seed >> 33) | 1u);
+    EXPECT_EQ(s.sensors.seed, static_cast<unsigned>((run.seed >> 32) ^ (run.seed & 0xffffffffULL)));
   }
   // The nominal scenario is the file without its sweep.
   EXPECT_EQ(study.nominal().model_error.payload_mass, 0.0);
@@ -311,6 +313,70 @@ TEST(SweepStudyFile, BadSectionsAreRefusedWithTheField) {
   EXPECT_NE(studyError("duration: 1\n").find("no sweep section"), std::string::npos);
 }
 
+TEST(SweepStudyFile, ErrorsKeepTheirLineAndColumn) {
+  // Each run's tree is parsed from the text (a clone loses the marks): the error names line 6.
+  const std::string e = studyError(replaced(kStudy, "mode: arm", "mode: armm"));
+  EXPECT_NE(e.find("study.yaml:6:"), std::string::npos) << e;
+}
+
+TEST(SweepStudyFile, PathsAreCheckedAndComparedAsFields) {
+  const std::string dup = studyError(replaced(kStudy, "\"controller.stiffness[1]\"]", "\"controller.stiffness[02]\"]"));
+  EXPECT_NE(dup.find("set twice"), std::string::npos) << dup;  // [02] is [2]
+  for (const char* bad : {"sweep.samples", "variants[0]", "a[0]b", "a]", "a.[0]"}) {
+    const std::string e = studyError(replaced(kStudy, "path: plant.payload.mass", std::string("path: \"") + bad + "\""));
+    EXPECT_FALSE(e.empty()) << bad;
+  }
+}
+
+TEST(SweepDistributions, QuantumMultiplesAreEquallyLikelyAndExact) {
+  SweepDistribution d;
+  d.kind = SweepDistribution::Kind::Uniform;
+  d.low = 1000;
+  d.high = 1005;
+  d.quantum = 1;
+  std::map<double, int> n;
+  for (const double x : draws(oneParameter(d, 6000))) ++n[x];
+  ASSERT_EQ(n.size(), 6u);
+  for (const auto& [x, c] : n) EXPECT_NEAR(c, 1000, 4 * std::sqrt(1000.0 * 5 / 6)) << x;  // the ends too
+  d.low = 0;
+  d.high = 0.3;
+  d.quantum = 0.1;
+  std::set<double> v;
+  for (const double x : draws(oneParameter(d, 400))) v.insert(x);
+  EXPECT_EQ(v, (std::set<double>{0.0, 0.1, 0.2, 0.3}));  // 0.3, not 0.30000000000000004
+  // A truncated normal's draws stay multiples within [min, max].
+  SweepDistribution t;
+  t.kind = SweepDistribution::Kind::TruncatedNormal;
+  t.mean = 450;
+  t.stddev = 100;
+  t.low = 405;
+  t.high = 495;
+  t.quantum = 10;
+  for (const double x : draws(oneParameter(t, 500))) {
+    EXPECT_GE(x, 410);
+    EXPECT_LE(x, 490);
+  }
+  EXPECT_NE(studyError(replaced(kStudy, "uniform: [0, 2]}", "truncated_normal: {mean: 450, std: 100, min: 410, max: 490}, quantum: 100}"))
+                .find("no multiple"),
+            std::string::npos);
+  EXPECT_NE(studyError(replaced(kStudy, "values: [500, 2000]", "values: [500, 2000], quantum: 10")).find("goes with"),
+            std::string::npos);
+}
+
+TEST(SweepGrid, AGridTooLargeToCountIsRefused) {
+  // 2^64 + 418 grid points once wrapped to 418 runs.
+  std::string big = kStudy;
+  std::string params;
+  for (const int n : {31, 673, 853, 5821, 11683, 15242}) {
+    params += "    g" + std::to_string(n) + ": {path: z.g" + std::to_string(n) + ", values: [";
+    for (int i = 0; i < n; ++i) params += (i ? ", " : "") + std::string("0.001");
+    params += "]}\n";
+  }
+  big = replaced(big, "    K: {", params + "    K: {");
+  const std::string e = studyError(big);
+  EXPECT_NE(e.find("more than the limit"), std::string::npos) << e.substr(0, 300);
+}
+
 TEST(SweepStudyFile, ASweepFileStillRunsAsItsNominalScenario) {
   // omniwbc sim on a study file runs the file as written (the sweep validated, not applied).
   const std::vector<Scenario> s = loadScenariosYaml(kStudy, "study.yaml", ".");
@@ -341,6 +407,29 @@ TEST(ModelError, TrueModelAddsThePayloadAndTheChassisError) {
   EXPECT_TRUE(b1.com.isApprox((b0.mass * b0.com + 2 * tool.placement.act(e.payload_point)) / (b0.mass + 2), 1e-12));
   e.chassis_mass = -1e4;
   EXPECT_THROW(trueModel(nominal, e), Error);
+}
+
+TEST(ModelError, TheBaseLoopIsTunedForTheNominalRobot) {
+  // A heavier chassis than the controller's model: the base's velocity loop,
+  // tuned on the model (gain M_nominal / T_b), gives the true robot a slower
+  // base (time constant T_b M_true / M_nominal), so the base tracks its command worse.
+  // The base alone moves 1 m along x in 2 s; its low-level loop follows the admittance's command.
+  std::string text = replaced(replaced(kStudy, "  mode: arm", "  mode: base"), "plant:\n  base_drive: locked\n",
+                              "trajectory:\n  segments:\n    - {offset: [1, 0, 0], law: quintic, duration: 2}\n");
+  std::vector<Scenario> s = loadScenariosYaml(text, "study.yaml", ".");
+  Scenario nominal = s[0];
+  nominal.duration = 3;
+  Scenario heavy = nominal;
+  heavy.model_error.chassis_mass = 2 * nominal.model->body_inertia[Model::kChassisBody].mass;
+  auto tracking = [](const Scenario& sc) {
+    Simulator sim(sc);
+    const SimResult r = sim.run();
+    EXPECT_TRUE(r.completed()) << r.message;
+    return computeMetrics(sim, r).base_velocity_tracking_rms;
+  };
+  const double a = tracking(nominal), b = tracking(heavy);
+  EXPECT_GT(a, 0.0);
+  EXPECT_GT(b, 1.3 * a) << "nominal " << a << ", heavy " << b;
 }
 
 TEST(ModelError, AnUnknownPayloadSagsTheToolByMgOverK) {

@@ -28,7 +28,8 @@ const std::vector<std::pair<std::string, std::string>>& keyMetrics() {
   static const std::vector<std::pair<std::string, std::string>> k = {
       {"max_position_error_m", "m"},      {"final_position_error_m", "m"},   {"disturbance_deflection_m", "m"},
       {"max_orientation_error_rad", "rad"}, {"max_abs_joint_torque_nm", "Nm"}, {"settling_time_s", "s"},
-      {"max_poi_actual_ratio", "-"},      {"safety_violation_steps", "steps"}, {"min_time_rate", "-"}};
+      {"max_poi_actual_ratio", "-"},      {"safety_violation_steps", "steps"}, {"time_within_threshold_s", "s"},
+      {"min_time_rate", "-"}};
   return k;
 }
 
@@ -80,7 +81,7 @@ void runGnuplot(const fs::path& dir, const std::string& script, const std::vecto
 
 }  // namespace
 
-SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
+SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots, std::ostream* warnings) {
   const fs::path dir(dir_name);
   std::ifstream meta_in(dir / "sweep.json");
   if (!meta_in) throw Error((dir / "sweep.json").string(), "missing (not a sweep folder?)");
@@ -130,7 +131,7 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
           y.push_back(v[r]);
         }
       const double rho = rankCorrelation(x, y);
-      if (std::abs(rho) > std::abs(m.rho) || m.influence.empty()) {
+      if (std::abs(rho) >= 0.1 && std::abs(rho) > std::abs(m.rho)) {  // below 0.1: no parameter explains it
         m.rho = rho;
         m.influence = p;
       }
@@ -150,16 +151,20 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
     const double ea = std::isfinite(max_err[a]) ? max_err[a] : INFINITY, eb = std::isfinite(max_err[b]) ? max_err[b] : INFINITY;
     return ea > eb;
   });
-  const std::string scenario = meta.value("scenario", "SCENARIO"), engine = meta.value("engine", "builtin");
-  for (std::size_t j = 0; j < std::min<std::size_t>(order.size(), 10); ++j) {
+  const std::string scenario = meta.value("scenario_absolute", meta.value("scenario", "SCENARIO"));
+  const std::string engine = meta.value("engine", "builtin");
+  for (std::size_t j = 0; j < order.size() && sum.worst.size() < 10; ++j) {
     const std::size_t r = order[j];
+    if (success[r] == 1.0) break;  // the worst runs are the failures (ordered first)
     SweepSummary::Worst w;
     w.index = index[r];
     w.end = ends[r] == "completed" ? (success[r] == 1.0 ? "success" : "out of tolerance") : ends[r];
     w.why = why[r];
     for (const std::string& p : params) w.values.emplace_back(p, pv[p][r]);
-    w.replay = fmt::format("omniwbc sim {} --run {}{} --out {}", shellQuoted(scenario), w.index,
-                           engine == "mujoco" ? " --engine mujoco" : "", shellQuoted((dir / fmt::format("replay_{}", w.index)).string()));
+    w.replay = ends[r] == "refused" ? std::string("(refused: the reader's message is in runs.csv)")
+                                    : fmt::format("omniwbc sim {} --run {}{} --out {}", shellQuoted(scenario), w.index,
+                                                  engine == "mujoco" ? " --engine mujoco" : "",
+                                                  shellQuoted((fs::absolute(dir) / fmt::format("replay_{}", w.index)).string()));
     sum.worst.push_back(w);
   }
 
@@ -228,6 +233,10 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
     }
     // A grid of two parameters (e.g. K_t x K_r): the success fraction at each grid point.
     const std::vector<std::string> grid = meta.value("grid_columns", std::vector<std::string>{});
+    bool positive = true;
+    if (grid.size() == 2)
+      for (const std::string& p : grid)
+        for (const double v : pv[p]) positive = positive && v > 0;
     if (grid.size() == 2) {
       std::map<std::pair<double, double>, std::pair<long, long>> cell;
       for (std::size_t r = 0; r < index.size(); ++r) {
@@ -241,16 +250,21 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
       writeFileAtomically((dir / "plots" / "map.dat").string(), map);
       figure("success_map.png", 700, 560);
       g += fmt::format(
-          "set title 'success fraction over {} x {}'\nset xlabel '{}'\nset ylabel '{}'\nset logscale xy\n"
+          "set title 'success fraction over {} x {}'\nset xlabel '{}'\nset ylabel '{}'\n{}"
           "set offsets graph 0.08, graph 0.08, graph 0.14, graph 0.08\n"
           "set palette defined (0 '#c0392b', 0.5 '#f1c40f', 1 '#27ae60')\nset cbrange [0:1]\nset cblabel 'success'\n"
           "plot 'plots/map.dat' using 1:2:3 with points pt 5 ps 4 lc palette notitle, "
           "'' using 1:2:(sprintf('%.0f%%', 100*$3)) with labels offset 0,1.6 notitle\nunset logscale xy\n",
-          grid[0], grid[1], grid[0], grid[1]);
+          grid[0], grid[1], grid[0], grid[1], positive ? "set logscale xy\n" : "");
     }
     g += "unset output\n";
-    runGnuplot(dir, g, outputs);
-    sum.plots = outputs;
+    try {
+      runGnuplot(dir, g, outputs);
+      sum.plots = outputs;
+    } catch (const Error& e) {  // the runs are done: a report without its pictures, and why
+      if (warnings) *warnings << "omniwbc sweep: the report has no plots: " << e.what() << "\n";
+      for (const std::string& out : outputs) fs::remove(dir / (out + ".tmp"));
+    }
   }
 
   // robustness.json and report.html.
@@ -280,11 +294,13 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots) {
       esc(meta.value("name", "")), esc(scenario), esc(engine), sum.runs, meta.value("grid", 0L), meta.value("samples", 0L),
       meta.value("seed", 0L));
   const json tol = meta.value("tolerance", json::object());
+  const bool safety = !mv.count("safety_violation_steps") ? false : true;
   h += fmt::format(
       "<h2>Success: {} of {} runs ({:.1f} %, 95 % interval {:.1f} to {:.1f} %)</h2><p>A success completes, is stable (at rest at "
-      "the end), ends within {} m and {} rad of the goal and has at most {} steps above a safe speed.</p><table><tr><th>end</th><th>runs</th></tr>",
+      "the end) and ends within {} m and {} rad of the goal{}.</p><table><tr><th>end</th><th>runs</th></tr>",
       sum.successes, sum.runs, 100 * sum.success_rate, 100 * sum.success_low, 100 * sum.success_high,
-      tol.value("final_position_m", 0.0), tol.value("final_orientation_rad", 0.0), tol.value("safety_violation_steps", 0L));
+      tol.value("final_position_m", 0.0), tol.value("final_orientation_rad", 0.0),
+      safety ? fmt::format(", with at most {} plant steps of a POI above its safe speed", tol.value("safety_violation_steps", 0L)) : "");
   for (const auto& [e, c] : sum.ends) h += fmt::format("<tr><td class=l>{}</td><td>{}</td></tr>", esc(e), c);
   h += "</table><h2>Metrics</h2><table><tr><th>metric</th><th>runs</th><th>min</th><th>median</th><th>95 %</th><th>max</th>"
        "<th>most influential parameter</th><th>rank correlation</th></tr>";
@@ -311,10 +327,10 @@ void printSweepSummary(std::ostream& os, const SweepSummary& s, const std::strin
   os << fmt::format("success: {} of {} runs ({:.1f} %, 95 % interval {:.1f} to {:.1f} %)\n", s.successes, s.runs,
                     100 * s.success_rate, 100 * s.success_low, 100 * s.success_high);
   for (const SweepSummary::Metric& m : s.metrics)
-    os << fmt::format("  {:<28} median {:<11.4g} 95 % {:<11.4g} max {:<11.4g} most influential: {} ({:+.2f})\n", m.name,
-                      m.median, m.p95, m.max, m.influence, m.rho);
+    os << fmt::format("  {:<28} median {:<11.4g} 95 % {:<11.4g} max {:<11.4g} most influential: {}\n", m.name, m.median,
+                      m.p95, m.max, m.influence.empty() ? "none (|rho| < 0.1)" : fmt::format("{} ({:+.2f})", m.influence, m.rho));
   for (std::size_t i = 0; i < std::min<std::size_t>(s.worst.size(), 3); ++i)
-    if (s.worst[i].end != "success") os << fmt::format("  worst: run {} ({}): {}\n", s.worst[i].index, s.worst[i].end, s.worst[i].replay);
+    os << fmt::format("  worst: run {} ({}): {}\n", s.worst[i].index, s.worst[i].end, s.worst[i].replay);
   os << fmt::format("report: {}\n", (fs::absolute(dir) / "report.html").string());
 }
 

@@ -16,7 +16,7 @@ struct SweepSummary {
     std::string name;
     long count = 0;  ///< runs where it applies
     double min = 0, median = 0, p95 = 0, max = 0;
-    std::string influence;  ///< the parameter with the largest |rank correlation|
+    std::string influence;  ///< the parameter with the largest |rank correlation| (none below 0.1)
     double rho = 0;
   };
   std::vector<Metric> metrics;
@@ -31,8 +31,10 @@ struct SweepSummary {
 };
 
 /// Reads DIR/runs.csv and DIR/sweep.json; writes robustness.json, the plots
-/// (gnuplot, when `plots` and installed) and report.html. Throws omniwbc::Error.
-SweepSummary writeSweepReport(const std::string& dir, bool plots);
+/// (gnuplot, when `plots` and installed) and report.html. Throws omniwbc::Error
+/// (a missing or malformed folder); a gnuplot failure leaves the report without
+/// its plots and is described on `warnings` when given.
+SweepSummary writeSweepReport(const std::string& dir, bool plots, std::ostream* warnings = nullptr);
 void printSweepSummary(std::ostream& os, const SweepSummary& summary, const std::string& dir);
 
 }  // namespace omniwbc::report

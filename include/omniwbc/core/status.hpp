@@ -12,6 +12,7 @@ enum class [[nodiscard]] Status : std::uint8_t {
   Singular,           ///< a matrix that must be invertible is (numerically) singular
   NotAvailable,       ///< the robot lacks the feature (e.g. no mecanum wheels)
   NotUnitQuaternion,  ///< a quaternion whose norm is not 1 (within 1e-6)
+  OutOfRange,         ///< a finite value beyond any physical range (e.g. a twist of 1e155 m/s)
 };
 
 /// Human-readable name of a status, e.g. "non-finite value".

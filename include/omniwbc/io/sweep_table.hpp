@@ -22,8 +22,11 @@ struct SweepTable {
 };
 
 /// Reads a runs.csv; throws omniwbc::Error naming the file and line on a
-/// malformed row, and on a run index given twice (the line of each).
-SweepTable readSweepTable(const std::string& path);
+/// malformed row, and on a run index given twice (the line of each). With
+/// `unfinished` given, a last row cut short (no line break at its end, an
+/// open quote or too few fields: a run killed while writing) is dropped and
+/// described there instead (--resume runs it again).
+SweepTable readSweepTable(const std::string& path, std::string* unfinished = nullptr);
 /// The table's text: the header, then the rows by index.
 std::string sweepTableText(const SweepTable& table);
 

@@ -21,6 +21,10 @@ struct PlantConfig {
   bool torque_limits = true;        ///< clip arm torques to the model's tau_max
   bool velocity_limits = true;      ///< the arm drives saturate at the model's qd_max
   double divergence_speed = 100.0;  ///< |qd_i| above this (m/s or rad/s) counts as divergence
+  /// The velocity loop's gain per base axis relative to the simulated inertia: a
+  /// loop tuned for the controller's model drives a heavier true robot with
+  /// M_nominal / M_true of the force it needs (Simulator sets it from ModelError).
+  Eigen::Vector3d base_gain_scale = Eigen::Vector3d::Ones();
 };
 
 class Plant {

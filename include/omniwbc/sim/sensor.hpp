@@ -1,12 +1,12 @@
 #pragma once
 // What the controller measures: the true state delayed by whole plant steps,
 // plus white Gaussian noise, then quantised (SensorModel of the scenario).
-#include <random>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "omniwbc/sim/scenario.hpp"
+#include "omniwbc/sim/sweep.hpp"
 
 namespace omniwbc {
 
@@ -28,8 +28,7 @@ class Sensor {
   std::vector<Eigen::VectorXd> q_line_, qd_line_;
   Eigen::VectorXd q_meas_, qd_meas_, q_prev_;
   double dt_;
-  std::mt19937 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
+  SweepRandom rng_;  // the library's own generator: the same noise with every standard library
 };
 
 }  // namespace omniwbc

@@ -4,8 +4,9 @@
 //
 // A study is a grid (the product of every `values` list) times `samples`
 // random draws of the distributions. Run i is grid point i / samples, draw
-// i % samples; its values come from a random stream seeded by (seed, i)
-// alone, so any machine, shard or thread order gives the same run i.
+// i % samples; its values come from a random stream seeded by (seed, draw)
+// alone (the same draws at every grid point: common random numbers), so any
+// machine, shard or thread order gives the same run i.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -55,9 +56,10 @@ struct SweepSpec {
   std::uint64_t seed = 1;
   std::vector<SweepParameter> parameters;
   SweepTolerance tolerance;
+  std::string engine;        ///< "builtin", "mujoco" or "" (builtin): the default of omniwbc sweep --engine
   /// Grid points: the product of the sizes of every Values parameter.
   long gridSize() const;
-  long runs() const { return gridSize() * samples; }
+  long runs() const;
   /// Every column name, in order.
   std::vector<std::string> columns() const;
   std::vector<std::vector<std::string>> paths() const;
@@ -70,6 +72,10 @@ struct SweepRun {
   std::uint64_t seed = 0;
   std::vector<double> values;
 };
+
+/// The smallest and largest k with k * quantum in [low, high] (a bounded kind with a quantum).
+long quantumLow(const SweepDistribution& d);
+long quantumHigh(const SweepDistribution& d);
 
 /// Run `index` (0 <= index < spec.runs()); throws omniwbc::Error otherwise.
 SweepRun drawRun(const SweepSpec& spec, long index);

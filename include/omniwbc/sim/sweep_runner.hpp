@@ -30,6 +30,9 @@ struct SweepRunnerOptions {
 struct SweepCallbacks {
   std::function<Scenario(const SweepRun&)> scenario;
   std::function<void(const SweepOutcome&, const Simulator* sim)> finished;
+  /// Optional: called in the run's thread without the lock, before `finished`
+  /// (e.g. to write the run's log); may throw omniwbc::Error (the sweep stops).
+  std::function<void(const SweepOutcome&, const Simulator& sim)> after_run;
 };
 
 /// Runs `indices` of the spec on opt.jobs threads; returns how many finished.
