@@ -24,6 +24,7 @@ class Status:
     Singular: Status
     NotAvailable: Status
     NotUnitQuaternion: Status
+    OutOfRange: Status
 
 class Bodies:
     Base: Bodies
@@ -349,6 +350,11 @@ class SafetyConfig:
     max_rate_change: float
     reference_frame: int
     speed_margin: float
+    still_speed: float
+    measured_rate_floor: float
+    use_measured: bool
+    stop_ratio: float
+    release_ratio: float
     lookahead: float
 
 class SafetyRequest:
@@ -358,12 +364,19 @@ class SafetyRequest:
     moving: Bodies
     humans: Array
     base_rates: Array
+    measured_rates: Array
+    time_rate: float
 
 class PoiReport:
     row: SmuRow
     reflected_mass: float
     v_safe: float
     v_u: float
+    v_predicted: float
+    v_measured: float
+    measured_velocity: Array
+    lookahead: float
+    worst_case_direction: bool
     scaling: float
     distance: float
     active: bool
@@ -378,6 +391,7 @@ class SafetyResponse:
     scaling: float
     safe_twist: Array
     limiting_poi: int
+    protective_stop: bool
     pois: List[PoiReport]
 
 class SafeMotionUnit:

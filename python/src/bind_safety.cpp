@@ -108,6 +108,11 @@ void bindSafety(py::module_& m) {
       .def_readwrite("max_rate_change", &SafetyConfig::max_rate_change)
       .def_readwrite("reference_frame", &SafetyConfig::reference_frame)
       .def_readwrite("speed_margin", &SafetyConfig::speed_margin)
+      .def_readwrite("still_speed", &SafetyConfig::still_speed)
+      .def_readwrite("measured_rate_floor", &SafetyConfig::measured_rate_floor)
+      .def_readwrite("use_measured", &SafetyConfig::use_measured)
+      .def_readwrite("stop_ratio", &SafetyConfig::stop_ratio)
+      .def_readwrite("release_ratio", &SafetyConfig::release_ratio)
       .def_property_readonly("lookahead", &SafetyConfig::lookahead);
   py::class_<SafetyRequest>(m, "SafetyRequest")
       .def(py::init<>())
@@ -120,12 +125,20 @@ void bindSafety(py::module_& m) {
                         throw py::value_error("humans: expected shape (n, 3), got " + shapeText(h));
                       r.humans = matrix(h, h.shape(0), 3, "humans").transpose();
                     }, "positions of people in S, one per row (n x 3)")
-      .def_readwrite("base_rates", &SafetyRequest::base_rates);
+      .def_readwrite("base_rates", &SafetyRequest::base_rates)
+      .def_readwrite("measured_rates", &SafetyRequest::measured_rates,
+                     "nv measured joint rates (empty: none): the conservative bound of docs/safety.md")
+      .def_readwrite("time_rate", &SafetyRequest::time_rate, "the set point clock's present rate (NaN: unknown)");
   py::class_<PoiReport>(m, "PoiReport")
       .def_readonly("row", &PoiReport::row)
       .def_readonly("reflected_mass", &PoiReport::reflected_mass)
       .def_readonly("v_safe", &PoiReport::v_safe)
       .def_readonly("v_u", &PoiReport::v_u)
+      .def_readonly("v_predicted", &PoiReport::v_predicted)
+      .def_readonly("v_measured", &PoiReport::v_measured)
+      .def_readonly("measured_velocity", &PoiReport::measured_velocity)
+      .def_readonly("lookahead", &PoiReport::lookahead)
+      .def_readonly("worst_case_direction", &PoiReport::worst_case_direction)
       .def_readonly("scaling", &PoiReport::scaling)
       .def_readonly("distance", &PoiReport::distance)
       .def_readonly("active", &PoiReport::active)
@@ -139,6 +152,7 @@ void bindSafety(py::module_& m) {
       .def_readonly("scaling", &SafetyResponse::scaling)
       .def_readonly("safe_twist", &SafetyResponse::safe_twist)
       .def_readonly("limiting_poi", &SafetyResponse::limiting_poi)
+      .def_readonly("protective_stop", &SafetyResponse::protective_stop)
       .def_readonly("pois", &SafetyResponse::pois);
   py::class_<SafeMotionUnit>(m, "SafeMotionUnit", "The generalized Safe Motion Unit (Algorithm 1)")
       .def(py::init([](std::shared_ptr<Model> model, std::optional<std::vector<PointOfInterest>> pois,

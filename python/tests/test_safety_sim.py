@@ -45,6 +45,41 @@ def test_safety_unit_on_bad_input_stops_and_the_iso_curve():
         ow.SafetyCurve.iso("elbow")
 
 
+def test_safety_unit_measured_bound_and_protective_stop():
+    # The conservative bound from Python: a base corner predicted still but
+    # measured at 0.4 m/s (the base moved by the admittance), the clock already
+    # at the unit's s: above the curve, so the unit stops (protective stop).
+    m = ow.default_robot()
+    unit = ow.SafeMotionUnit(m)
+    names = [p.name for p in unit.pois]
+    corner = names.index("base_front_left")
+    req = ow.SafetyRequest()
+    q = np.zeros(m.nv)
+    q[3:] = [0, 0, 0, -2.3, 0, 2.4, 0]
+    req.q = q
+    req.moving = ow.Bodies.Whole
+    req.twist = np.zeros(6)
+    req.humans = np.array([[0.6, 0.0, 0.0]])
+    rates = np.zeros(m.nv)
+    rates[0] = 0.4
+    req.measured_rates = rates
+    req.time_rate = 0.5
+    r = unit.evaluate(req)
+    assert r.status == ow.Status.Ok
+    assert r.pois[corner].v_predicted == pytest.approx(0.0, abs=1e-12)
+    assert r.pois[corner].v_measured == pytest.approx(0.8, rel=1e-12)  # 0.4 m/s at half the nominal rate
+    assert r.pois[corner].v_u == pytest.approx(0.8, rel=1e-12)
+    # The clock already down to a crawl and the corner still far above its curve: the protective stop.
+    req.time_rate = 0.04
+    rates[0] = 2.0
+    req.measured_rates = rates
+    r2 = unit.evaluate(req)
+    assert r2.protective_stop and r2.scaling == 0.0
+    # Absurd input: a stop with its status.
+    req.twist = np.array([1e155, 0, 0, 0, 0, 0])
+    assert unit.evaluate(req).status == ow.Status.OutOfRange
+
+
 def test_identify_com_matches_the_cli():
     path = source("examples", "identification", "thesis_wheel_loads.yaml")
     ref = cli_json("identify", "com", "--data", path, "--json")

@@ -1,5 +1,6 @@
 // The Safe Motion Unit must limit the speeds the robot really reaches (issue 15,
-// item 4): every shipped safety scenario, each variant (base_follows_task on,
+// item 4): every shipped safety scenario (whole-body, base and arm mode; the
+// Panda and the UR5e), each variant (base_follows_task on,
 // the thesis' gains) and both engines, recounted here from the simulated true
 // state (the logged q and q-dot of the engine), not from the unit's prediction:
 // once a person is within the threshold of a POI, its achieved speed along u
@@ -115,7 +116,8 @@ std::vector<Scenario> variantsOf(const std::string& file) { return loadScenarios
 
 const char* const kSafetyScenarios[] = {"scenarios/safety/thesis_5_3_base_oscillation.yaml",
                                         "scenarios/safety/whole_body_pois.yaml",
-                                        "scenarios/safety/base_corner_approach.yaml"};
+                                        "scenarios/safety/base_corner_approach.yaml",
+                                        "scenarios/safety/arm_reach_person.yaml"};  // arm mode, Panda and UR5e
 
 /// What every run must show: it completed, a person did come within the
 /// threshold, and no POI exceeded its limit there (the recount, and the
@@ -206,7 +208,8 @@ TEST(SafetyScenariosAchieved, EveryShippedScenarioAndVariantStaysUnderTheCurvesO
                {"scenarios/safety/whole_body_pois.yaml", "base follows task", 15.5, 0.5},
                {"scenarios/safety/whole_body_pois.yaml", "thesis gains", 6.0, -1.0},  // the protective-stop case
                {"scenarios/safety/base_corner_approach.yaml", "base follows task", 6.0, 0.5},
-               {"scenarios/safety/base_corner_approach.yaml", "thesis gains", 6.0, 0.5}};
+               {"scenarios/safety/base_corner_approach.yaml", "thesis gains", 6.0, 0.5},
+               {"scenarios/safety/arm_reach_person.yaml", "", 7.0, 3.0}};  // arm mode, both robots
   for (const auto& c : cases)
     for (Scenario s : variantsOf(c.file)) {
       if (*c.variant && s.label() != c.variant) continue;

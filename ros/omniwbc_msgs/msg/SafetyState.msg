@@ -6,6 +6,7 @@ float64 scaling                      # s in [0, 1] sent on ~speed_scaling (0: ba
 float64 speed_limit                  # the hard cap sent on ~speed_limit: s while a person is within a limiting POI's threshold, else 1
 string status                        # the library's Status of the evaluation
 int32 limiting_poi                   # index of the most conservative active POI, -1 if none
+bool protective_stop                 # the measured speeds exceed the curves with the clock already slowed: s = 0 (docs/safety.md)
 uint32 persons                       # how many people were taken (fresh ones only)
 string[] poi_names
 float64[] reflected_mass             # kg, along u (eq. 2.83)

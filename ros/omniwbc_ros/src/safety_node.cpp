@@ -168,6 +168,7 @@ class SafetyNode {
     state_.header.frame_id = world_frame_;
     state_.scaling = scaling;
     state_.speed_limit = limit;
+    state_.protective_stop = response_.protective_stop;
     state_.status = toString(response_.status);
     state_.limiting_poi = response_.limiting_poi;
     state_.persons = static_cast<std::uint32_t>(request_.humans.cols());
