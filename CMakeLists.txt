@@ -62,6 +62,7 @@ add_library(omniwbc_core
   src/control/controller.cpp
   src/control/mode_switch.cpp
   src/estimation/momentum_observer.cpp
+  src/estimation/collision_detector.cpp
   src/safety/safety_curves.cpp
   src/safety/safe_motion_unit.cpp
   src/safety/safety_setup.cpp

@@ -34,8 +34,9 @@ omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
   identification/test_inertial_identification.cpp)
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
   control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp
-  control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp)
-omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp)
+  control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp
+  control/test_collision_detector.cpp)
+omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
 omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)

@@ -50,7 +50,24 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
   if (cfg_.shaping.enabled) Lambda_d_inv_ = cfg_.shaping.Lambda_d.llt().solve(Mat6::Identity());
   K_sqrt_ = symmetricSqrt(cfg_.impedance.K);
   tau_applied_ = Eigen::VectorXd::Zero(nv);
+  tau_measured_ = Eigen::VectorXd::Zero(nv);
   if (cfg_.observer.enabled) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
+  if (cfg_.observer.enabled && cfg_.observer.detection)
+    detector_.emplace(model,
+                      cfg_.observer.thresholds.size() ? cfg_.observer.thresholds
+                                                      : Eigen::VectorXd::Constant(na, cfg_.observer.detection_threshold),
+                      cfg_.observer.detection_hold);
+}
+
+void Controller::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
+  have_measured_ = tau.size() == model_.nv && tau.allFinite() && tau_measured_.size() == model_.nv;
+  if (have_measured_) tau_measured_ = tau;
+}
+
+void Controller::clearCollision() noexcept {
+  if (detector_) detector_->clear();
+  out_.collision = false;
+  out_.collision_joint = -1;
 }
 
 void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -380,9 +397,16 @@ void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
   out_.external_wrench_valid = false;
   if (!observer_) return;
   if (coriolisMatrix(model_, data_, q, qd) != Status::Ok) return;
-  if (observer_->update(data_, qd, tau_applied_, cfg_.dt) != Status::Ok) return;
+  const Status so = observer_->update(data_, qd, have_measured_ ? tau_measured_ : tau_applied_, cfg_.dt);
+  have_measured_ = false;
+  if (so != Status::Ok) return;
   out_.external_wrench_valid =
       observer_->wrenchAt(data_.J, cfg_.observer.wrench_damping, out_.external_wrench) == Status::Ok;
+  if (detector_ && detector_->update(observer_->residual(), expected_interaction_) == Status::Ok) {
+    out_.collision = detector_->detected();
+    out_.collision_joint = detector_->joint();
+    out_.collision_ratio = detector_->ratio();
+  }
 }
 
 void Controller::armInterface() noexcept {

@@ -125,6 +125,16 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   require(std::isfinite(c.observer.wrench_damping) && c.observer.wrench_damping >= 0, "observer.wrench_damping",
           "must be finite and >= 0");
   if (c.observer.enabled) require(model.armDofs() > 0, "observer.enabled", "the observer needs an arm");
+  require(!c.observer.detection || c.observer.enabled, "observer.detection", "needs the observer (observer.enabled)");
+  require(c.observer.thresholds.size() == 0 || c.observer.thresholds.size() == model.armDofs(), "observer.thresholds",
+          "must have one entry per arm joint");
+  for (Eigen::Index i = 0; i < c.observer.thresholds.size(); ++i)
+    require(std::isfinite(c.observer.thresholds[i]) && c.observer.thresholds[i] > 0, "observer.thresholds",
+            "every threshold must be positive and finite (N m)");
+  require(std::isfinite(c.observer.detection_threshold) && c.observer.detection_threshold > 0,
+          "observer.detection_threshold", "must be positive and finite (N m)");
+  require(c.observer.detection_hold >= 1 && c.observer.detection_hold <= 1000, "observer.detection_hold",
+          "must be 1 to 1000 cycles");
   if (c.arm_interface != ArmInterface::Torque)
     require(c.mode != Bodies::Base, "arm_interface", "a velocity/position arm needs mode arm or whole");
   return c;

@@ -97,6 +97,13 @@ nlohmann::json metricsJson(const RunRecord& run) {
     j["poi_command_ratio"] = command;
     j["poi_actual_ratio"] = actual;
   }
+  if (run.sim->scenario().controller.observer.detection) {
+    j["collision_detected"] = m.collision_time_s.has_value();
+    j["collision_time_s"] = m.collision_time_s ? nlohmann::json(*m.collision_time_s) : nlohmann::json();
+    j["collision_link"] = m.collision_link;
+    j["detection_delay_ms"] = m.detection_delay_ms ? nlohmann::json(*m.detection_delay_ms) : nlohmann::json();
+    j["false_detection"] = m.false_detection;
+  }
   j["log"] = run.file_stem + ".csv";
   j["engine"] = run.engine;
   j["variant"] = run.sim->scenario().label();

@@ -237,12 +237,29 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
       }
     }
     if (const YAML::Node o = n["observer"]) {  // the momentum observer (docs/control.md)
-      r_.allowOnly(o, "controller.observer", {"enabled", "gain", "feed_base", "wrench_damping"});
+      r_.allowOnly(o, "controller.observer", {"enabled", "gain", "feed_base", "wrench_damping", "detection"});
       c.observer.enabled = o["enabled"] ? flag(o["enabled"], "controller.observer.enabled") : true;
       if (o["gain"]) c.observer.gain = r_.positive(o["gain"], "controller.observer.gain");
       if (o["feed_base"]) c.observer.feed_base = flag(o["feed_base"], "controller.observer.feed_base");
       if (o["wrench_damping"])
         c.observer.wrench_damping = r_.nonNegative(o["wrench_damping"], "controller.observer.wrench_damping");
+      if (const YAML::Node d = o["detection"]) {  // collision detection and the simulator's reaction
+        const std::string dp = "controller.observer.detection";
+        r_.allowOnly(d, dp, {"enabled", "threshold", "hold", "reaction", "stop_rate"});
+        c.observer.detection = d["enabled"] ? flag(d["enabled"], dp + ".enabled") : true;
+        if (const YAML::Node t = d["threshold"]) {
+          if (t.IsScalar()) c.observer.detection_threshold = r_.positive(t, dp + ".threshold");
+          else c.observer.thresholds = vector(t, dp + ".threshold", m.armDofs());
+          for (Eigen::Index i = 0; i < c.observer.thresholds.size(); ++i)
+            if (!(c.observer.thresholds[i] > 0)) r_.fail(t[static_cast<std::size_t>(i)], fmt::format("{}.threshold[{}]", dp, i), "must be positive (N m)");
+        }
+        if (d["hold"]) c.observer.detection_hold = r_.wholeNumber(d["hold"], dp + ".hold", 1, 1000);
+        if (d["reaction"])
+          s.reaction.kind = r_.choice<CollisionReaction::Kind>(d["reaction"], dp + ".reaction",
+                                                               {{"none", CollisionReaction::Kind::None},
+                                                                {"stop", CollisionReaction::Kind::Stop}});
+        if (d["stop_rate"]) s.reaction.stop_rate = r_.positive(d["stop_rate"], dp + ".stop_rate");
+      }
     }
     if (n["arm_interface"])
       c.arm_interface = r_.choice<ArmInterface>(n["arm_interface"], "controller.arm_interface",
@@ -329,8 +346,9 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
       const std::string path = fmt::format("disturbances[{}]", i);
       const YAML::Node d = n[i];
       r_.allowOnly(d, path, {"shape", "link", "frame", "point", "force", "moment", "start", "end", "width", "ramp",
-                             "times", "forces", "moments"});
+                             "times", "forces", "moments", "expected"});
       WrenchProfile w;
+      if (d["expected"]) w.expected = flag(d["expected"], path + ".expected");
       w.shape = r_.choice<WrenchProfile::Shape>(r_.require(d, "shape", path), path + ".shape",
                                                 {{"constant", WrenchProfile::Shape::Constant},
                                                  {"impulse", WrenchProfile::Shape::Impulse},

@@ -199,6 +199,17 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
   restAndMotion(run, m);
   disturbanceDeflection(run, m);
   safetyMetrics(run, m);
+  if (result.collision_time >= 0) {
+    m.collision_time_s = result.collision_time;
+    const Model& model = sim.model();
+    if (result.collision_joint >= 0 && result.collision_joint < model.nv)
+      m.collision_link = model.body_names[static_cast<std::size_t>(result.collision_joint)];
+    double first = -1;
+    for (const WrenchProfile& w : sim.scenario().disturbances)
+      if (!w.expected && (first < 0 || w.start < first)) first = w.start;
+    if (first >= 0 && result.collision_time >= first) m.detection_delay_ms = 1e3 * (result.collision_time - first);
+    else m.false_detection = true;
+  }
   m.stable = result.completed() && m.final_speed < 0.05;
   return m;
 }

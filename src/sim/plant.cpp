@@ -14,6 +14,7 @@ Plant::Plant(const Model& model, ModelPtr owner, PlantConfig config)
     : owner_(std::move(owner)), model_(model), cfg_(config), data_(model), q_(Eigen::VectorXd::Zero(model.nv)),
       qd_(Eigen::VectorXd::Zero(model.nv)), tau_applied_(Eigen::VectorXd::Zero(model.nv)),
       qd_next_(Eigen::VectorXd::Zero(model.nv)), rhs_(Eigen::VectorXd::Zero(model.armDofs())),
+      rhs_clip_(Eigen::VectorXd::Zero(model.nv)),
       arm_llt_(model.armDofs()) {
   if (!(cfg_.dt > 0) || !std::isfinite(cfg_.dt)) throw Error("plant.dt", "must be positive");
   if (cfg_.base_drive == BaseDrive::Velocity && !(cfg_.base_time_constant > 0))
@@ -75,11 +76,19 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
     for (int j = nb; j < nv; ++j) {
       const double lim = model_.limits[j].qd_max;
       if (std::abs(qd_next_[j]) > lim) {
+        rhs_clip_[j] = std::copysign(lim, qd_next_[j]) - qd_next_[j];
         qd_next_[j] = std::copysign(lim, qd_next_[j]);
         clipped = true;
       }
     }
-    if (clipped) ++velocity_clips_;
+    if (clipped) {
+      ++velocity_clips_;
+      // The drive holds its speed limit with a torque of its own: the impulse
+      // M (qd_clipped - qd) over the step, part of what a joint torque sensor
+      // measures (appliedTorque()), so the momentum balance stays exact.
+      tau_applied_.noalias() += data_.M * (rhs_clip_ / cfg_.dt);
+      rhs_clip_.setZero();
+    }
   }
   qd_ = qd_next_;
   q_ += cfg_.dt * qd_;

@@ -104,6 +104,8 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
     clock_ = TimeScaling(cfg.max_rate_change);
     for (const PointOfInterest& p : smu_->pois()) poi_names.push_back(p.name);
   }
+  if (!smu_ && scenario.reaction.kind == CollisionReaction::Kind::Stop) clock_ = TimeScaling(scenario.reaction.stop_rate);
+  use_clock_ = smu_ || scenario.reaction.kind == CollisionReaction::Kind::Stop;
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
   checkRunSize(scenario_, log_.width);
 }
@@ -124,6 +126,8 @@ void Simulator::externalTorques(double t) {
   for (const WrenchProfile& w : scenario_.disturbances) {
     const Vec6 F = w.at(t);
     if (F.isZero(0.0)) continue;
+    // The residual decays within 5 time constants 1 / K_O after the push ends.
+    if (w.expected) expected_until_ = t + std::max(0.1, 5.0 / scenario_.controller.observer.gain);
     updateTruth();
     const Vec3 p_task = truth_.oMi[task.body].act(task.placement.p);
     wrenches_[n_wrenches_++] = AppliedWrench{w.body, w.point, F};
@@ -247,6 +251,9 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   sensor_.reset(scenario_.q0, scenario_.qd0);
   controller_.reset(scenario_.q0, scenario_.qd0);
   clock_.reset(0.0, 1.0);
+  reaction_stop_ = false;
+  expected_until_ = -1;
+  controller_.clearCollision();
   if (smu_) smu_->reset();
   tau_hold_.setZero();
   base_cmd_hold_.setZero();
@@ -257,9 +264,9 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     externalTorques(t);
     sensor_.measure(engine_->sensedQ(), engine_->sensedQd());
     DesiredPose desired;
-    if (smu_) {
+    if (use_clock_) {
       // The set point runs on the relaxed clock: same path, bounded deceleration.
-      if (k % ctl_every == 0) {
+      if (smu_ && k % ctl_every == 0) {
         safetyStep(t, trajectory_->at(clock_.tau()));
         clampWithinThreshold();
       }
@@ -278,8 +285,20 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       } else {
         if (protective_stop_) controller_.reset(sensor_.q(), sensor_.qd());
         protective_stop_ = false;
+        // A declared push (disturbances[].expected) is no collision, nor the observer's lag after it.
+        controller_.setExpectedInteraction(t <= expected_until_);
+        // The observer's torques: what the engine applied (its torque limits
+        // included), as the Panda's joint torque sensors measure them.
+        if (const Eigen::VectorXd* applied = engine_->appliedTorque(); applied && k > 0)
+          controller_.setMeasuredTorque(*applied);
         const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
         const ControllerOutput& o = controller_.output();
+        if (t > expected_until_) res.max_residual_ratio = std::max(res.max_residual_ratio, o.collision_ratio);
+        if (o.collision && res.collision_time < 0) {
+          res.collision_time = t;
+          res.collision_joint = o.collision_joint;
+          if (scenario_.reaction.kind == CollisionReaction::Kind::Stop) reaction_stop_ = true;
+        }
         res.limits |= o.limits;
         if (o.safe_output) ++res.safe_output_cycles;
         if (s != Status::Ok && res.safe_output_cycles == 1)
@@ -301,9 +320,10 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       break;
     }
     if (k == steps) break;
-    if (smu_) {
-      clock_.step(dt, smu_response_.scaling);
-      clampWithinThreshold();
+    if (use_clock_) {
+      // The stop reaction brings the set point to rest at the clock's bounded deceleration.
+      clock_.step(dt, reaction_stop_ ? 0.0 : smu_ ? smu_response_.scaling : 1.0);
+      if (smu_) clampWithinThreshold();
     }
     const EngineInput in{tau_hold_, base_cmd_hold_, wheel_cmd_hold_, tau_ext_,
                          wrenches_.data(), n_wrenches_};

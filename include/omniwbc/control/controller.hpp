@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "omniwbc/control/controller_config.hpp"
+#include "omniwbc/estimation/collision_detector.hpp"
 #include "omniwbc/estimation/momentum_observer.hpp"
 #include "omniwbc/control/pose_error.hpp"
 #include "omniwbc/spatial/jacobi_eigen.hpp"
@@ -42,6 +43,12 @@ struct ControllerOutput {
   /// frame ([force; moment], S axes) and whether it is valid this cycle.
   Vec6 external_wrench = Vec6::Zero();
   bool external_wrench_valid = false;
+  /// With observer.detection: a contact was detected (latched until
+  /// clearCollision()), the joint whose link is in contact (-1: none) and
+  /// max_i |r_i| / threshold_i of this cycle.
+  bool collision = false;
+  int collision_joint = -1;
+  double collision_ratio = 0;
 };
 
 /// A stiffness the controller takes: finite (else NonFinite), symmetric and
@@ -83,6 +90,19 @@ class Controller {
   /// The posture task's kp (1/s^2) and kd (1/s), nv each, finite and >= 0 (else
   /// NonFinite); in whole mode every kd > 0 (else Singular: the self-motion needs damping).
   Status setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp, const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept;
+
+  /// The joint torques measured since the last update (nv; the arm rows are
+  /// used), for the observer: a robot with joint torque sensors (the Panda), or
+  /// a simulator's applied torques. Without it, the observer takes the last
+  /// commanded torques. Used by the next update() only; a wrong size or a NaN
+  /// is ignored (the commanded torques are used).
+  void setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
+
+  /// Declares an interaction the robot must comply with (a person guiding it, a
+  /// planned push): no collision is detected while it is set.
+  void setExpectedInteraction(bool expected) noexcept { expected_interaction_ = expected; }
+  /// Forgets a latched collision (after the reaction has been handled).
+  void clearCollision() noexcept;
 
   /// With PostureGains::base_follows_task: the base rates (S) the posture
   /// reference asks for at this set point (the rates of ^S T_V,ref); NaN otherwise.
@@ -134,7 +154,11 @@ class Controller {
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
+  std::optional<CollisionDetector> detector_;  // observer.detection
+  bool expected_interaction_ = false;
   Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
+  Eigen::VectorXd tau_measured_;     // setMeasuredTorque, for the next observer update
+  bool have_measured_ = false;
   long cycle_ = 0;
   bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
 };

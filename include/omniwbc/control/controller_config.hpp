@@ -43,6 +43,12 @@ struct ObserverConfig {
   /// so the whole body yields F/K (issue 20); without it only the arm yields.
   bool feed_base = true;
   double wrench_damping = 1e-2;  ///< lambda of the wrench estimate (m), >= 0
+  /// Collision detection on the residual (estimation/collision_detector.hpp):
+  /// a joint out of its band |r_i| <= threshold_i for `detection_hold` cycles.
+  bool detection = false;
+  Eigen::VectorXd thresholds;    ///< N m per arm joint; empty: detection_threshold on every joint
+  double detection_threshold = 5.0;  ///< N m (the noise floor of the shipped runs: docs/control.md)
+  int detection_hold = 2;        ///< cycles
 };
 
 struct ControllerConfig {

@@ -14,6 +14,7 @@ class BuiltinEngine final : public Engine {
   const Eigen::VectorXd& q() const noexcept override { return plant_.q(); }
   const Eigen::VectorXd& qd() const noexcept override { return plant_.qd(); }
   long velocityClips() const noexcept override { return plant_.velocityClips(); }
+  const Eigen::VectorXd* appliedTorque() const noexcept override { return &plant_.appliedTorque(); }
   const Plant& plant() const noexcept { return plant_; }
 
  private:

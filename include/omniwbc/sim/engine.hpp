@@ -47,6 +47,9 @@ class Engine {
   virtual const Eigen::VectorXd& sensedQd() const noexcept { return qd(); }
   /// Plant steps in which an arm joint hit its speed limit.
   virtual long velocityClips() const noexcept { return 0; }
+  /// The joint torques the engine applied in its last step (after its own torque
+  /// limits), as a robot's joint torque sensors measure them; null: not known.
+  virtual const Eigen::VectorXd* appliedTorque() const noexcept { return nullptr; }
   /// Why the last step failed ("" if it did not).
   virtual std::string faultMessage() const { return {}; }
 };

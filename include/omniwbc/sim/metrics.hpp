@@ -41,6 +41,12 @@ struct SimMetrics {
   };
   std::vector<Poi> pois;
   long safety_violation_steps = 0;  ///< the sum over the POIs
+  // With collision detection (controller.observer.detection):
+  std::optional<double> collision_time_s;     ///< the first detection
+  std::string collision_link;                 ///< the link it was isolated to
+  /// From the start of the first unexpected disturbance (disturbances[].expected: false) to its detection.
+  std::optional<double> detection_delay_ms;
+  bool false_detection = false;               ///< detected with no unexpected disturbance before it
 };
 
 /// Computes the metrics from a recorded run (the settling band: 2 % of the

@@ -46,7 +46,9 @@ class Plant {
   const Eigen::VectorXd& q() const noexcept { return q_; }
   const Eigen::VectorXd& qd() const noexcept { return qd_; }
   const Eigen::VectorXd& qdd() const noexcept { return data_.qdd; }
-  const Eigen::VectorXd& appliedTorque() const noexcept { return tau_applied_; }  ///< incl. the base loop
+  /// incl. the base loop and, when a joint hits its speed limit, the drive's
+  /// limiting torque M (qd_limited - qd) / dt
+  const Eigen::VectorXd& appliedTorque() const noexcept { return tau_applied_; }
   double time() const noexcept { return t_; }
   long velocityClips() const noexcept { return velocity_clips_; }  ///< steps a joint hit its speed limit
   const PlantConfig& config() const noexcept { return cfg_; }
@@ -58,7 +60,7 @@ class Plant {
   const Model& model_;
   PlantConfig cfg_;
   Data data_;
-  Eigen::VectorXd q_, qd_, tau_applied_, qd_next_, rhs_;
+  Eigen::VectorXd q_, qd_, tau_applied_, qd_next_, rhs_, rhs_clip_;
   Eigen::LLT<Eigen::MatrixXd> arm_llt_;
   double t_ = 0;
   bool have_M_ = false;

@@ -40,6 +40,9 @@ struct WrenchProfile {
   double ramp = 0.0;                     ///< Trapezoid: rise and fall time, s
   std::vector<double> times;             ///< Sampled: strictly increasing, s
   std::vector<Vec6> samples;             ///< Sampled: wrench at each time (linear in between, 0 outside)
+  /// An interaction the controller expects (a push it must comply with): no
+  /// collision is detected while it acts; false: a collision to detect.
+  bool expected = true;
   /// The wrench at time t.
   Vec6 at(double t) const noexcept;
 };
@@ -66,6 +69,13 @@ struct ScenarioSafety {
   bool enabled = false;
   SafetySetup setup;
   std::vector<HumanPath> humans;
+};
+
+/// What the simulator does when the controller detects a collision
+/// (controller.observer.detection.reaction, docs/control.md).
+struct CollisionReaction {
+  enum class Kind { None, Stop } kind = Kind::None;
+  double stop_rate = 2.0;  ///< 1/s: the set point's clock goes from 1 to 0 in 1 / stop_rate s
 };
 
 struct ScenarioOutputs {
@@ -124,6 +134,7 @@ struct Scenario {
   std::vector<WrenchProfile> disturbances;
   SensorModel sensors;
   ScenarioSafety safety;
+  CollisionReaction reaction;
   ScenarioOutputs outputs;
   ScenarioMujoco mujoco;
   EngineKind engine = EngineKind::Builtin;  ///< set by `omniwbc sim --engine`

@@ -34,6 +34,13 @@ struct SimResult {
   long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
   int safety_faults = 0;         ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
   long safety_stop_cycles = 0;   ///< controller cycles held by the Safe Motion Unit's protective stop
+  /// With collision detection (controller.observer.detection): when the first
+  /// collision was detected (s, < 0: none) and the joint whose link it isolated.
+  double collision_time = -1;
+  int collision_joint = -1;
+  /// The largest max_i |r_i| / threshold_i outside declared interactions: the
+  /// residual's floor against the thresholds (< 1: no detection).
+  double max_residual_ratio = 0;
   double wall_seconds = 0;
   bool completed() const { return end == End::Completed; }
 };
@@ -107,6 +114,9 @@ class Simulator {
   double desired_speed_scale_ = 1.0;
   int safety_faults_ = 0;
   bool protective_stop_ = false;  // the controller is held by the unit's protective stop
+  bool use_clock_ = false;        // the set point runs on clock_ (the Safe Motion Unit, or a stop reaction)
+  bool reaction_stop_ = false;    // a collision was detected: the clock goes to rest
+  double expected_until_ = -1;    // an expected disturbance acted until this time (+ the observer's lag)
   void safetyStep(double t, const DesiredPose& nominal);
   void recordSafety(double* row, double t);
   void clampWithinThreshold();
