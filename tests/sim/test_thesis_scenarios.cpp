@@ -164,3 +164,59 @@ TEST(ThesisScenarios, Fig5_12_SoftCaseOnDrivesWithoutSpeedLimitsIsReportedAsDive
 
 }  // namespace
 }  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+// Issue 15, item 1 in whole-body mode: with the base following the set point
+// (the default posture), the null-space motion (the base spinning at 1.4
+// rad/s) reaches the task through C and J-dot; the feed-forward's null-space
+// coupling term (docs/control.md) keeps the tracking exact. On a path where D
+// turns: RMS at least 10x below the same run without the feed-forward, on the
+// velocity-controlled base and on an ideal torque-controlled one, and arm mode
+// too. Measured: 0.046 / 0.042 mm against 1.87 / 1.80 mm (without the coupling
+// term the feed-forward gave 1.58 / 1.49 mm).
+TEST(ThesisScenarios, WholeBodyFeedForwardTracksATurningSetPointWithTheBaseFollowing) {
+  const char* text = R"(
+duration: 4
+start:
+  q: [0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]
+controller:
+  mode: whole
+  stiffness: [1500, 1500, 1500, 100, 100, 100]
+  damping_ratio: 1
+  posture:
+    base_follows_task: true
+    kp: [16, 16, 16,  400, 400, 400, 400, 400, 400, 400]
+    kd: [8, 8, 8,  40, 40, 40, 40, 40, 40, 40]
+trajectory:
+  start: 0.5
+  segments:
+    - {offset: [0.1, 0.1, 0], rotation: {axis: [0, 0, 1], angle: pi/3}, law: quintic, duration: 1.5}
+    - {offset: [-0.1, -0.1, 0], rotation: {axis: [0, 0, 1], angle: -pi/3}, law: quintic, duration: 1.5}
+variants:
+  - {name: velocity base, set: {}}
+  - {name: torque base, set: {plant: {base_drive: torque}}}
+  - {name: arm, set: {controller: {mode: arm, posture: {base_follows_task: false, kp: [0, 0, 0,  100, 100, 100, 100, 30, 30, 30], kd: [0, 0, 0,  20, 20, 20, 20, 5, 5, 5]}}, plant: {base_drive: locked}}}
+)";
+  for (const Scenario& with : loadScenariosYaml(text, "turning.yaml", ".")) {
+    Scenario without = with;
+    without.controller.feed_forward = false;
+    auto rms = [](const Scenario& s) {
+      Simulator sim(s);
+      const SimResult r = sim.run();
+      EXPECT_TRUE(r.completed()) << r.message;
+      const SimMetrics m = computeMetrics(sim, r);
+      return std::pair{m.rms_position_error_m, m.max_orientation_error_rad};
+    };
+    const auto [e_with, o_with] = rms(with);
+    const auto [e_without, o_without] = rms(without);
+    std::printf("measured: turning set point [%s] RMS %.3g m with the feed-forward, %.3g m without\n",
+                with.label().c_str(), e_with, e_without);
+    EXPECT_LT(e_with, 0.1 * e_without) << with.label();
+    EXPECT_LT(o_with, 0.1 * o_without) << with.label();
+  }
+}
+
+}  // namespace
+}  // namespace omniwbc
