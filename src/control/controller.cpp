@@ -52,8 +52,6 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
   tau_applied_ = Eigen::VectorXd::Zero(nv);
   tau_measured_ = Eigen::VectorXd::Zero(nv);
   qd_n_ = Eigen::VectorXd::Zero(nv);
-  y_n_ = Eigen::VectorXd::Zero(nv);
-  c_n_ = Eigen::VectorXd::Zero(nv);
   if (cfg_.observer.enabled) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
   if (cfg_.observer.enabled && cfg_.observer.detection)
     detector_.emplace(model,
@@ -316,14 +314,16 @@ Status Controller::feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool
   const Vec6 v_D = cfg_.shaping.enabled ? Vec6(out_.error.xd + out_.error.v_t) : out_.error.v_t;
   Vec6 v_S;
   v_S << R * v_D.head<3>(), R * v_D.tail<3>();
-  Status s = Status::Ok;
-  if (!v_S.isZero(0.0)) {
-    s = admittance_now ? taskCoriolisProduct(model_, data_, ts_, v_S, mu_v, y_base_, c_base_)
-                       : taskCoriolisProduct(model_, data_, ts_, v_S, mu_v);
-    have_cv = admittance_now && s == Status::Ok;
-    if (s != Status::Ok) return s;
-  }
-  return nullspaceCoupling(qd, mu_v);
+  // With the null-space coupling (below), in the same C y pass: y = J-bar v + qd_n.
+  const bool coupled = nullspaceVelocity(qd);
+  if (v_S.isZero(0.0) && !coupled) return Status::Ok;
+  const VecRef y0(qd_n_.head(ts_.n));
+  const VecRef y_base(y_base_);
+  Eigen::Ref<Eigen::VectorXd> c_base(c_base_);
+  const Status s = admittance_now ? taskCoriolisProductWith(model_, data_, ts_, v_S, y0, mu_v, &y_base, &c_base)
+                                  : taskCoriolisProductWith(model_, data_, ts_, v_S, y0, mu_v);
+  have_cv = admittance_now && s == Status::Ok;
+  return s;
 }
 
 // The task's share of the null-space motion (docs/control.md, "Null-space
@@ -331,23 +331,20 @@ Status Controller::feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool
 // by qd_n = qd - J-bar J qd (the posture task, the base following the set
 // point), which reaches the task through C and J-dot:
 //     Lambda x-ddot = F - mu x-dot - eta_n,  eta_n = J-bar^T (C qd_n) - Lambda J-dot qd_n
-// (from M qdd + C qd = J^T F + N^T tau_0 and J M^-1 N^T = 0). Adding eta_n
-// to the feed-forward makes the task's closed loop exact again.
-Status Controller::nullspaceCoupling(const Eigen::Ref<const Eigen::VectorXd>& qd, Vec6& mu_v) noexcept {
+// (from M qdd + C qd = J^T F + N^T tau_0 and J M^-1 N^T = 0). The
+// feed-forward adds eta_n, which makes the task's closed loop exact again.
+// qd_n into qd_n_.head(n) (zero without redundancy); true when it is not zero.
+bool Controller::nullspaceVelocity(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
   const int o = ts_.offset, n = ts_.n;
-  if (n <= 6) return Status::Ok;  // no redundancy: no null-space motion
   auto v = qd_n_.head(n);  // a buffer of nv: the selection may change with the mode, no allocation
+  if (n <= 6) {            // no redundancy: no null-space motion
+    v.setZero();
+    return false;
+  }
   v = qd.segment(o, n);
   const Vec6 xdot = ts_.J * v;
   v.noalias() -= ts_.Jbar * xdot;
-  if (v.isZero(0.0)) return Status::Ok;
-  y_n_.setZero();
-  y_n_.segment(o, n) = v;
-  if (const Status s = coriolisProduct(model_, data_, y_n_, c_n_); s != Status::Ok) return s;
-  const Vec6 jdot_qdn = ts_.Jdot * v;
-  mu_v.noalias() += ts_.Jbar.transpose() * c_n_.segment(o, n);
-  mu_v.noalias() -= ts_.Lambda * jdot_qdn;
-  return Status::Ok;
+  return !v.isZero(0.0);
 }
 
 Status Controller::primaryTask(const Vec6* wrench_ext, const Vec6& mu_v) noexcept {

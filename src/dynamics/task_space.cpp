@@ -204,11 +204,13 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, const Eigen::
 
 namespace {
 Status taskCoriolis(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out, const VecRef* y2,
-                    Eigen::Ref<Eigen::VectorXd>* out2) {
+                    Eigen::Ref<Eigen::VectorXd>* out2, const VecRef* y0 = nullptr) {
   out.setZero();
   if (!v.allFinite()) return Status::NonFinite;
   if (ts.y_full.size() != model.nv) return Status::InvalidSize;
+  if (y0 && (y0->size() != ts.n || !y0->allFinite())) return y0->size() != ts.n ? Status::InvalidSize : Status::NonFinite;
   ts.x.noalias() = ts.Jbar * v;  // J-bar v
+  if (y0) ts.x += *y0;           // and a joint-space velocity of the selection
   ts.y_full.setZero();
   ts.y_full.segment(ts.offset, ts.n) = ts.x;
   const Status s = y2 ? coriolisProduct2(model, data, ts.y_full, *y2, ts.Cy_full, *out2)
@@ -228,6 +230,12 @@ Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const 
 Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out,
                            const VecRef& y2, Eigen::Ref<Eigen::VectorXd> out2) noexcept {
   return taskCoriolis(model, data, ts, v, out, &y2, &out2);
+}
+
+Status taskCoriolisProductWith(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, const VecRef& y0,
+                               Vec6& out, const VecRef* y2, Eigen::Ref<Eigen::VectorXd>* out2) noexcept {
+  if ((y2 == nullptr) != (out2 == nullptr)) return Status::InvalidSize;
+  return taskCoriolis(model, data, ts, v, out, y2, out2, &y0);
 }
 
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,

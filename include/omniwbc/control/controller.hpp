@@ -123,7 +123,7 @@ class Controller {
   Status modelTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                     const DesiredPose& desired) noexcept;
   Status feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool admittance_now, Vec6& mu_v, bool& have_cv) noexcept;
-  Status nullspaceCoupling(const Eigen::Ref<const Eigen::VectorXd>& qd, Vec6& mu_v) noexcept;
+  bool nullspaceVelocity(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status primaryTask(const Vec6* wrench_ext, const Vec6& mu_v) noexcept;
   Status secondaryTask(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                        const DesiredPose& desired) noexcept;
@@ -160,7 +160,7 @@ class Controller {
   Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
   Eigen::VectorXd tau_measured_;     // setMeasuredTorque, for the next observer update
   bool have_measured_ = false;
-  Eigen::VectorXd qd_n_, y_n_, c_n_;  // null-space velocity and C(q, qd) qd_n (nullspaceCoupling)
+  Eigen::VectorXd qd_n_;             // null-space velocity (nullspaceVelocity), nv buffer
   long cycle_ = 0;
   bool have_prev_ = false, have_valid_ = false, posture_from_state_ = false;
 };
