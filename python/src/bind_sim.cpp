@@ -13,17 +13,6 @@
 namespace omniwbc::python {
 namespace {
 
-const char* endName(SimResult::End e) {
-  switch (e) {
-    case SimResult::End::Completed: return "completed";
-    case SimResult::End::Diverged: return "diverged";
-    case SimResult::End::ControllerFault: return "controller_fault";
-    case SimResult::End::StartRefused: return "start_refused";
-    case SimResult::End::ModelFault: return "model_fault";
-  }
-  return "?";
-}
-
 EngineKind engineOf(const std::string& name) {
   if (name == "builtin") return EngineKind::Builtin;
   if (name == "mujoco") {
@@ -107,7 +96,7 @@ void bindSim(py::module_& m) {
   }, py::arg("path"), py::arg("variant") = "", "one variant (the first by default)");
 
   py::class_<SimResult>(m, "SimResult")
-      .def_property_readonly("end", [](const SimResult& r) { return endName(r.end); })
+      .def_property_readonly("end", [](const SimResult& r) { return toString(r.end); })
       .def_readonly("end_time", &SimResult::end_time)
       .def_readonly("message", &SimResult::message)
       .def_readonly("safe_output_cycles", &SimResult::safe_output_cycles)

@@ -89,12 +89,12 @@ SweepStudy SweepStudy::fromYaml(const std::string& text, const std::string& sour
   // The fingerprint: the file, the robot file and every identification file it reads.
   std::string all = text;
   if (!impl->nominal.robot_path.empty()) all += detail::readTextFile(impl->nominal.robot_path, "robot file");
-  for (const char* key : {"identification"})
-    for (const auto& kv : sweep["parameters"])
-      if (kv.second.IsMap() && kv.second[key]) {
-        const std::filesystem::path fp(kv.second[key].as<std::string>());
-        all += detail::readTextFile(fp.is_absolute() ? fp.string() : (std::filesystem::path(base_dir) / fp).string(), "identification file");
-      }
+  for (const auto& kv : sweep["parameters"])
+    if (kv.second.IsMap() && kv.second["identification"]) {
+      const std::filesystem::path fp(kv.second["identification"].as<std::string>());
+      all += detail::readTextFile(fp.is_absolute() ? fp.string() : (std::filesystem::path(base_dir) / fp).string(),
+                                  "identification file");
+    }
   impl->fingerprint = fnv1a(all);
   for (const std::vector<std::string>& column : impl->spec.paths())
     for (const std::string& f : column) impl->seed_swept = impl->seed_swept || f == "sensors.seed";

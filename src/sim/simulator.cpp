@@ -47,6 +47,17 @@ std::string stateText(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
 
 }  // namespace
 
+const char* toString(SimResult::End end) noexcept {
+  switch (end) {
+    case SimResult::End::Completed: return "completed";
+    case SimResult::End::Diverged: return "diverged";
+    case SimResult::End::ControllerFault: return "controller_fault";
+    case SimResult::End::StartRefused: return "start_refused";
+    case SimResult::End::ModelFault: return "model_fault";
+  }
+  return "unknown";
+}
+
 Simulator::Simulator(ModelPtr model, const Scenario& scenario, const EngineFactory& engine)
     : Simulator(modelOf(model, "Simulator"), model, scenario, engine) {}
 

@@ -10,20 +10,6 @@
 #include "omniwbc/core/error.hpp"
 
 namespace omniwbc {
-namespace {
-
-const char* endName(SimResult::End e) {
-  switch (e) {
-    case SimResult::End::Completed: return "completed";
-    case SimResult::End::Diverged: return "diverged";
-    case SimResult::End::ControllerFault: return "controller_fault";
-    case SimResult::End::StartRefused: return "start_refused";
-    case SimResult::End::ModelFault: return "model_fault";
-  }
-  return "unknown";
-}
-
-}  // namespace
 
 const std::vector<std::string>& sweepMetricNames() {
   static const std::vector<std::string> names = {
@@ -41,7 +27,7 @@ SweepOutcome sweepOutcome(const SweepRun& run, const SimResult& r, const SimMetr
   const double nan = std::numeric_limits<double>::quiet_NaN();
   SweepOutcome o;
   o.run = run;
-  o.end = endName(r.end);
+  o.end = toString(r.end);
   o.message = r.message;
   o.metrics = {m.stable ? 1.0 : 0.0,
                m.final_position_error_m,
@@ -99,18 +85,11 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
       if (k >= indices.size()) return;
       try {
         const SweepRun run = drawRun(spec, indices[k]);
+        // A run whose scenario the reader refuses, or whose engine cannot be built, is a "refused" row.
         Scenario scenario;
-        try {
-          scenario = cb.scenario(run);
-        } catch (const Error& e) {
-          const SweepOutcome o = refusedOutcome(run, e.what());
-          std::lock_guard<std::mutex> g(lock);
-          cb.finished(o, nullptr);
-          ++done;
-          continue;
-        }
         std::unique_ptr<Simulator> sim;
         try {
+          scenario = cb.scenario(run);
           sim = std::make_unique<Simulator>(scenario, opt.engine);
         } catch (const Error& e) {
           const SweepOutcome o = refusedOutcome(run, e.what());

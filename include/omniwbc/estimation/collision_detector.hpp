@@ -29,11 +29,9 @@ class CollisionDetector {
   void clear() noexcept;
 
   bool detected() const noexcept { return detected_; }
-  /// The joint (model coordinate, n_base .. nv-1) whose link is in contact: the
+  /// The joint (model coordinate, n_base .. nv-1; body j is its link) in contact: the
   /// last joint out of its band when the detection fired; -1 before.
   int joint() const noexcept { return joint_; }
-  /// The body of that joint (the link in contact), -1 before.
-  int body() const noexcept { return joint_; }
   /// max_i |r_i| / threshold_i of this cycle (>= 1: out of the band).
   double ratio() const noexcept { return ratio_; }
   const Eigen::VectorXd& thresholds() const noexcept { return thresholds_; }

@@ -45,6 +45,9 @@ struct SimResult {
   bool completed() const { return end == End::Completed; }
 };
 
+/// "completed", "diverged", "controller_fault", "start_refused" or "model_fault".
+const char* toString(SimResult::End end) noexcept;
+
 /// Makes the physics for a scenario (omniwbc_mujoco provides makeMujocoEngine).
 using EngineFactory = std::function<std::unique_ptr<Engine>(const ModelPtr&, const Scenario&)>;
 
