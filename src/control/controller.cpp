@@ -52,8 +52,8 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
   tau_applied_ = Eigen::VectorXd::Zero(nv);
   tau_measured_ = Eigen::VectorXd::Zero(nv);
   qd_n_ = Eigen::VectorXd::Zero(nv);
-  if (cfg_.observer.enabled) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
-  if (cfg_.observer.enabled && cfg_.observer.detection)
+  if (cfg_.observer.enabled.value_or(false)) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
+  if (cfg_.observer.enabled.value_or(false) && cfg_.observer.detection)
     detector_.emplace(model,
                       cfg_.observer.thresholds.size() ? cfg_.observer.thresholds
                                                       : Eigen::VectorXd::Constant(na, cfg_.observer.detection_threshold),

@@ -124,8 +124,9 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   require(std::isfinite(c.observer.gain) && c.observer.gain > 0, "observer.gain", "must be positive and finite");
   require(std::isfinite(c.observer.wrench_damping) && c.observer.wrench_damping >= 0, "observer.wrench_damping",
           "must be finite and >= 0");
-  if (c.observer.enabled) require(model.armDofs() > 0, "observer.enabled", "the observer needs an arm");
-  require(!c.observer.detection || c.observer.enabled, "observer.detection", "needs the observer (observer.enabled)");
+  if (!c.observer.enabled) c.observer.enabled = c.mode == Bodies::Whole && model.armDofs() > 0;
+  if (*c.observer.enabled) require(model.armDofs() > 0, "observer.enabled", "the observer needs an arm");
+  require(!c.observer.detection || *c.observer.enabled, "observer.detection", "needs the observer (observer.enabled)");
   require(c.observer.thresholds.size() == 0 || c.observer.thresholds.size() == model.armDofs(), "observer.thresholds",
           "must have one entry per arm joint");
   for (Eigen::Index i = 0; i < c.observer.thresholds.size(); ++i)

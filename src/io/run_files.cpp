@@ -1,10 +1,15 @@
 #include "omniwbc/io/run_files.hpp"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+
+#include <fcntl.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -12,17 +17,43 @@
 
 namespace omniwbc::report {
 
+namespace {
+
+/// Closes and removes the temporary file, then throws naming errno's reason.
+[[noreturn]] void failWrite(int fd, const std::string& tmp, const std::string& path) {
+  const int e = errno;
+  ::close(fd);
+  ::unlink(tmp.c_str());
+  throw WriteError(path, std::string("write failed: ") + std::strerror(e));
+}
+
+}  // namespace
+
 void writeFileAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw Error(tmp, "cannot write");
-    out << text;
-    if (!out.flush()) throw Error(tmp, "write failed");
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) throw WriteError(path, std::string("cannot create ") + tmp + ": " + std::strerror(errno));
+  const char* p = text.data();
+  std::size_t left = text.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      failWrite(fd, tmp, path);
+    }
+    p += n;
+    left -= static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw Error(path, "cannot rename from " + tmp + ": " + ec.message());
+  if (::close(fd) != 0) {  // NFS and friends report a full disk here
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw WriteError(path, std::string("write failed: ") + std::strerror(e));
+  }
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw WriteError(path, std::string("cannot rename ") + tmp + " to it: " + std::strerror(e));
+  }
 }
 
 std::string fileStem(const std::string& label) {

@@ -1,6 +1,8 @@
 #pragma once
 // Configuration of the whole-body impedance controller (section 3.3), chosen
 // when the controller is built; the posture and the gains can change at run time.
+#include <optional>
+
 #include "omniwbc/control/admittance.hpp"
 #include "omniwbc/dynamics/task_space.hpp"
 
@@ -36,7 +38,9 @@ struct InertiaShaping {
 /// The generalized-momentum observer of the external torques on the arm
 /// (estimation/momentum_observer.hpp, docs/control.md "External-force observer").
 struct ObserverConfig {
-  bool enabled = false;
+  /// Unset: on in whole-body mode (where it makes the whole body yield F/K,
+  /// feed_base) and off in base and arm mode; completeConfig fills it in.
+  std::optional<bool> enabled;
   double gain = 100.0;           ///< K_O, 1/s, every arm joint (time constant 1/K_O)
   /// Whole mode: the estimated external wrench at the task frame enters the base
   /// admittance (eq. 3.13) as J_v^T F-hat, as if the base were torque-controlled,

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "omniwbc/core/error.hpp"
 #include "omniwbc/sim/metrics.hpp"
 
 namespace omniwbc::report {
@@ -23,7 +24,17 @@ struct RunRecord {
   std::string video;      ///< the same as a video ("" if none)
 };
 
-/// Writes `text` to `path` through `path.tmp` + rename; throws omniwbc::Error.
+/// A file of a run could not be written: the disk is full, an I/O error, a
+/// folder that cannot be written, a tool that draws it failed. The message
+/// names the file and the system's reason.
+class WriteError : public Error {
+ public:
+  using Error::Error;
+};
+
+/// Writes `text` to `path` through `path.tmp` + rename. On failure the
+/// temporary file is removed and `path` is untouched; throws WriteError.
+/// (Atomic against the tool failing, not against a power loss: no fsync.)
 void writeFileAtomically(const std::string& path, const std::string& text);
 /// "K=50 N/m" -> "K_50_N_m".
 std::string fileStem(const std::string& label);
