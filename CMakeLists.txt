@@ -166,7 +166,8 @@ file(READ ${CMAKE_CURRENT_SOURCE_DIR}/apps/omniwbc/report/viewer.js OMNIWBC_VIEW
 configure_file(cmake/report_assets.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/report/viewer.js)
 
-add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/cmd_kin.cpp
+add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/out_folder.cpp
+  apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
   apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_sweep.cpp apps/omniwbc/cmd_safety.cpp
   apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp apps/omniwbc/report/sweep_report.cpp

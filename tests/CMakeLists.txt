@@ -46,13 +46,14 @@ if(OMNIWBC_WITH_MUJOCO)
 endif()
 if(OMNIWBC_WITH_MUJOCO)
   omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp
-    apps/test_sweep_cli.cpp)
+    apps/test_sweep_cli.cpp apps/test_output_cli.cpp)
   omniwbc_test(test_crosscheck crosscheck/test_peers.cpp)
   target_link_libraries(test_crosscheck PRIVATE omniwbc_peers)
   omniwbc_test(test_wheel_joints dynamics/test_wheel_joints.cpp)
   target_link_libraries(test_wheel_joints PRIVATE omniwbc_peers)
 else()
-  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_sweep_cli.cpp)
+  omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_sweep_cli.cpp
+    apps/test_output_cli.cpp)
 endif()
 add_dependencies(test_cli omniwbc_cli)
 # A sharded sweep as a Slurm array job on a single-node cluster the test starts

@@ -7,6 +7,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "out_folder.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_export.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
@@ -80,12 +81,7 @@ void runExport(const ExportOptions& o) {
     std::cout << text;
     return;
   }
-  const std::string tmp = o.out + ".partial";
-  {
-    std::ofstream f(tmp);
-    if (!(f << text)) throw UsageError("--out: cannot write '" + o.out + "'");
-  }
-  if (std::rename(tmp.c_str(), o.out.c_str()) != 0) throw UsageError("--out: cannot write '" + o.out + "'");
+  writeOutFile(o.out, text);
 }
 }  // namespace
 

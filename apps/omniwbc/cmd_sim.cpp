@@ -12,6 +12,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "out_folder.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/io/sweep_study.hpp"
 #include "omniwbc/core/error.hpp"
@@ -38,6 +39,7 @@ struct SimOptions {
   bool quiet = false;
   bool plots = true;
   bool frames = true;  // MuJoCo's offscreen pictures
+  bool force = false;  // replace an earlier run in --out
 };
 
 std::vector<EngineKind> enginesOf(const std::string& name) {
@@ -107,6 +109,23 @@ std::vector<Scenario> selectVariants(const SimOptions& opt) {
   return picked;
 }
 
+/// A run's file names: "K_500" (or "K_500_mujoco" beside the built-in run of the same variant).
+std::string runStem(const Scenario& s, EngineKind kind, int n_engines) {
+  return report::fileStem(s.label()) + (kind == EngineKind::Mujoco && n_engines > 1 ? "_mujoco" : "");
+}
+
+/// The top-level names a run of these variants writes in --out (docs/cli.md "Output folders").
+std::vector<std::string> runClaims(const std::vector<Scenario>& scenarios, const std::vector<EngineKind>& engines) {
+  std::vector<std::string> names = {"metrics.json", "report.html", "plots"};
+  const int n = static_cast<int>(engines.size());
+  for (const Scenario& s : scenarios)
+    for (const EngineKind kind : engines) {
+      const std::string stem = runStem(s, kind, n);
+      names.insert(names.end(), {stem + ".csv", stem + "_frames", stem + ".webm", stem + ".partial.webm"});
+    }
+  return names;
+}
+
 /// Runs one variant on one engine (with MuJoCo's pictures) and computes its
 /// metrics; the simulator is kept in sims, which the record points into.
 report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenario, EngineKind kind, int n_engines,
@@ -117,7 +136,7 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
   report::RunRecord run;
   run.engine = toString(kind);
   run.label = n_engines > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
-  run.file_stem = report::fileStem(s.label()) + (mujoco && n_engines > 1 ? "_mujoco" : "");
+  run.file_stem = runStem(s, kind, n_engines);
   EngineFactory factory;
 #ifdef OMNIWBC_HAS_MUJOCO
   if (mujoco) factory = makeMujocoEngine;
@@ -193,14 +212,23 @@ void printSummary(const SimOptions& opt, const std::vector<report::RunRecord>& r
 
 /// Runs a scenario file: selects the variants, runs each on each engine
 /// (writing its log as it ends), writes the report and prints the summary.
+/// Everything is written into --out's staging folder and moved into place when
+/// complete: a run that fails leaves none of its files.
 /// Returns the process exit status (0 ok, 3 a run diverged).
-int runScenarioFile(const SimOptions& opt, bool print_summary) {
+int runScenarioFile(const SimOptions& user_opt, bool print_summary) {
+  SimOptions opt = user_opt;
   const std::vector<EngineKind> engines = enginesOf(opt.engine);
   const std::vector<Scenario> scenarios = selectVariants(opt);
   const bool want_plots = opt.plots && scenarios.front().outputs.plots;
   if (want_plots && !report::gnuplotAvailable())
     throw UsageError("gnuplot is not installed (apt-get install gnuplot-nox, or pass --no-plots)");
-  std::filesystem::create_directories(opt.out);
+  OutOptions folder;
+  folder.command = "sim";
+  folder.claims = runClaims(scenarios, engines);
+  folder.force = opt.force;
+  folder.staged = true;
+  OutFolder out(user_opt.out, std::move(folder));
+  opt.out = out.dir().string();
   const bool show_progress = !opt.quiet && isatty(STDERR_FILENO);
   if (!opt.quiet)
     std::cerr << fmt::format("omniwbc sim: {} ({} variant{})\n", opt.scenario, scenarios.size(),
@@ -208,19 +236,24 @@ int runScenarioFile(const SimOptions& opt, bool print_summary) {
   std::vector<std::unique_ptr<Simulator>> sims;
   std::vector<report::RunRecord> runs;
   int status = 0;
-  for (const Scenario& file_scenario : scenarios)
-    for (const EngineKind kind : engines) {
-      report::RunRecord run =
-          runVariant(opt, file_scenario, kind, static_cast<int>(engines.size()), show_progress, sims);
-      if (!run.result.completed()) {
-        std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
-        status = 3;
+  try {
+    for (const Scenario& file_scenario : scenarios)
+      for (const EngineKind kind : engines) {
+        report::RunRecord run =
+            runVariant(opt, file_scenario, kind, static_cast<int>(engines.size()), show_progress, sims);
+        if (!run.result.completed()) {
+          std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
+          status = 3;
+        }
+        writeRunLog(opt, run);
+        runs.push_back(std::move(run));
       }
-      writeRunLog(opt, run);
-      runs.push_back(std::move(run));
-    }
-  writeReport(opt, runs, want_plots);
-  if (print_summary || !opt.quiet) printSummary(opt, runs);
+    writeReport(opt, runs, want_plots);
+  } catch (const report::WriteError& e) {  // named by the file's final path, not the staging folder's
+    throw report::WriteError(out.unstaged(e.where()), out.unstaged(e.problem()));
+  }
+  out.complete(status);
+  if (print_summary || !opt.quiet) printSummary(user_opt, runs);
   return status;
 }
 
@@ -236,6 +269,7 @@ void addSimCommand(CLI::App& app) {
       ->each([opt](const std::string&) { opt->run_given = true; });
   sim->add_option("--engine", opt->engine, "builtin, mujoco (rollers on a floor, docs/mujoco.md) or both (side by side)")
       ->capture_default_str();
+  sim->add_flag("--force", opt->force, "replace an earlier run in --out (its files are removed first)");
   sim->add_flag("--quiet", opt->quiet, "no progress and no table");
   sim->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
   sim->add_flag("--no-frames", [opt](std::int64_t) { opt->frames = false; }, "skip MuJoCo's rendered frames and video");
@@ -255,6 +289,7 @@ void addDemoCommand(CLI::App& app) {
   demo->add_option("--scenario", opt->scenario, "another scenario file")->capture_default_str();
   demo->add_option("--engine", opt->engine, "builtin, mujoco or both")->capture_default_str();
   demo->add_flag("--no-plots", [opt](std::int64_t) { opt->plots = false; }, "skip the gnuplot figures");
+  demo->add_flag("--force", opt->force, "replace an earlier run in --out (its files are removed first)");
   demo->callback([opt] {
     const int status = runScenarioFile(*opt, true);
     if (status != 0) throw CLI::RuntimeError(status);

@@ -2,8 +2,10 @@
 // runs a scenario file's sweep (docs/sweeps.md) on N threads, one row per run
 // in runs.csv, then the robustness report; `sweep merge` joins shards and
 // `sweep report` redraws the report of a folder.
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,8 +13,6 @@
 #include <set>
 #include <thread>
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <fmt/format.h>
@@ -20,6 +20,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "out_folder.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/run_files.hpp"
 #include "omniwbc/io/sweep_study.hpp"
@@ -67,25 +68,14 @@ std::pair<long, long> parseShard(const std::string& text) {
   throw UsageError("--shard " + text + ": must be K/N with N >= 1 and 0 <= K < N (e.g. 0/4 .. 3/4)");
 }
 
-/// An exclusive lock on DIR/.lock for the run's lifetime: two runs never share a folder.
-class FolderLock {
- public:
-  explicit FolderLock(const fs::path& dir) {
-    const std::string path = (dir / ".lock").string();
-    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw UsageError(fmt::format("{}: cannot create the folder's lock file", path));
-    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0)
-      throw UsageError(fmt::format("{}: the folder is in use by another omniwbc sweep", dir.string()));
-  }
-  ~FolderLock() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
+/// A sweep's --out: written in place (runs.csv grows as runs finish), holding these top-level names.
+OutOptions sweepFolder(bool force) {
+  OutOptions o;
+  o.command = "sweep";
+  o.claims = {"runs.csv", "sweep.json", "report.html", "robustness.json", "logs", "plots"};
+  o.force = force;
+  return o;
+}
 
 json studyJson(const SweepStudy& study, const SweepOptions& opt, long k, long n) {
   const SweepSpec& spec = study.spec();
@@ -175,6 +165,8 @@ EngineFactory engineOf(const std::string& name) {
 report::SweepSummary sweepReport(const std::string& dir, bool plots, bool quiet) {
   try {
     return report::writeSweepReport(dir, plots, quiet ? nullptr : &std::cerr);
+  } catch (const report::WriteError&) {  // a full disk: exit 3, as itself
+    throw;
   } catch (const Error& e) {
     throw UsageError(e.what());
   } catch (const std::exception& e) {  // a malformed sweep.json (nlohmann's exceptions)
@@ -212,11 +204,12 @@ int runSweepCommand(const SweepOptions& opt) {
   } catch (const Error& e) {
     throw UsageError(fmt::format("{}: run 0 cannot start: {}", opt.scenario, e.what()));
   }
+  // A folder that holds a run is refused unless --resume (this sweep's) or --force (cleared first).
+  OutOptions out = sweepFolder(opt.force && !opt.resume);
+  out.keep = opt.resume;
+  out.resume_option = "--resume";
+  OutFolder folder(opt.out, std::move(out));
   const fs::path dir(opt.out);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw UsageError(fmt::format("--out {}: cannot create the folder ({})", opt.out, ec.message()));
-  FolderLock lock(dir);
   const fs::path csv = dir / "runs.csv", meta = dir / "sweep.json";
   const json info = studyJson(study, resolved, k, n);
   const std::string header = sweepHeader(spec);
@@ -238,12 +231,6 @@ int runSweepCommand(const SweepOptions& opt) {
       if (done_table.header != header) throw UsageError(csv.string() + ": its columns are not this study's");
       if (!unfinished.empty() && !opt.quiet) std::cerr << "omniwbc sweep: " << csv.string() << ": " << unfinished << "\n";
     }
-  } else if (fs::exists(csv) || fs::exists(meta)) {
-    if (!opt.force)
-      throw UsageError(fmt::format("--out {} holds an earlier sweep: --resume to continue it, --force to replace it", opt.out));
-    for (const char* f : {"runs.csv", "sweep.json", "report.html", "robustness.json"}) fs::remove(dir / f, ec);
-    fs::remove_all(dir / "logs", ec);
-    fs::remove_all(dir / "plots", ec);
   }
   report::writeFileAtomically(meta.string(), info.dump(2) + "\n");
 
@@ -254,7 +241,7 @@ int runSweepCommand(const SweepOptions& opt) {
   // Rows go to runs.csv as runs finish (an interruption keeps them); sorted at the end.
   report::writeFileAtomically(csv.string(), sweepTableText(done_table));
   std::ofstream rows(csv, std::ios::app);
-  if (!rows) throw UsageError(csv.string() + ": cannot write");
+  if (!rows) throw report::WriteError(csv.string(), std::string("cannot append to it: ") + std::strerror(errno));
   const bool keep_all = opt.keep_logs == "all", keep_failed = opt.keep_logs == "failed";
   if (keep_all || keep_failed) fs::create_directories(dir / "logs");
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
@@ -280,7 +267,7 @@ int runSweepCommand(const SweepOptions& opt) {
     if (!o.success) ++failed;
     if (o.end == "refused") ++refused;
     rows << sweepRow(o) << "\n" << std::flush;
-    if (!rows && write_error.empty()) write_error = csv.string() + ": write failed (disk full?)";
+    if (!rows && write_error.empty()) write_error = std::string("write failed: ") + std::strerror(errno);
     progress.update(finished, failed);
   };
   SweepRunnerOptions ro;
@@ -305,7 +292,7 @@ int runSweepCommand(const SweepOptions& opt) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rows.close();
   progress.finish();
-  if (!write_error.empty()) throw Error(opt.out, write_error);
+  if (!write_error.empty()) throw report::WriteError(csv.string(), write_error);
   // Sorted by index: the same bytes whatever the thread order or the shards.
   SweepTable table;
   try {
@@ -319,6 +306,7 @@ int runSweepCommand(const SweepOptions& opt) {
     std::cerr << fmt::format("omniwbc sweep: {} runs in {:.1f} s ({:.2f} s a run on {} thread{}), {} failed\n", finished, wall,
                              finished ? wall / static_cast<double>(finished) : 0.0, jobs, jobs == 1 ? "" : "s", failed);
   if (interrupted) {
+    folder.complete(130, "interrupted");
     std::cerr << fmt::format("omniwbc sweep: interrupted: {} of {} runs are in {}; --resume continues\n",
                              table.rows.size(), share, csv.string());
     return 130;
@@ -327,11 +315,11 @@ int runSweepCommand(const SweepOptions& opt) {
     const report::SweepSummary summary = sweepReport(opt.out, opt.plots, opt.quiet);
     if (!opt.quiet) report::printSweepSummary(std::cout, summary, opt.out);
   }
-  if (finished > 0 && refused == finished) {
+  const int status = finished > 0 && refused == finished ? 3 : 0;
+  folder.complete(status);
+  if (status == 3)
     std::cerr << fmt::format("omniwbc sweep: every run was refused (see the message column of {})\n", csv.string());
-    return 3;
-  }
-  return 0;
+  return status;
 }
 
 struct MergeOptions {
@@ -403,13 +391,8 @@ int mergeCommand(const MergeOptions& opt) {
                                  missing.size() > 10 ? " ..." : "",
                                  absent.empty() ? "; resume the shards with --resume" : "; shards not given:" + shards));
   }
+  OutFolder folder(opt.out, sweepFolder(opt.force));
   const fs::path dir(opt.out);
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) throw UsageError(fmt::format("--out {}: cannot create the folder ({})", opt.out, ec.message()));
-  FolderLock lock(dir);
-  if ((fs::exists(dir / "runs.csv") || fs::exists(dir / "sweep.json")) && !opt.force)
-    throw UsageError(fmt::format("--out {} holds an earlier sweep: --force to replace it", opt.out));
   json meta = first;
   meta["shard"] = {0, 1};
   meta["merged_from"] = opt.shards;
@@ -420,6 +403,7 @@ int mergeCommand(const MergeOptions& opt) {
     const report::SweepSummary summary = sweepReport(opt.out, opt.plots, opt.quiet);
     if (!opt.quiet) report::printSweepSummary(std::cout, summary, opt.out);
   }
+  folder.complete(0);
   return 0;
 }
 
@@ -459,6 +443,8 @@ void addSweepCommand(CLI::App& app) {
   rep->add_option("folder", ropt->first, "a sweep's --out folder")->required();
   rep->add_flag("--no-plots", [ropt](std::int64_t) { ropt->second = false; }, "without the gnuplot figures");
   rep->callback([ropt] {
+    if (!fs::is_directory(ropt->first)) throw UsageError(ropt->first + ": not a folder (a sweep's --out)");
+    const FolderLock lock(ropt->first, "sweep report");  // not while a sweep writes it
     const report::SweepSummary summary = sweepReport(ropt->first, ropt->second, false);
     report::printSweepSummary(std::cout, summary, ropt->first);
   });

@@ -1,10 +1,12 @@
 // omniwbc: command-line tool of the omniwbc library (docs/cli.md).
+#include <filesystem>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "omniwbc/io/run_files.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"omniwbc: whole-body modelling, control and safety of omnidirectional mobile manipulators"};
@@ -32,6 +34,12 @@ int main(int argc, char** argv) {
   } catch (const omniwbc::cli::UsageError& e) {
     std::cerr << "omniwbc: " << e.what() << "\n";
     return 2;
+  } catch (const omniwbc::report::WriteError& e) {  // a full disk, an I/O error: the run's files are not written
+    std::cerr << "omniwbc: cannot write the output: " << e.what() << "\n";
+    return 3;
+  } catch (const std::filesystem::filesystem_error& e) {  // the same, from a folder operation
+    std::cerr << "omniwbc: cannot write the output: " << e.what() << "\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "omniwbc: internal error: " << e.what() << "\n";
     return 1;

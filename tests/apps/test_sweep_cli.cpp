@@ -176,7 +176,8 @@ TEST(SweepCli, ReplayingARunGivesItsRowsMetrics) {
   const SweepTable t = readSweepTable(dir + "/s/runs.csv");
   const std::vector<double> max_e = sweepColumn(t, "max_position_error_m"), fin = sweepColumn(t, "final_position_error_m");
   for (const long i : {3L, 10L}) {
-    const CliResult r = run("sim " + kStudy + " --run " + std::to_string(i) + " --out " + dir + "/replay --no-plots --quiet");
+    const CliResult r =  // --force: the folder holds the run before (docs/cli.md "Output folders")
+        run("sim " + kStudy + " --run " + std::to_string(i) + " --out " + dir + "/replay --force --no-plots --quiet");
     ASSERT_EQ(r.status, 0) << r.err;
     const nlohmann::json m = nlohmann::json::parse(text(fs::path(dir) / "replay/metrics.json"));
     const nlohmann::json& v = m["variants"]["run " + std::to_string(i)];

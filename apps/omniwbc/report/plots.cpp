@@ -3,6 +3,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+
+#include <sys/statvfs.h>
+#include <sys/wait.h>
 
 #include <fmt/format.h>
 
@@ -36,7 +40,65 @@ std::string timeLines(const std::vector<RunRecord>& runs, int col, const std::st
   return s;
 }
 
+/// A PNG file with its signature and its IEND chunk: not cut short.
+bool wholePng(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char head[8] = {}, tail[8] = {};
+  if (!in.read(head, 8) || std::string(head, 8) != "\x89PNG\r\n\x1a\n") return false;
+  in.seekg(-8, std::ios::end);
+  return static_cast<bool>(in.read(tail, 8)) && std::string(tail, 8) == "IEND\xae\x42\x60\x82";
+}
+
+/// " (no space left on the device of DIR: N bytes free)" when under 1 MiB is free, else "".
+std::string fullDisk(const fs::path& dir) {
+  struct statvfs v {};
+  if (::statvfs(dir.c_str(), &v) != 0) return "";
+  const double free_bytes = static_cast<double>(v.f_bavail) * static_cast<double>(v.f_frsize);
+  return free_bytes < 1024.0 * 1024.0
+             ? fmt::format(" (no space left on the device of {}: {:.0f} bytes free)", dir.string(), free_bytes)
+             : "";
+}
+
 }  // namespace
+
+void drawWithGnuplot(const fs::path& dir, const std::string& script_name, const std::string& script,
+                     const std::vector<std::string>& outputs) {
+  const fs::path script_path = dir / script_name;
+  writeFileAtomically(script_path.string(), script);
+  const std::string cmd = fmt::format("cd {} && gnuplot {} 2>&1", quoted(fs::absolute(dir).string()), quoted(script_name));
+  std::string messages;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw WriteError(script_path.string(), "cannot start gnuplot");
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) messages += buf;
+  const int rc = pclose(p);
+  while (!messages.empty() && messages.back() == '\n') messages.pop_back();
+  const std::string said = messages.empty() ? "" : "; gnuplot said: " + messages;
+  std::error_code ec;
+  auto removeAll = [&] {
+    for (const std::string& out : outputs) fs::remove(dir / (out + ".tmp"), ec);
+  };
+  for (const std::string& out : outputs) {
+    const fs::path tmp = dir / (out + ".tmp");
+    if (wholePng(tmp)) continue;
+    const auto size = fs::file_size(tmp, ec);
+    const std::string drawn = ec ? "not drawn" : fmt::format("cut short ({} bytes)", size);
+    removeAll();
+    throw WriteError((dir / out).string(), drawn + fullDisk(dir) + said);
+  }
+  if (rc != 0) {
+    removeAll();
+    throw WriteError(script_path.string(),
+                     fmt::format("gnuplot failed (status {}){}{}", WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, fullDisk(dir), said));
+  }
+  for (const std::string& out : outputs) {
+    fs::rename(dir / (out + ".tmp"), dir / out, ec);
+    if (ec) {
+      removeAll();
+      throw WriteError((dir / out).string(), "cannot rename it into place: " + ec.message());
+    }
+  }
+}
 
 bool gnuplotAvailable() { return std::system("gnuplot --version > /dev/null 2>&1") == 0; }
 
@@ -151,23 +213,7 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
     g.text += "\nunset logscale y\nunset title\n";
   }
   g.text += "unset output\n";
-  const fs::path script = fs::path(dir) / "plots" / "plots.gp";
-  writeFileAtomically(script.string(), g.text);
-  const std::string cmd = fmt::format("cd {} && gnuplot plots/plots.gp 2>&1", quoted(fs::absolute(dir).string()));
-  std::string messages;
-  if (FILE* p = popen(cmd.c_str(), "r")) {
-    char buf[512];
-    while (std::fgets(buf, sizeof buf, p)) messages += buf;
-    const int rc = pclose(p);
-    if (rc != 0) throw Error(script.string(), "gnuplot failed: " + messages);
-  } else {
-    throw Error(script.string(), "cannot start gnuplot");
-  }
-  for (const std::string& out : g.outputs) {
-    const fs::path tmp = fs::path(dir) / (out + ".tmp"), final_path = fs::path(dir) / out;
-    if (!fs::exists(tmp) || fs::file_size(tmp) == 0) throw Error(final_path.string(), "gnuplot did not draw it: " + messages);
-    fs::rename(tmp, final_path);
-  }
+  drawWithGnuplot(dir, "plots/plots.gp", g.text, g.outputs);
   return g.outputs;
 }
 

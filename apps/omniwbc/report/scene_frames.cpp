@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/io/run_files.hpp"
 
 namespace omniwbc::report {
 
@@ -32,7 +33,11 @@ void SceneFrames::onRow(double t) {
   next_ += period_;
   const std::vector<unsigned char>& rgb = renderer_->render(engine_->mjDataPtr(), track_);
   const std::string rel = fmt::format("{}_frames/frame_{:04d}.png", stem_, frames_.size());
-  writePng((fs::path(dir_) / rel).string(), rgb.data(), renderer_->width(), renderer_->height());
+  try {
+    writePng((fs::path(dir_) / rel).string(), rgb.data(), renderer_->width(), renderer_->height());
+  } catch (const Error& e) {  // a full disk: the run's files cannot be written (exit 3)
+    throw WriteError(e.where(), e.problem());
+  }
   frames_.push_back(rel);
 }
 

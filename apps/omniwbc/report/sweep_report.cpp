@@ -62,23 +62,6 @@ std::string shellQuoted(const std::string& s) {
   return o + "'";
 }
 
-/// Runs gnuplot on plots/sweep.gp in dir; renames each output from .tmp when drawn.
-void runGnuplot(const fs::path& dir, const std::string& script, const std::vector<std::string>& outputs) {
-  writeFileAtomically((dir / "plots" / "sweep.gp").string(), script);
-  const std::string cmd = fmt::format("cd '{}' && gnuplot plots/sweep.gp 2>&1", fs::absolute(dir).string());
-  std::string messages;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) throw Error((dir / "plots" / "sweep.gp").string(), "cannot start gnuplot");
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) messages += buf;
-  if (pclose(p) != 0) throw Error((dir / "plots" / "sweep.gp").string(), "gnuplot failed: " + messages);
-  for (const std::string& out : outputs) {
-    const fs::path tmp = dir / (out + ".tmp");
-    if (!fs::exists(tmp) || fs::file_size(tmp) == 0) throw Error((dir / out).string(), "gnuplot did not draw it: " + messages);
-    fs::rename(tmp, dir / out);
-  }
-}
-
 }  // namespace
 
 SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots, std::ostream* warnings) {
@@ -259,11 +242,10 @@ SweepSummary writeSweepReport(const std::string& dir_name, bool want_plots, std:
     }
     g += "unset output\n";
     try {
-      runGnuplot(dir, g, outputs);
+      drawWithGnuplot(dir, "plots/sweep.gp", g, outputs);  // removes its .tmp files when it fails
       sum.plots = outputs;
     } catch (const Error& e) {  // the runs are done: a report without its pictures, and why
       if (warnings) *warnings << "omniwbc sweep: the report has no plots: " << e.what() << "\n";
-      for (const std::string& out : outputs) fs::remove(dir / (out + ".tmp"));
     }
   }
 
