@@ -6,4 +6,5 @@ bash scripts/install_deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)" --target omniwbc_cli omniwbc_python
 bash scripts/install_python.sh
-./build/omniwbc demo "$@"
+# --force: a second run replaces the first one's report (only the files omniwbc wrote).
+./build/omniwbc demo --force "$@"

@@ -237,7 +237,7 @@ void OutFolder::abandon() noexcept {
   std::error_code ec;
   auto removeMadeFolders = [&] {  // the folders this run made, if nothing else is in them
     if (created_.empty()) return;
-    fs::remove(path_ / kFolderLock, ec);
+    if (lock_) fs::remove(path_ / kFolderLock, ec);  // never another run's lock (two runs racing into a new folder)
     lock_.reset();
     for (const fs::path& d : created_) fs::remove(d, ec);
   };
