@@ -177,6 +177,32 @@ TEST(CliOutput, AnOutHoldingAnEarlierRunIsRefusedAndForceReplacesIt) {
   EXPECT_NE(test::readFile(legacy + "/metrics.json"), "{}");
 }
 
+// A run killed outright (SIGKILL, a power loss) leaves its staging folder and a
+// marker saying "running": the folder is refused as unfinished until --force,
+// which clears both. A sweep does not --resume another command's folder.
+TEST(CliOutput, AKilledRunsFolderIsRefusedUntilForceClearsIt) {
+  const std::string dir = freshDir("out_killed");
+  const std::string file = scenarioFile(dir, "arm.yaml");
+  const std::string out = dir + "/out";
+  fs::create_directories(out + "/.omniwbc-partial/plots");
+  { std::ofstream(out + "/.omniwbc-partial/old.csv") << "t\n"; }
+  { std::ofstream(out + "/old.csv") << "t\n"; }  // moved into place before the kill
+  {
+    std::ofstream(out + "/.omniwbc-run") << R"({"tool": "omniwbc", "command": "sim", "state": "running",
+      "started": "2026-01-01T00:00:00Z", "files": ["old.csv", "metrics.json", "plots", ".omniwbc-partial", "../escape"]})";
+  }
+  { std::ofstream(dir + "/escape") << "mine"; }  // a marker never reaches outside the folder
+  expectRefused(run("sim " + file + " --no-plots --quiet --out " + out), "unfinished", "killed run");
+  EXPECT_TRUE(fs::exists(out + "/old.csv"));
+  const CliResult forced = run("sim " + file + " --no-plots --quiet --force --out " + out);
+  ASSERT_EQ(forced.status, 0) << forced.err;
+  EXPECT_EQ(entries(out), (std::vector<std::string>{".omniwbc-lock", ".omniwbc-run", "arm.csv", "metrics.json",
+                                                    "report.html"}));
+  EXPECT_EQ(test::readFile(dir + "/escape"), "mine");
+  const CliResult resume = run("sweep " + kStudy + " --resume --quiet --no-report --out " + out);
+  expectRefused(resume, "holds an omniwbc sim run, not a sweep", "sweep --resume");
+}
+
 // Measured before: two runs into one --out both ran, mixing their files, exit 0.
 TEST(CliOutput, AFolderInUseByAnotherRunIsRefused) {
   const std::string dir = freshDir("out_locked");
