@@ -93,8 +93,9 @@ TEST(SweepCli, InterruptKeepsFinishedRowsAndResumeCompletesThem) {
   const std::string file = dir + "/study.yaml";
   { std::ofstream(file) << study; }
   ASSERT_EQ(run("sweep " + file + " --out " + dir + "/full --jobs 2 --quiet --no-report").status, 0);
-  // Ctrl-C (SIGINT) after about a second.
-  const CliResult cut = run("--help >/dev/null 2>&1; timeout --preserve-status -s INT 1.5 " + std::string(OMNIWBC_CLI) + " sweep " + file +
+  // Ctrl-C (SIGINT) after about a second. --foreground: one signal, to the tool only (without it timeout
+  // signals its process group as well, and a second SIGINT exits at once: 3 of 6 runs lost the message).
+  const CliResult cut = run("--help >/dev/null 2>&1; timeout --foreground --preserve-status -s INT 1.5 " + std::string(OMNIWBC_CLI) + " sweep " + file +
                             " --out " + dir + "/cut --jobs 1 --no-report");
   EXPECT_EQ(cut.status, 130) << cut.err;
   EXPECT_NE(cut.err.find("--resume continues"), std::string::npos) << cut.err;
