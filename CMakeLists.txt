@@ -61,8 +61,10 @@ add_library(omniwbc_core
   src/control/controller_config.cpp
   src/control/controller.cpp
   src/control/mode_switch.cpp
+  src/control/collision_reaction.cpp
   src/estimation/momentum_observer.cpp
   src/estimation/collision_detector.cpp
+  src/estimation/base_collision_detector.cpp
   src/safety/safety_curves.cpp
   src/safety/safe_motion_unit.cpp
   src/safety/safety_setup.cpp

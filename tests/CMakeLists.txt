@@ -35,7 +35,7 @@ omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp
   control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp
   control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp
-  control/test_collision_detector.cpp)
+  control/test_collision_detector.cpp control/test_collision_reaction.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
@@ -79,7 +79,7 @@ endif()
 
 # The MuJoCo engine: its generated model against omniwbc's, the rollers, the error routing.
 if(OMNIWBC_WITH_MUJOCO)
-  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp)
+  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp mujoco/test_collision_contacts.cpp)
   target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
 endif()
 

@@ -58,6 +58,9 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
                       cfg_.observer.thresholds.size() ? cfg_.observer.thresholds
                                                       : Eigen::VectorXd::Constant(na, cfg_.observer.detection_threshold),
                       cfg_.observer.detection_hold);
+  if (cfg_.observer.enabled.value_or(false) && cfg_.observer.detection && model.n_base > 0 &&
+      cfg_.observer.base_threshold > 0)
+    base_detector_.emplace(cfg_.observer.base_threshold, cfg_.observer.base_time_constant, cfg_.observer.detection_hold);
 }
 
 void Controller::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
@@ -67,6 +70,7 @@ void Controller::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau)
 
 void Controller::clearCollision() noexcept {
   if (detector_) detector_->clear();
+  if (base_detector_) base_detector_->clear();
   out_.collision = false;
   out_.collision_joint = -1;
 }
@@ -83,6 +87,7 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
     out_.external_wrench.setZero();
     out_.external_wrench_valid = false;
   }
+  if (base_detector_) base_detector_->restart(qd.head<2>());
 }
 
 Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
@@ -430,9 +435,16 @@ void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
   out_.external_wrench_valid =
       observer_->wrenchAt(data_.J, cfg_.observer.wrench_damping, out_.external_wrench) == Status::Ok;
   if (detector_ && detector_->update(observer_->residual(), expected_interaction_) == Status::Ok) {
-    out_.collision = detector_->detected();
-    out_.collision_joint = detector_->joint();
+    if (!out_.collision && detector_->detected()) out_.collision_joint = detector_->joint();
+    out_.collision = out_.collision || detector_->detected();
     out_.collision_ratio = detector_->ratio();
+  }
+  // The chassis: the base command held over the last cycle against the measured base rates.
+  if (base_detector_ && base_detector_->update(out_.base_velocity.head<2>(), qd.head<2>(), cfg_.dt,
+                                               expected_interaction_) == Status::Ok) {
+    if (!out_.collision && base_detector_->detected()) out_.collision_joint = Model::kChassisBody;
+    out_.collision = out_.collision || base_detector_->detected();
+    out_.collision_ratio = std::max(out_.collision_ratio, base_detector_->ratio());
   }
 }
 

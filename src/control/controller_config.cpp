@@ -134,6 +134,10 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
             "every threshold must be positive and finite (N m)");
   require(std::isfinite(c.observer.detection_threshold) && c.observer.detection_threshold > 0,
           "observer.detection_threshold", "must be positive and finite (N m)");
+  require(std::isfinite(c.observer.base_threshold) && c.observer.base_threshold >= 0, "observer.base_threshold",
+          "must be finite and >= 0 (m/s; 0: off)");
+  require(std::isfinite(c.observer.base_time_constant) && c.observer.base_time_constant > 0,
+          "observer.base_time_constant", "must be positive and finite (s)");
   require(c.observer.detection_hold >= 1 && c.observer.detection_hold <= 1000, "observer.detection_hold",
           "must be 1 to 1000 cycles");
   if (c.arm_interface != ArmInterface::Torque)

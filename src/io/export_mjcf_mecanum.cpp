@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 
 #include "mjcf_writer.hpp"
+#include "xml_text.hpp"
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_export.hpp"
 
@@ -101,6 +102,17 @@ void checkOptions(const Model& m, const MecanumMjcfOptions& o) {
   if (!(o.wheel_torque_max >= 0)) throw Error(w, "wheel_torque_max must be >= 0");
   if (o.wheel_torque_max > 0 && o.integrator == MecanumMjcfOptions::Integrator::Euler)
     throw Error(w, "a torque-limited wheel servo needs the implicit integrator");
+  for (const Obstacle& b : o.obstacles) {
+    const std::string where = "obstacle '" + b.name + "': ";
+    if (!b.center.allFinite() || !b.half_size.allFinite() || !(b.half_size.array() > 0).all())
+      throw Error(w, where + "centre and half sizes must be finite, sizes positive");
+    if (b.kind == Obstacle::Kind::Human &&
+        !(b.stiffness > 0 && b.mass > 0 && b.damping_ratio >= 0 && b.stance_hz >= 0 && b.radius > 0 &&
+          b.half_height > 0 && std::isfinite(b.stiffness * b.mass * b.stance_hz * b.radius * b.half_height) &&
+          std::abs(b.axis.norm() - 1) < 1e-6 && std::abs(b.axis.z()) < 1e-9))
+      throw Error(w, where + "a human body needs stiffness, mass, radius, half_height > 0, damping_ratio, "
+                             "stance_hz >= 0 and a horizontal unit axis");
+  }
 }
 
 /// One roller body k of a wheel: its hinge along the roller axis, inertia and capsule.
@@ -180,7 +192,10 @@ void writeHeaderAndAssets(std::ostream& out, const Model& m, const MecanumMjcfOp
       << fmt::format("friction=\"{} 0.005 0.0001\"", o.friction)
       << " rgba=\".15 .15 .17 1\"/><joint type=\"hinge\" damping=\"1e-3\" armature=\"1e-4\"/></default>\n"
          "    <default class=\"link\"><geom contype=\"2\" conaffinity=\"1\" rgba=\".93 .93 .95 1\"/></default>\n"
-         "    <default class=\"shell\"><geom rgba=\".78 .12 .12 1\"/></default>\n"
+         "    <default class=\"shell\"><geom contype=\"4\" conaffinity=\"0\" rgba=\".78 .12 .12 1\"/></default>\n"
+         // Obstacles touch the links and rollers (contype 2) and the shell (4), not the floor.
+         "    <default class=\"obstacle\"><geom type=\"box\" contype=\"8\" conaffinity=\"6\" condim=\"3\" "
+         "solref=\"0.004 1\"/></default>\n"
          "  </default>\n";
 }
 
@@ -259,11 +274,43 @@ void writeWheel(std::ostream& out, const Model& m, const MecanumWheel& w, const 
   out << "      </body>\n";
 }
 
+void writeObstacles(std::ostream& out, const MecanumMjcfOptions& o);
+
 /// The arm's bodies below the chassis, then closes the chassis and the world.
 void writeArmAndClose(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
   for (int i = 0; i < m.nv; ++i)
     if (m.parent[i] == Model::kChassisBody) mjcf::bodyTree(out, m, i, 3, o.joint_limits, o.link_radius);
-  out << "    </body>\n  </worldbody>\n";
+  out << "    </body>\n";
+  writeObstacles(out, o);
+  out << "  </worldbody>\n";
+}
+
+/// The scenario's obstacles (docs/collision.md): a fixed box is a body without
+/// a joint (welded to the world) touched through MuJoCo's contacts; a human body
+/// region is a cylinder of mass m_H on a slide joint along its axis, held by
+/// its stance spring-damper, with no MuJoCo contact (the engine applies its
+/// ISO contact spring: mujoco/mujoco_engine.cpp).
+void writeObstacles(std::ostream& out, const MecanumMjcfOptions& o) {
+  for (const Obstacle& b : o.obstacles) {
+    const std::string name = detail::xmlEscape(MecanumMjcfNames::obstacleBody(b.name));
+    out << fmt::format("    <body name=\"{}\" pos=\"{}\">\n", name, v3(b.center));
+    if (b.kind == Obstacle::Kind::Human) {
+      const double w = 2 * std::numbers::pi * b.stance_hz;
+      out << fmt::format("      <joint name=\"{}\" type=\"slide\" axis=\"{}\" stiffness=\"{:.17g}\" damping=\"{:.17g}\" "
+                         "springref=\"0\" limited=\"false\"/>\n",
+                         detail::xmlEscape(MecanumMjcfNames::obstacleJoint(b.name)), v3(b.axis), b.mass * w * w,
+                         2 * b.mass * w);
+      const double r2 = b.radius * b.radius, h2 = b.half_height * b.half_height;  // a solid cylinder
+      const double Ixy = b.mass * (3 * r2 + 4 * h2) / 12, Iz = b.mass * r2 / 2;
+      out << fmt::format("      <inertial pos=\"0 0 0\" mass=\"{:.17g}\" diaginertia=\"{:.17g} {:.17g} {:.17g}\"/>\n", b.mass,
+                         Ixy, Ixy, Iz);
+      out << fmt::format("      <geom type=\"cylinder\" size=\"{} {}\" contype=\"0\" conaffinity=\"0\" rgba=\".93 .72 .58 1\"/>\n",
+                         b.radius, b.half_height);
+    } else {
+      out << fmt::format("      <geom class=\"obstacle\" size=\"{}\" rgba=\".45 .47 .52 1\"/>\n", v3(b.half_size));
+    }
+    out << "    </body>\n";
+  }
 }
 
 /// The wheel servos and the arm's torque motors, then closes the model.

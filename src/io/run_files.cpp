@@ -134,6 +134,22 @@ nlohmann::json metricsJson(const RunRecord& run) {
     j["collision_link"] = m.collision_link;
     j["detection_delay_ms"] = m.detection_delay_ms ? nlohmann::json(*m.detection_delay_ms) : nlohmann::json();
     j["false_detection"] = m.false_detection;
+    j["max_residual_ratio"] = run.result.max_residual_ratio;
+    const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+    j["reaction"] = m.reaction;
+    j["reaction_time_s"] = opt(m.reaction_time_s);
+    j["estimated_force_n"] = opt(m.estimated_force_n);
+  }
+  if (!run.sim->scenario().obstacles.empty()) {  // contacts with the obstacles (docs/collision.md)
+    const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
+    j["contact_time_s"] = opt(m.contact_time_s);
+    j["contact_obstacle"] = m.contact_obstacle;
+    j["contact_link"] = m.contact_link;
+    j["peak_contact_force_n"] = m.peak_contact_force_n;
+    j["transient_limit_n"] = opt(m.transient_limit_n);
+    j["peak_force_ratio"] = opt(m.peak_force_ratio);
+    j["contact_energy_j"] = m.contact_energy_j;
+    j["time_to_rest_s"] = opt(m.time_to_rest_s);
   }
   j["log"] = run.file_stem + ".csv";
   j["engine"] = run.engine;

@@ -16,6 +16,7 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/io/robot_loader.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/safety/safety_curves.hpp"
 
 namespace omniwbc {
 namespace {
@@ -40,7 +41,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) override {
     r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
                             "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "mujoco", "variants",
-                            "sweep"});
+                            "sweep", "obstacles"});
     Scenario s;
     s.name = name;
     s.variant = variant;
@@ -61,8 +62,10 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     readPlant(root["plant"], s);
     readModelError(root["plant"], model, s);
     readController(r_.require(root, "controller", ""), model, s);
+    if (!s.base_time_constant_given) s.controller.observer.base_time_constant = s.plant.base_time_constant;
     if (root["trajectory"]) readTrajectory(root["trajectory"], s);
     if (root["disturbances"]) readDisturbances(root["disturbances"], model, s);
+    if (root["obstacles"]) readObstacles(root["obstacles"], s);
     if (root["sensors"]) readSensors(root["sensors"], s);
     if (root["safety"]) readSafety(root["safety"], model, s);
     if (root["outputs"]) readOutputs(root["outputs"], s);
@@ -93,6 +96,40 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   std::vector<std::tuple<std::string, bool, ModelPtr>> models_;
 
   bool flag(const YAML::Node& n, const std::string& path) const { return r_.boolean(n, path); }
+  /// controller.observer.detection.reaction: a name (none | stop | reflex | retract)
+  /// or a map {kind, stop_rate, stiffness_floor, damping: [N s/m, N m s/rad],
+  /// max_speed, distance, time, min_force} (docs/collision.md).
+  void readReaction(const YAML::Node& n, const std::string& path, CollisionReactionConfig& c) const {
+    using K = CollisionReactionConfig::Kind;
+    const auto kind = [&](const YAML::Node& k, const std::string& p) {
+      return r_.choice<K>(k, p, {{"none", K::None}, {"stop", K::Stop}, {"reflex", K::Reflex}, {"retract", K::Retract}});
+    };
+    if (n.IsScalar()) {
+      c.kind = kind(n, path);
+      return;
+    }
+    r_.requireMap(n, path);
+    r_.allowOnly(n, path, {"kind", "stop_rate", "stiffness_floor", "damping", "max_speed", "distance", "time", "min_force"});
+    c.kind = kind(r_.require(n, "kind", path), path + ".kind");
+    if (n["stop_rate"]) c.stop_rate = r_.positive(n["stop_rate"], path + ".stop_rate");
+    if (n["stiffness_floor"]) c.stiffness_floor = r_.inRange(n["stiffness_floor"], path + ".stiffness_floor", 0, 1, "(]");
+    if (const YAML::Node dn = n["damping"]) {
+      const Eigen::VectorXd dv = vector(dn, path + ".damping", 2);
+      for (int i = 0; i < 2; ++i)
+        if (!(dv[i] > 0)) r_.fail(dn[static_cast<std::size_t>(i)], fmt::format("{}.damping[{}]", path, i), "must be positive");
+      c.reflex_damping = dv;
+    }
+    if (n["max_speed"]) c.max_speed = r_.positive(n["max_speed"], path + ".max_speed");
+    if (n["distance"]) c.retract_distance = r_.inRange(n["distance"], path + ".distance", 0, 1);
+    if (n["time"]) c.retract_time = r_.positive(n["time"], path + ".time");
+    if (n["min_force"]) c.min_force = r_.nonNegative(n["min_force"], path + ".min_force");
+    try {
+      checkReactionConfig(c);
+    } catch (const Error& e) {
+      r_.fail(n, path, e.what());
+    }
+  }
+
   Eigen::VectorXd vector(const YAML::Node& n, const std::string& path, int size) const {
     if (!n.IsSequence() || static_cast<int>(n.size()) != size)
       r_.fail(n, path, fmt::format("must be a list of {} numbers", size));
@@ -245,7 +282,12 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
         c.observer.wrench_damping = r_.nonNegative(o["wrench_damping"], "controller.observer.wrench_damping");
       if (const YAML::Node d = o["detection"]) {  // collision detection and the simulator's reaction
         const std::string dp = "controller.observer.detection";
-        r_.allowOnly(d, dp, {"enabled", "threshold", "hold", "reaction", "stop_rate"});
+        r_.allowOnly(d, dp, {"enabled", "threshold", "hold", "reaction", "stop_rate", "base_threshold", "base_time_constant"});
+        if (d["base_threshold"]) c.observer.base_threshold = r_.nonNegative(d["base_threshold"], dp + ".base_threshold");
+        if (d["base_time_constant"]) {
+          c.observer.base_time_constant = r_.positive(d["base_time_constant"], dp + ".base_time_constant");
+          s.base_time_constant_given = true;
+        }
         c.observer.detection = d["enabled"] ? flag(d["enabled"], dp + ".enabled") : true;
         if (const YAML::Node t = d["threshold"]) {
           if (t.IsScalar()) c.observer.detection_threshold = r_.positive(t, dp + ".threshold");
@@ -254,10 +296,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
             if (!(c.observer.thresholds[i] > 0)) r_.fail(t[static_cast<std::size_t>(i)], fmt::format("{}.threshold[{}]", dp, i), "must be positive (N m)");
         }
         if (d["hold"]) c.observer.detection_hold = r_.wholeNumber(d["hold"], dp + ".hold", 1, 1000);
-        if (d["reaction"])
-          s.reaction.kind = r_.choice<CollisionReaction::Kind>(d["reaction"], dp + ".reaction",
-                                                               {{"none", CollisionReaction::Kind::None},
-                                                                {"stop", CollisionReaction::Kind::Stop}});
+        if (const YAML::Node rn = d["reaction"]) readReaction(rn, dp + ".reaction", s.reaction);
         if (d["stop_rate"]) s.reaction.stop_rate = r_.positive(d["stop_rate"], dp + ".stop_rate");
       }
     }
@@ -338,6 +377,51 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
 
   DurationPolicy durationPolicy(const YAML::Node& n, const std::string& path) const {
     return r_.choice<DurationPolicy>(n, path, {{"refuse", DurationPolicy::Refuse}, {"stretch", DurationPolicy::Stretch}});
+  }
+
+  /// obstacles: [{name, kind: fixed | human, center, size (half sizes), region, axis,
+  /// stiffness, mass, damping_ratio, transient_limit}] (docs/collision.md).
+  void readObstacles(const YAML::Node& n, Scenario& s) const {
+    r_.requireSequence(n, "obstacles");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string path = fmt::format("obstacles[{}]", i);
+      const YAML::Node o = n[i];
+      r_.requireMap(o, path);
+      r_.allowOnly(o, path, {"name", "kind", "center", "size", "radius", "half_height", "region", "axis", "stiffness",
+                             "mass", "damping_ratio", "stance_hz", "transient_limit"});
+      Obstacle b;
+      b.name = o["name"] ? r_.text(o["name"], path + ".name") : fmt::format("obstacle{}", i);
+      for (const Obstacle& prev : s.obstacles)
+        if (prev.name == b.name) r_.fail(o["name"], path + ".name", "'" + b.name + "' is used twice");
+      if (o["kind"])
+        b.kind = r_.choice<Obstacle::Kind>(o["kind"], path + ".kind", {{"fixed", Obstacle::Kind::Fixed}, {"human", Obstacle::Kind::Human}});
+      b.center = r_.position(r_.require(o, "center", path), path + ".center");
+      const bool human = b.kind == Obstacle::Kind::Human;
+      for (const char* key : {"region", "axis", "stiffness", "mass", "damping_ratio", "stance_hz", "radius", "half_height"})
+        if (o[key] && !human) r_.fail(o[key], path + "." + key, "only a human obstacle (kind: human) has it");
+      if (const YAML::Node z = o["size"]) {
+        if (human) r_.fail(z, path + ".size", "a human obstacle is a cylinder: give radius and half_height");
+        b.half_size = r_.position(z, path + ".size");
+        if (!(b.half_size.array() > 0).all()) r_.fail(z, path + ".size", "half sizes must be positive (m)");
+      }
+      if (o["radius"]) b.radius = r_.inRange(o["radius"], path + ".radius", 0, 2, "(]");
+      if (o["half_height"]) b.half_height = r_.inRange(o["half_height"], path + ".half_height", 0, 2, "(]");
+      if (o["stance_hz"]) b.stance_hz = r_.inRange(o["stance_hz"], path + ".stance_hz", 0, 100);
+      if (o["region"]) b.region = r_.region(o["region"], path + ".region");
+      const BodyRegionLimits& L = isoTs15066Regions()[static_cast<std::size_t>(b.region)];
+      if (const YAML::Node a = o["axis"]) {
+        const Vec3 v = r_.vec3(a, path + ".axis");
+        if (!(v.norm() > 1e-9)) r_.fail(a, path + ".axis", "must not be zero");
+        if (std::abs(v.z()) > 1e-9 * v.norm()) r_.fail(a, path + ".axis", "must be horizontal (z = 0)");
+        b.axis = v.normalized();
+      }
+      b.stiffness = o["stiffness"] ? r_.positive(o["stiffness"], path + ".stiffness") : L.k;
+      b.mass = o["mass"] ? r_.positive(o["mass"], path + ".mass") : L.m_H;
+      if (o["damping_ratio"]) b.damping_ratio = r_.inRange(o["damping_ratio"], path + ".damping_ratio", 0, 10);
+      b.transient_limit = o["transient_limit"] ? r_.positive(o["transient_limit"], path + ".transient_limit")
+                                               : (human ? 2.0 * L.F_max : 0.0);
+      s.obstacles.push_back(b);
+    }
   }
 
   void readDisturbances(const YAML::Node& n, const Model& m, Scenario& s) const {

@@ -56,6 +56,7 @@ MujocoEngine::MujocoEngine(const Model& model, ModelPtr owner, const Scenario& s
   if (model.n_base != Model::kBaseDofs) throw Error(scenario.source, "the MuJoCo engine needs a mobile base");
   MecanumMjcfOptions mo = cfg_.model;
   mo.timestep = dt_ / cfg_.substeps;
+  mo.obstacles = scenario.obstacles;
   try {
     xml_ = exportMjcfMecanum(model, mo);
   } catch (const Error& e) {
@@ -85,6 +86,18 @@ MujocoEngine::MujocoEngine(const Model& model, ModelPtr owner, const Scenario& s
   const int chassis = need(m_.get(), mjOBJ_BODY, model.body_names[Model::kChassisBody], "body");
   for (int i = 0; i < model.nv; ++i)
     body_of_.push_back(i <= Model::kChassisBody ? chassis : need(m_.get(), mjOBJ_BODY, model.body_names[i], "body"));
+  obstacles_ = scenario.obstacles;
+  for (const Obstacle& b : scenario.obstacles) {
+    obstacle_body_.push_back(need(m_.get(), mjOBJ_BODY, MecanumMjcfNames::obstacleBody(b.name), "body"));
+    obstacle_dof_.push_back(b.kind == Obstacle::Kind::Human
+                                ? m_->jnt_dofadr[need(m_.get(), mjOBJ_JOINT, MecanumMjcfNames::obstacleJoint(b.name), "joint")]
+                                : -1);
+  }
+  for (int g = 0; g < m_->ngeom && !obstacles_.empty(); ++g) {
+    const int b = m_->geom_bodyid[g], t = m_->geom_type[g];
+    const int rb = robotBodyOf(b);
+    if (rb >= 0 && (t == mjGEOM_SPHERE || t == mjGEOM_CAPSULE || t == mjGEOM_BOX)) robot_geoms_.push_back({g, b, rb});
+  }
   q_ = qd_ = q_odo_ = qd_odo_ = Eigen::VectorXd::Zero(model.nv);
   wheel_speed_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
 }
@@ -140,6 +153,7 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   fault_.clear();
   mj_resetData(m_.get(), d_.get());
   bad_qacc_ = 0;
+  contact_ = human_contact_ = ContactReading{};
   const mjtNum level[4] = {1, 0, 0, 0};
   const Eigen::VectorXd still = Eigen::VectorXd::Zero(model_.nv);
   placeBase(q, still, model_.base_height, level);
@@ -171,6 +185,154 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   q_odo_ = q_;
   qd_odo_ = qd_;
   return Status::Ok;
+}
+
+int MujocoEngine::robotBodyOf(int b) const noexcept {
+  for (; b > 0; b = m_->body_parentid[b]) {
+    if (obstacleOf(b) >= 0) return -1;
+    for (int i = model_.nv - 1; i >= 0; --i)
+      if (body_of_[static_cast<std::size_t>(i)] == b) return std::max(i, static_cast<int>(Model::kChassisBody));
+  }
+  return -1;
+}
+
+namespace {
+/// A sphere (centre c, radius r) against a vertical cylinder (axis point a,
+/// radius R, half height h): the penetration (> 0: touching), the normal from
+/// the cylinder's axis to the sphere (horizontal) and the point on the cylinder.
+double sphereIntoCylinder(const Vec3& c, double r, const Vec3& a, double R, double h, Vec3& n, Vec3& p) {
+  if (std::abs(c.z() - a.z()) > h) return 0;  // above or below (the flat ends are not modelled)
+  Vec3 d(c.x() - a.x(), c.y() - a.y(), 0);
+  const double dist = d.norm();
+  if (dist < 1e-12) return 0;
+  n = d / dist;
+  p = a + R * n;
+  p.z() = c.z();
+  return std::max(0.0, R + r - dist);
+}
+}  // namespace
+
+// A human body region (sim/obstacle.hpp): the contact spring of ISO/TS 15066
+// between each robot shape and the cylinder, F = k delta + c delta-dot (>= 0),
+// held over the plant step as body wrenches on both; capsules are checked at 7
+// points along their axis (the deepest counts), the chassis shell as its
+// rectangle seen from above.
+void MujocoEngine::humanContacts() noexcept {
+  human_contact_ = ContactReading{};
+  double largest = 0;
+  for (std::size_t k = 0; k < obstacles_.size(); ++k) {
+    const Obstacle& o = obstacles_[k];
+    if (o.kind != Obstacle::Kind::Human) continue;
+    const int hb = obstacle_body_[k];
+    const Vec3 a(d_->xpos[3 * hb], d_->xpos[3 * hb + 1], d_->xpos[3 * hb + 2]);
+    const Vec3 v_h = d_->qvel[obstacle_dof_[k]] * o.axis;
+    const double c_damp = 2 * o.damping_ratio * std::sqrt(o.stiffness * o.mass);
+    for (const RobotGeom& g : robot_geoms_) {
+      const mjtNum* x = d_->geom_xpos + 3 * g.geom;
+      const mjtNum* R = d_->geom_xmat + 9 * g.geom;
+      const mjtNum* size = m_->geom_size + 3 * g.geom;
+      const Vec3 centre(x[0], x[1], x[2]);
+      double depth = 0;
+      Vec3 n = Vec3::Zero(), p = Vec3::Zero();
+      switch (m_->geom_type[g.geom]) {
+        case mjGEOM_SPHERE: depth = sphereIntoCylinder(centre, size[0], a, o.radius, o.half_height, n, p); break;
+        case mjGEOM_CAPSULE: {
+          const Vec3 axis(R[2], R[5], R[8]);
+          for (int s = 0; s < 7; ++s) {
+            Vec3 ns, ps;
+            const double e = sphereIntoCylinder(centre + (s / 3.0 - 1.0) * size[1] * axis, size[0], a, o.radius,
+                                                o.half_height, ns, ps);
+            if (e > depth) {
+              depth = e;
+              n = ns;
+              p = ps;
+            }
+          }
+          break;
+        }
+        default: {  // a box: the rectangle of its x-y half sizes, seen from above
+          if (std::abs(a.z() - centre.z()) > o.half_height + size[2]) break;
+          const Vec3 ex(R[0], R[3], 0), ey(R[1], R[4], 0);
+          const Vec3 d(a.x() - centre.x(), a.y() - centre.y(), 0);
+          const double u = std::clamp(d.dot(ex), -size[0], size[0]), w = std::clamp(d.dot(ey), -size[1], size[1]);
+          Vec3 q = centre + u * ex + w * ey;
+          q.z() = std::clamp(a.z(), centre.z() - size[2], centre.z() + size[2]);
+          Vec3 from_axis(q.x() - a.x(), q.y() - a.y(), 0);
+          const double dist = from_axis.norm();
+          if (dist < 1e-12) break;  // the axis inside the box: no direction to push
+          n = from_axis / dist;
+          p = a + o.radius * n;
+          p.z() = q.z();
+          depth = std::max(0.0, o.radius - dist);
+        }
+      }
+      if (depth <= 0) continue;
+      mjtNum v[6];  // the robot body's [angular; linear] velocity at its origin, world axes
+      mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, g.body, v, 0);
+      const Vec3 r(p.x() - d_->xpos[3 * g.body], p.y() - d_->xpos[3 * g.body + 1], p.z() - d_->xpos[3 * g.body + 2]);
+      const Vec3 v_r = Vec3(v[3], v[4], v[5]) + Vec3(v[0], v[1], v[2]).cross(r);
+      const double approach = -(v_r - v_h).dot(n);  // > 0: the penetration grows
+      const double F = std::max(0.0, o.stiffness * depth + c_damp * approach);
+      if (F <= 0) continue;
+      // +F n on the robot at p, -F n on the person; moments about each body's COM.
+      for (const auto& [body, sign] : {std::pair{g.body, 1.0}, std::pair{hb, -1.0}}) {
+        const Vec3 f = sign * F * n;
+        const Vec3 arm(p.x() - d_->xipos[3 * body], p.y() - d_->xipos[3 * body + 1], p.z() - d_->xipos[3 * body + 2]);
+        const Vec3 mom = arm.cross(f);
+        for (int i = 0; i < 3; ++i) {
+          d_->xfrc_applied[6 * body + i] += f[i];
+          d_->xfrc_applied[6 * body + 3 + i] += mom[i];
+        }
+      }
+      human_contact_.force += F;
+      human_contact_.power += -F * v_r.dot(n);
+      if (F > largest) {
+        largest = F;
+        human_contact_.obstacle = static_cast<int>(k);
+        human_contact_.body = g.robot_body;
+      }
+    }
+  }
+}
+
+int MujocoEngine::obstacleOf(int body) const noexcept {
+  for (std::size_t i = 0; i < obstacle_body_.size(); ++i)
+    if (obstacle_body_[i] == body) return static_cast<int>(i);
+  return -1;
+}
+
+// The robot's contacts with the obstacles: the normal force of each (mj_contactForce,
+// contact frame: row 0 the normal, from geom1 to geom2) and its power F_n (v_p . n),
+// v_p the robot's velocity at the contact point, n into the obstacle.
+void MujocoEngine::readContacts() noexcept {
+  contact_ = human_contact_;
+  if (obstacle_body_.empty()) return;
+  double largest = human_contact_.force;
+  for (int i = 0; i < d_->ncon; ++i) {
+    const mjContact& c = d_->contact[i];
+    const int b1 = m_->geom_bodyid[c.geom1], b2 = m_->geom_bodyid[c.geom2];
+    const int o1 = obstacleOf(b1), o2 = obstacleOf(b2);
+    if ((o1 < 0) == (o2 < 0)) continue;  // robot-floor, robot-robot or obstacle-obstacle
+    mjtNum f[6];
+    mj_contactForce(m_.get(), d_.get(), i, f);
+    const double fn = std::max(0.0, static_cast<double>(f[0]));
+    const int robot = o1 < 0 ? b1 : b2, obstacle = o1 < 0 ? o2 : o1;
+    mjtNum v[6];  // [angular; linear] at the body's origin, world axes
+    mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, robot, v, 0);
+    Vec3 r, n;
+    for (int k = 0; k < 3; ++k) {
+      r[k] = c.pos[k] - d_->xpos[3 * robot + k];
+      n[k] = (o1 < 0 ? 1.0 : -1.0) * c.frame[k];  // into the obstacle
+    }
+    const Vec3 vp = Vec3(v[3], v[4], v[5]) + Vec3(v[0], v[1], v[2]).cross(r);
+    contact_.force += fn;
+    contact_.power += fn * vp.dot(n);
+    if (fn > largest) {
+      largest = fn;
+      contact_.obstacle = obstacle;
+      contact_.body = robotBodyOf(robot);
+    }
+  }
 }
 
 void MujocoEngine::readState() noexcept {
@@ -215,6 +377,7 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
       d_->xfrc_applied[6 * b + 3 + k] += moment[k];
     }
   }
+  humanContacts();
   if (!stepPhysics(cfg_.substeps)) return Status::NonFinite;
   for (int k = 0; k < m_->nv; ++k)
     if (!std::isfinite(d_->qvel[k]) || !std::isfinite(d_->qacc[k])) {
@@ -222,6 +385,7 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
       return Status::NonFinite;
     }
   readState();
+  readContacts();
   if (qd_.cwiseAbs().maxCoeff() > divergence_speed_) {
     fault_ = fmt::format("a joint speed exceeds plant.divergence_speed = {} in MuJoCo", divergence_speed_);
     return Status::NonFinite;

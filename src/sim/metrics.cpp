@@ -186,6 +186,27 @@ void safetyMetrics(const Run& run, SimMetrics& m) {
 
 }  // namespace
 
+/// Contacts with the scenario's obstacles (docs/collision.md).
+void contactMetrics(const Run& r, SimMetrics& m) {
+  const SimResult& res = r.result;
+  if (res.contact_time < 0) return;
+  m.contact_time_s = res.contact_time;
+  const auto& obstacles = r.sc.obstacles;
+  if (res.contact_obstacle >= 0 && res.contact_obstacle < static_cast<int>(obstacles.size())) {
+    const Obstacle& o = obstacles[static_cast<std::size_t>(res.contact_obstacle)];
+    m.contact_obstacle = o.name;
+    if (o.transient_limit > 0) {
+      m.transient_limit_n = o.transient_limit;
+      m.peak_force_ratio = res.peak_contact_force / o.transient_limit;
+    }
+  }
+  if (res.contact_body >= 0 && res.contact_body < r.model.nv)
+    m.contact_link = r.model.body_names[static_cast<std::size_t>(res.contact_body)];
+  m.peak_contact_force_n = res.peak_contact_force;
+  m.contact_energy_j = res.contact_energy;
+  if (res.rest_time >= 0) m.time_to_rest_s = res.rest_time - res.contact_time;
+}
+
 SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
   SimMetrics m;
   const SimLog& log = sim.log();
@@ -207,9 +228,15 @@ SimMetrics computeMetrics(const Simulator& sim, const SimResult& result) {
     double first = -1;
     for (const WrenchProfile& w : sim.scenario().disturbances)
       if (!w.expected && (first < 0 || w.start < first)) first = w.start;
+    // The first real contact (an obstacle) or the first unexpected disturbance, whichever came first.
+    if (result.contact_time >= 0 && (first < 0 || result.contact_time < first)) first = result.contact_time;
     if (first >= 0 && result.collision_time >= first) m.detection_delay_ms = 1e3 * (result.collision_time - first);
     else m.false_detection = true;
+    m.estimated_force_n = result.collision_wrench.head<3>().norm();
   }
+  m.reaction = toString(sim.scenario().reaction.kind);
+  if (result.reaction_time >= 0) m.reaction_time_s = result.reaction_time;
+  contactMetrics(run, m);
   m.stable = result.completed() && m.final_speed < 0.05;
   return m;
 }

@@ -49,6 +49,8 @@ Scenario forEngine(Scenario s, EngineKind engine) {
   if (engine == EngineKind::Mujoco) {
     if (!s.base_rate_given)
       s.controller.base_decimation = std::max(1, static_cast<int>(std::lround(s.controller_rate_hz / s.mujoco.base_rate_hz)));
+    // The base collision detector's model of the velocity loop: MuJoCo's wheel servos.
+    if (!s.base_time_constant_given) s.controller.observer.base_time_constant = s.mujoco.model.wheel_time_constant;
   }
   return s;
 }

@@ -2,7 +2,8 @@
 
 namespace omniwbc {
 
-void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names) {
+void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names,
+                    bool collision_columns) {
   names.clear();
   values.clear();
   width = 0;
@@ -43,6 +44,8 @@ void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, c
   for (const auto& n : poi_names)
     for (const char* c : kPoiColumnSuffixes) poi_cols.push_back("poi_" + n + c);
   add(poi, poi_cols);
+  add(collision, collision_columns ? std::vector<std::string>(kCollisionNames.begin(), kCollisionNames.end())
+                                   : std::vector<std::string>{});
 }
 
 double* SimLog::addRow() {

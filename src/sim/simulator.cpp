@@ -35,6 +35,10 @@ ModelPtr plantModel(const ModelPtr& model, const Scenario& s) {
 
 std::unique_ptr<Engine> makeEngine(const ModelPtr& nominal, const ModelPtr& model, const Scenario& s,
                                    const EngineFactory& factory) {
+  if (!factory && !s.obstacles.empty())
+    throw Error(s.source, cat("the scenario has ", s.obstacles.size(),
+                              " obstacle(s): contacts with bodies need the MuJoCo engine (--engine mujoco); the "
+                              "built-in engine has no contact geometry"));
   return factory ? factory(model, s) : std::make_unique<BuiltinEngine>(model, plantOf(s, *nominal, *model));
 }
 
@@ -91,7 +95,7 @@ Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
 Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine)
     : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
       engine_(makeEngine(owner_, plantModel(owner_, scenario), scenario, engine)),
-      wrenches_(scenario.disturbances.size()),
+      wrenches_(scenario.disturbances.size()), reaction_(scenario.reaction),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {
   if (scenario.q0.size() != model.nv || scenario.qd0.size() != model.nv)
@@ -115,9 +119,12 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
     clock_ = TimeScaling(cfg.max_rate_change);
     for (const PointOfInterest& p : smu_->pois()) poi_names.push_back(p.name);
   }
-  if (!smu_ && scenario.reaction.kind == CollisionReaction::Kind::Stop) clock_ = TimeScaling(scenario.reaction.stop_rate);
-  use_clock_ = smu_ || scenario.reaction.kind == CollisionReaction::Kind::Stop;
-  log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names);
+  using Kind = CollisionReactionConfig::Kind;
+  if (!smu_ && scenario.reaction.kind == Kind::Stop) clock_ = TimeScaling(scenario.reaction.stop_rate);
+  use_clock_ = smu_ || scenario.reaction.kind != Kind::None;
+  K_nominal_ = controller_.config().impedance.K;
+  log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names,
+              scenario.controller.observer.detection || !scenario.obstacles.empty());
   checkRunSize(scenario_, log_.width);
 }
 
@@ -201,6 +208,54 @@ void Simulator::recordSafety(double* row, double t) {
   }
 }
 
+void Simulator::reactToCollision(double t, SimResult& res, const DesiredPose& desired) {
+  using Kind = CollisionReactionConfig::Kind;
+  const ControllerOutput& o = controller_.output();
+  res.reaction = scenario_.reaction.kind;
+  if (res.reaction == Kind::None) return;
+  res.reaction_time = t;
+  if (res.reaction == Kind::Stop) {
+    reaction_stop_ = true;  // the clock goes to rest at stop_rate
+    return;
+  }
+  // Reflex and retract start from the measured pose (the controller's kinematics of this cycle).
+  const Vec6 f = o.external_wrench_valid ? o.external_wrench : Vec6::Zero();
+  reaction_.trigger(controller_.data().oMf[controller_.config().frame], desired.v, f);
+  if (reaction_.stiffnessScale() < 1.0) (void)controller_.setStiffness(K_nominal_ * reaction_.stiffnessScale());
+}
+
+void Simulator::watchContacts(double t, SimResult& res) {
+  const ContactReading c = engine_->contact();
+  const double dt = scenario_.plant.dt;
+  if (c.force > 0) {
+    if (res.contact_time < 0) {
+      res.contact_time = t;
+      res.contact_obstacle = c.obstacle;
+      res.contact_body = c.body;
+    }
+    if (c.force > res.peak_contact_force) {
+      res.peak_contact_force = c.force;
+      res.peak_contact_time = t;
+    }
+    if (c.power > 0) res.contact_energy += c.power * dt;  // the energy pushed into the obstacles
+  }
+  if (res.contact_time < 0) return;
+  // At rest: every coordinate slower than 0.01 (m/s, rad/s), until the end.
+  const bool still = engine_->qd().cwiseAbs().maxCoeff() < 0.01;
+  if (!still) rest_since_ = -1;
+  else if (rest_since_ < 0) rest_since_ = t;
+}
+
+void Simulator::recordCollision(double* row) {
+  const ControllerOutput& o = controller_.output();
+  const SimLog::Block& b = log_.collision;
+  for (int i = 0; i < 6; ++i) row[b.at + i] = o.external_wrench_valid ? o.external_wrench[i] : 0.0;
+  row[b.at + 6] = o.collision_ratio;
+  row[b.at + 7] = o.collision ? 1.0 : 0.0;
+  row[b.at + 8] = reaction_stop_ || reaction_.active() ? 1.0 : 0.0;
+  row[b.at + 9] = engine_->contact().force;
+}
+
 void Simulator::recordRow(double t, const DesiredPose& desired) {
   const ControllerOutput& out = controller_.output();
   const int frame = controller_.config().frame;
@@ -238,6 +293,7 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   row[log_.limits.at] = static_cast<double>(out.limits);
   row[log_.safe.at] = out.safe_output ? 1.0 : 0.0;
   if (smu_) recordSafety(row, t);
+  if (log_.collision.size > 0) recordCollision(row);
 }
 
 SimResult Simulator::run(const std::function<void(double)>& progress, bool record) {
@@ -263,6 +319,9 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   controller_.reset(scenario_.q0, scenario_.qd0);
   clock_.reset(0.0, 1.0);
   reaction_stop_ = false;
+  reaction_.reset();
+  rest_since_ = -1;
+  if (controller_.config().impedance.K != K_nominal_) (void)controller_.setStiffness(K_nominal_);
   expected_until_ = -1;
   controller_.clearCollision();
   if (smu_) smu_->reset();
@@ -277,11 +336,19 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     DesiredPose desired;
     if (use_clock_) {
       // The set point runs on the relaxed clock: same path, bounded deceleration.
+      // A reflex or retract owns the set point; the unit scales its motion (the smaller speed wins).
       if (smu_ && k % ctl_every == 0) {
-        safetyStep(t, trajectory_->at(clock_.tau()));
+        safetyStep(t, reaction_.active() ? reaction_.nominal() : trajectory_->at(clock_.tau()));
         clampWithinThreshold();
       }
-      desired = trajectory_->atScaled(clock_.tau(), clock_.rate(), clock_.rateDot());
+      if (reaction_.active()) {
+        const ControllerOutput& o = controller_.output();
+        desired = k % ctl_every == 0 ? reaction_.step(static_cast<double>(ctl_every) * dt, clock_.rate(),
+                                                      o.external_wrench, o.external_wrench_valid)
+                                     : reaction_.desired();
+      } else {
+        desired = trajectory_->atScaled(clock_.tau(), clock_.rate(), clock_.rateDot());
+      }
     } else {
       desired = trajectory_->at(t);
     }
@@ -308,7 +375,8 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
         if (o.collision && res.collision_time < 0) {
           res.collision_time = t;
           res.collision_joint = o.collision_joint;
-          if (scenario_.reaction.kind == CollisionReaction::Kind::Stop) reaction_stop_ = true;
+          res.collision_wrench = o.external_wrench_valid ? o.external_wrench : Vec6::Zero();
+          reactToCollision(t, res, desired);
         }
         res.limits |= o.limits;
         if (o.safe_output) ++res.safe_output_cycles;
@@ -346,9 +414,11 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
                         "): ", stateText(engine_->q(), engine_->qd()));
       break;
     }
+    watchContacts(t + dt, res);
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
   }
   if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
+  if (res.contact_time >= 0) res.rest_time = rest_since_;
   res.velocity_clips = engine_->velocityClips();
   res.safety_faults = safety_faults_;
   if (progress) progress(1.0);

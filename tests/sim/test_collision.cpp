@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "omniwbc/core/error.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/jacobian.hpp"
@@ -87,6 +88,128 @@ TEST(CollisionReaction, AnUnexpectedHitIsDetectedIsolatedAndTheSetPointStops) {
       max_dv = std::max(max_dv, (v1 - v0).norm() / dt);
     }
     EXPECT_LT(max_dv, 5.0) << "set-point acceleration in m/s^2";
+  }
+}
+
+/// The shipped collision scenario with an unexpected push on the tool and the given reaction.
+Scenario toolPush(CollisionReactionConfig::Kind kind, double force, double start, double end) {
+  Scenario s = loadScenarios(test::sourcePath("scenarios/safety/collision_stop.yaml")).front();
+  s.reaction.kind = kind;
+  WrenchProfile w = s.disturbances.front();
+  const Model& m = *s.model;
+  w.body = m.frames[static_cast<std::size_t>(s.controller.frame >= 0 ? s.controller.frame : m.tool_frame)].body;
+  w.point = m.frames[static_cast<std::size_t>(s.controller.frame >= 0 ? s.controller.frame : m.tool_frame)].placement.p;
+  w.wrench.setZero();
+  w.wrench[2] = -force;  // down, across the motion (along y)
+  w.start = start;
+  w.end = end;
+  s.disturbances = {w};
+  return s;
+}
+
+Vec3 toolAt(const HitRun& r, double t) {
+  const SimLog& log = r.sim->log();
+  int row = 0;
+  while (row + 1 < log.rows() && log.at(row, log.t) < t) ++row;
+  return log.vec<3>(row, log.pose_p);
+}
+
+TEST(CollisionReaction, TheReflexYieldsToASustainedPushWhereTheStopHoldsAgainstIt) {
+  // 20 N down for 1.5 s, unexpected: the stop holds the tool at
+  // about F/K; the reflex drops K to 10 % and lets the set point follow F-hat / d.
+  const HitRun stop = runOne(toolPush(CollisionReactionConfig::Kind::Stop, 20, 1.0, 2.5));
+  const HitRun reflex = runOne(toolPush(CollisionReactionConfig::Kind::Reflex, 20, 1.0, 2.5));
+  for (const HitRun* r : {&stop, &reflex}) {
+    ASSERT_TRUE(r->result.completed()) << r->result.message;
+    ASSERT_GE(r->result.collision_time, 1.0);
+    EXPECT_LT(r->result.collision_time, 1.03);
+  }
+  const double K = 1500, F = 20;
+  const double t_det = reflex.result.collision_time;
+  const double x_stop = toolAt(stop, t_det).z() - toolAt(stop, 2.5).z();
+  const double x_reflex = toolAt(reflex, t_det).z() - toolAt(reflex, 2.5).z();
+  std::printf("measured: push 20 N for 1.5 s: tool moved %.4f m with the stop, %.4f m with the reflex (F/K = %.4f)\n",
+              x_stop, x_reflex, F / K);
+  EXPECT_LT(std::abs(x_stop), 2 * F / K);
+  // The set point moves at F / d = 0.2 m/s and the tool runs ahead of it by
+  // F / (0.1 K), where the lowered spring balances the push: far more than F/K.
+  const double expected = F / 100.0 * (2.5 - t_det) + F / (0.1 * K);
+  EXPECT_NEAR(x_reflex, expected, 0.1 * expected);
+  EXPECT_EQ(reflex.metrics.reaction, "reflex");
+  // After the push the set point stops where the person left it: the robot comes to rest.
+  EXPECT_LT(reflex.metrics.final_speed, 0.05);
+}
+
+TEST(CollisionReaction, TheRetractTakesTheToolItsDistanceAlongTheEstimatedForce) {
+  // A 60 N hit on the tool, down, for 50 ms: the tool retracts 5 cm along the
+  // estimated force (the direction the hit pushed it) and rests there.
+  const HitRun r = runOne(toolPush(CollisionReactionConfig::Kind::Retract, 60, 1.2, 1.25));
+  ASSERT_TRUE(r.result.completed()) << r.result.message;
+  ASSERT_GE(r.result.collision_time, 1.2);
+  const Vec3 f = r.result.collision_wrench.head<3>();
+  EXPECT_LT(f.normalized().z(), -0.9) << f.transpose();  // the estimate points along the true force
+  const Vec3 moved = toolAt(r, 4.9) - toolAt(r, r.result.collision_time);
+  std::printf("measured: retract after a 60 N hit: the tool moved [%.4f %.4f %.4f] m\n", moved.x(), moved.y(), moved.z());
+  EXPECT_NEAR(moved.dot(f.normalized()), 0.05, 0.01);
+  EXPECT_LT(r.metrics.final_speed, 0.01);
+}
+
+TEST(CollisionReaction, TheSafetyUnitSlowsTheRetract) {
+  // The smaller speed wins: with a person standing within the threshold the
+  // unit's scaling slows the retract's motion (its own clock runs at the rate).
+  Scenario fast = toolPush(CollisionReactionConfig::Kind::Retract, 60, 1.2, 1.25);
+  fast.reaction.retract_distance = 0.15;  // peak 0.7 m/s: above what the unit allows near a person
+  fast.reaction.retract_time = 0.4;
+  fast.reaction.max_speed = 1.0;
+  Scenario slow = fast;
+  Scenario person = loadScenarios(test::sourcePath("scenarios/safety/arm_reach_person.yaml")).front();
+  slow.safety = person.safety;
+  slow.safety.humans.resize(1);
+  slow.safety.humans[0] = person.safety.humans[0];
+  slow.safety.humans[0].times = {0.0};
+  slow.safety.humans[0].positions = {Vec3(-0.637, 0.9, 0)};  // standing 0.9 m from the tool from the start
+  const HitRun a = runOne(fast), b = runOne(slow);
+  ASSERT_TRUE(a.result.completed() && b.result.completed()) << a.result.message << b.result.message;
+  ASSERT_GE(a.result.collision_time, 0);
+  ASSERT_GE(b.result.collision_time, 0);
+  // The time each took to cover 90 % of its retract.
+  auto ninety = [](const HitRun& r) {
+    const SimLog& log = r.sim->log();
+    const Vec3 p0 = toolAt(r, r.result.collision_time);
+    const Vec3 u = r.result.collision_wrench.head<3>().normalized();
+    for (int row = 0; row < log.rows(); ++row)
+      if (log.at(row, log.t) > r.result.collision_time && (log.vec<3>(row, log.pose_p) - p0).dot(u) > 0.135)
+        return log.at(row, log.t) - r.result.collision_time;
+    return 1e9;
+  };
+  const double ta = ninety(a), tb = ninety(b);
+  std::printf("measured: retract to 90 %%: %.3f s alone, %.3f s with a person within the threshold (min scaling %.3f)\n",
+              ta, tb, b.metrics.min_safety_scaling);
+  EXPECT_LT(b.metrics.min_safety_scaling, 0.8);
+  EXPECT_GT(tb, 1.2 * ta);
+}
+
+TEST(CollisionReaction, TheBuiltinEngineRefusesObstaclesAndTheReaderChecksThem) {
+  Scenario s = loadScenarios(test::sourcePath("scenarios/safety/collision_stop.yaml")).front();
+  s.obstacles.push_back(Obstacle{});
+  EXPECT_THROW(Simulator{s}, Error);
+  const std::string dir = ::testing::TempDir();
+  const std::string base = "robot: default\nduration: 1\nstart: {q: [0, 0, 0, 0, -0.6, 0, -2.2, 0, 1.6, 0.8]}\ncontroller: {mode: arm}\n";
+  for (const std::string& bad :
+       {std::string("obstacles: [{kind: human, center: [0, 0, 1], size: [0.1, 0.1, 0.1]}]\n"),
+        std::string("obstacles: [{kind: human, center: [0, 0, 1], axis: [0, 0, 1]}]\n"),
+        std::string("obstacles: [{kind: fixed, center: [0, 0, 1], region: chest}]\n"),
+        std::string("obstacles: [{name: a, center: [0, 0, 1]}, {name: a, center: [1, 0, 1]}]\n"),
+        std::string("controller: {mode: arm, observer: {detection: {reaction: {kind: retract, distance: 0.5, time: 0.1}}}}\n"),
+        std::string("controller: {mode: arm, observer: {detection: {reaction: {kind: reflex, stiffness_floor: 0}}}}\n"),
+        std::string("controller: {mode: arm, observer: {detection: {reaction: jump}}}\n")}) {
+    std::string text = base + bad;
+    if (bad.rfind("controller", 0) == 0) text.replace(text.find("controller: {mode: arm}\n"), 24, "");
+    const std::string path = dir + "/bad_obstacle.yaml";
+    FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs(text.c_str(), f);
+    std::fclose(f);
+    EXPECT_THROW(loadScenarios(path), Error) << bad;
   }
 }
 

@@ -16,6 +16,7 @@
 #include <cstdint>
 
 #include "omniwbc/control/controller_config.hpp"
+#include "omniwbc/estimation/base_collision_detector.hpp"
 #include "omniwbc/estimation/collision_detector.hpp"
 #include "omniwbc/estimation/momentum_observer.hpp"
 #include "omniwbc/control/pose_error.hpp"
@@ -155,7 +156,8 @@ class Controller {
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
-  std::optional<CollisionDetector> detector_;  // observer.detection
+  std::optional<CollisionDetector> detector_;
+  std::optional<BaseCollisionDetector> base_detector_;  // with detection on a robot with a base  // observer.detection
   bool expected_interaction_ = false;
   Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
   Eigen::VectorXd tau_measured_;     // setMeasuredTorque, for the next observer update

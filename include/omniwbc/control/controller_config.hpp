@@ -53,6 +53,15 @@ struct ObserverConfig {
   Eigen::VectorXd thresholds;    ///< N m per arm joint; empty: detection_threshold on every joint
   double detection_threshold = 5.0;  ///< N m (the noise floor of the shipped runs: docs/control.md)
   int detection_hold = 2;        ///< cycles
+  /// Base collision detection (with `detection`, a robot with a base;
+  /// estimation/base_collision_detector.hpp): the measured base velocity
+  /// against a first-order model of the base's velocity loop with time
+  /// constant base_time_constant (the robot's; the simulator sets its engine's)
+  /// fed the commands. base_threshold 0: off (the default): it suits a stiff
+  /// base loop (wheel servos, MuJoCo: floor 0.025 m/s); a soft loop is pushed by
+  /// the arm's reaction (the built-in T_b = 0.05 s: 0.15 m/s with the thesis gains).
+  double base_threshold = 0.0;       ///< m/s
+  double base_time_constant = 0.05;  ///< s
 };
 
 struct ControllerConfig {

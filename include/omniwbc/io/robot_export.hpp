@@ -27,6 +27,9 @@ struct MecanumMjcfNames {
   static constexpr const char* kFloor = "floor";
   /// Roller k of a wheel: "<wheel>_roller<k>".
   static std::string roller(const std::string& wheel, int k) { return wheel + "_roller" + std::to_string(k); }
+  /// An obstacle's body "obstacle_<name>" and a human one's slide joint "obstacle_<name>_slide".
+  static std::string obstacleBody(const std::string& name) { return "obstacle_" + name; }
+  static std::string obstacleJoint(const std::string& name) { return "obstacle_" + name + "_slide"; }
 };
 
 /// Throws omniwbc::Error if the model has no wheels or the options are out of range.

@@ -47,6 +47,7 @@ class MujocoEngine final : public Engine {
   const Eigen::VectorXd& sensedQ() const noexcept override { return odometry_ ? q_odo_ : q_; }
   const Eigen::VectorXd& sensedQd() const noexcept override { return odometry_ ? qd_odo_ : qd_; }
   std::string faultMessage() const override { return fault_; }
+  ContactReading contact() const noexcept override { return contact_; }
 
   const mjModel* mjModelPtr() const noexcept { return m_.get(); }
   const mjData* mjDataPtr() const noexcept { return d_.get(); }
@@ -58,6 +59,10 @@ class MujocoEngine final : public Engine {
 
  private:
   void readState() noexcept;
+  void readContacts() noexcept;
+  void humanContacts() noexcept;
+  int robotBodyOf(int mujoco_body) const noexcept;  ///< omniwbc body; -1: not the robot's
+  int obstacleOf(int mujoco_body) const noexcept;  ///< Scenario::obstacles index, -1: not one
   bool stepPhysics(int steps) noexcept;
   void placeBase(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double z, const double* tilt_quat) noexcept;
 
@@ -75,6 +80,14 @@ class MujocoEngine final : public Engine {
   std::vector<int> wheel_dof_, wheel_act_;         // per wheel
   std::vector<double> wheel_gain_;                 // servo set point -> actuator control
   std::vector<int> body_of_;                       // MuJoCo body of each omniwbc body
+  std::vector<int> obstacle_body_;                 // MuJoCo body of each obstacle
+  std::vector<int> obstacle_dof_;                  // a human obstacle's slide dof (-1: fixed)
+  std::vector<Obstacle> obstacles_;
+  struct RobotGeom {
+    int geom, body, robot_body;  // MuJoCo geom and body, omniwbc body
+  };
+  std::vector<RobotGeom> robot_geoms_;             // the shapes a human obstacle can touch
+  ContactReading contact_, human_contact_;
   Eigen::VectorXd q_, qd_, q_odo_, qd_odo_, wheel_speed_;
   long bad_qacc_ = 0;
 };

@@ -30,6 +30,15 @@ struct EngineInput {
   std::size_t n_wrenches = 0;              ///< entries of wrenches
 };
 
+/// The robot's contacts with the scenario's obstacles in the last step
+/// (engines with bodies: MuJoCo; docs/collision.md).
+struct ContactReading {
+  double force = 0;   ///< the total normal force on the obstacles, N
+  double power = 0;   ///< sum of F_n v_n over the contacts: the power the robot puts into them, W
+  int obstacle = -1;  ///< the obstacle (Scenario::obstacles index) with the largest force; -1: no contact
+  int body = -1;      ///< the robot's body (omniwbc index; wheels and shell: the chassis) in that contact
+};
+
 class Engine {
  public:
   virtual ~Engine() = default;
@@ -50,6 +59,8 @@ class Engine {
   /// The joint torques the engine applied in its last step (after its own torque
   /// limits), as a robot's joint torque sensors measure them; null: not known.
   virtual const Eigen::VectorXd* appliedTorque() const noexcept { return nullptr; }
+  /// Contacts with the scenario's obstacles in the last step (none by default).
+  virtual ContactReading contact() const noexcept { return {}; }
   /// Why the last step failed ("" if it did not).
   virtual std::string faultMessage() const { return {}; }
 };

@@ -47,6 +47,20 @@ struct SimMetrics {
   /// From the start of the first unexpected disturbance (disturbances[].expected: false) to its detection.
   std::optional<double> detection_delay_ms;
   bool false_detection = false;               ///< detected with no unexpected disturbance before it
+  std::string reaction;                       ///< the reaction that ran: none, stop, reflex, retract
+  std::optional<double> reaction_time_s;      ///< when it started
+  /// |f-hat| at the detection: the estimated external force at the task frame, N
+  std::optional<double> estimated_force_n;
+  // With obstacles (MuJoCo): the first contact, its obstacle, the peak total
+  // normal force against the obstacle's transient limit, the energy the robot
+  // put into it and the time from the first contact until the robot is at rest
+  // (every coordinate below 0.01 m/s or rad/s to the end of the run).
+  std::optional<double> contact_time_s;
+  std::string contact_obstacle, contact_link;  ///< the obstacle and the robot's body first in contact
+  double peak_contact_force_n = 0;
+  std::optional<double> transient_limit_n, peak_force_ratio;
+  double contact_energy_j = 0;
+  std::optional<double> time_to_rest_s;
 };
 
 /// Computes the metrics from a recorded run (the settling band: 2 % of the

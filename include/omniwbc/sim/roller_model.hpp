@@ -1,6 +1,10 @@
 #pragma once
 // The settings of the physics model with mecanum rollers (docs/mujoco.md),
 // independent of how it is written out (io/robot_export.hpp writes it as MJCF).
+#include <vector>
+
+#include "omniwbc/sim/obstacle.hpp"
+
 namespace omniwbc {
 
 /// The physics model of docs/mujoco.md: a floor, the chassis on a free joint,
@@ -23,6 +27,9 @@ struct RollerModelOptions {
   double link_radius = 0.05;             ///< m, the arm's capsules
   int image_width = 960, image_height = 540;  ///< offscreen buffer for rendering
   bool joint_limits = true;
+  /// Bodies in the world (docs/collision.md): they touch the arm's capsules, the
+  /// chassis shell and the wheels, not the floor.
+  std::vector<Obstacle> obstacles;
 };
 
 }  // namespace omniwbc

@@ -9,10 +9,12 @@
 
 #include <Eigen/Geometry>
 
+#include "omniwbc/control/collision_reaction.hpp"
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/safety/safety_setup.hpp"
 #include "omniwbc/sim/plant.hpp"
+#include "omniwbc/sim/obstacle.hpp"
 #include "omniwbc/sim/roller_model.hpp"
 
 namespace omniwbc {
@@ -73,10 +75,6 @@ struct ScenarioSafety {
 
 /// What the simulator does when the controller detects a collision
 /// (controller.observer.detection.reaction, docs/control.md).
-struct CollisionReaction {
-  enum class Kind { None, Stop } kind = Kind::None;
-  double stop_rate = 2.0;  ///< 1/s: the set point's clock goes from 1 to 0 in 1 / stop_rate s
-};
 
 struct ScenarioOutputs {
   double log_rate_hz = 200.0;            ///< CSV rows per simulated second
@@ -132,13 +130,17 @@ struct Scenario {
   double trajectory_start = 0.0;         ///< s before the first leg starts
   std::vector<TrajectorySegment> trajectory;
   std::vector<WrenchProfile> disturbances;
+  std::vector<Obstacle> obstacles;  ///< MuJoCo only
   SensorModel sensors;
   ScenarioSafety safety;
-  CollisionReaction reaction;
+  CollisionReactionConfig reaction;  ///< controller.observer.detection.reaction (docs/collision.md)
   ScenarioOutputs outputs;
   ScenarioMujoco mujoco;
   EngineKind engine = EngineKind::Builtin;  ///< set by `omniwbc sim --engine`
-  bool base_rate_given = false;          ///< controller.base.rate_hz was in the file
+  bool base_rate_given = false;
+  /// controller.observer.detection.base_time_constant was in the file (else
+  /// forEngine sets the engine's: plant.base_time_constant, or MuJoCo's wheel servo's).
+  bool base_time_constant_given = false;          ///< controller.base.rate_hz was in the file
   /// "variant" or "name" when there is one variant.
   std::string label() const { return variant.empty() ? name : variant; }
 };

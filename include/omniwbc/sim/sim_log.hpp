@@ -20,6 +20,13 @@ struct SimLog {
   /// With the Safe Motion Unit: `safety` holds the SafetyColumn columns, then
   /// `poi` the PoiColumn columns of each POI in turn (kPoiColumns per POI).
   Block safety, poi;
+  /// With collision detection or obstacles: the estimated external wrench at the
+  /// task frame (6, S), the residual ratio, collision (0/1), reaction active
+  /// (0/1) and the engine's contact force on the obstacles (N); kCollisionNames.
+  Block collision;
+  static constexpr std::array<const char*, 10> kCollisionNames{
+      "wrench_hat_fx", "wrench_hat_fy", "wrench_hat_fz", "wrench_hat_mx", "wrench_hat_my", "wrench_hat_mz",
+      "residual_ratio", "collision", "reaction", "contact_force"};
 
   /// The columns of `safety`.
   enum class SafetyColumn : int {
@@ -66,7 +73,8 @@ struct SimLog {
   std::vector<double> values;      ///< rows x width
 
   /// Lays out the columns for nv coordinates (the names of joints) and n_w wheels.
-  void layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names = {});
+  void layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names = {},
+              bool collision_columns = false);
   int rows() const { return width == 0 ? 0 : static_cast<int>(values.size()) / width; }
   double* addRow();
   double at(int row, const Block& b, int i = 0) const { return values[static_cast<std::size_t>(row) * width + b.at + i]; }

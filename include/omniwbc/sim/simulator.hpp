@@ -41,6 +41,18 @@ struct SimResult {
   /// The largest max_i |r_i| / threshold_i outside declared interactions: the
   /// residual's floor against the thresholds (< 1: no detection).
   double max_residual_ratio = 0;
+  /// The reaction that ran (controller.observer.detection.reaction), when it
+  /// started (s, < 0: never) and the estimated external wrench at the task frame
+  /// at the detection ([force; moment], S).
+  CollisionReactionConfig::Kind reaction = CollisionReactionConfig::Kind::None;
+  double reaction_time = -1;
+  Vec6 collision_wrench = Vec6::Zero();
+  /// Contacts with the scenario's obstacles (MuJoCo): the first contact (s, < 0:
+  /// none), the largest total normal force (N) and when, the work the robot
+  /// did on them (J), when the robot came to rest after the first contact (s,
+  /// < 0: not within the run) and which obstacle was touched first.
+  double contact_time = -1, peak_contact_force = 0, peak_contact_time = -1, contact_energy = 0, rest_time = -1;
+  int contact_obstacle = -1, contact_body = -1;  ///< the first contact's obstacle and robot body
   double wall_seconds = 0;
   bool completed() const { return end == End::Completed; }
 };
@@ -119,6 +131,12 @@ class Simulator {
   bool protective_stop_ = false;  // the controller is held by the unit's protective stop
   bool use_clock_ = false;        // the set point runs on clock_ (the Safe Motion Unit, or a stop reaction)
   bool reaction_stop_ = false;    // a collision was detected: the clock goes to rest
+  CollisionReaction reaction_;    // reflex or retract: owns the set point once triggered
+  Mat6 K_nominal_ = Mat6::Zero(); // the stiffness before a reflex lowered it
+  void reactToCollision(double t, SimResult& res, const DesiredPose& desired);
+  void recordCollision(double* row);
+  void watchContacts(double t, SimResult& res);
+  double rest_since_ = -1;        // the robot is at rest since this time (after a contact)
   double expected_until_ = -1;    // an expected disturbance acted until this time (+ the observer's lag)
   void safetyStep(double t, const DesiredPose& nominal);
   void recordSafety(double* row, double t);

@@ -1,0 +1,115 @@
+// Real contacts in MuJoCo (docs/collision.md): the tool hits a person's lower
+// arm (ISO/TS 15066 contact spring) and a rigid shelf, a chassis corner clips
+// a lower leg. What a user measures: the detection delay from the first
+// contact, the link isolated against the link touched, the peak force against
+// the region's transient limit, the energy put in and the time to rest.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/mujoco/mujoco_engine.hpp"
+#include "omniwbc/sim/metrics.hpp"
+#include "support/test_robots.hpp"
+
+namespace omniwbc {
+namespace {
+
+struct ContactRun {
+  std::string name;
+  SimResult result;
+  SimMetrics metrics;
+  double final_contact_force = 0;
+};
+
+std::vector<ContactRun> runFile(const char* file) {
+  std::vector<ContactRun> runs;
+  for (const Scenario& s0 : loadScenarios(test::sourcePath(file))) {
+    const Scenario s = forEngine(s0, EngineKind::Mujoco);
+    Simulator sim(s, makeMujocoEngine);
+    ContactRun r;
+    r.name = s.label();
+    r.result = sim.run();
+    r.metrics = computeMetrics(sim, r.result);
+    const SimLog& log = sim.log();
+    r.final_contact_force = log.at(log.rows() - 1, log.collision, 9);
+    std::printf("measured: %s [%s]: contact %s on %s at %.3f s, detected %s %.1f ms later, isolated to %s; peak %.1f N "
+                "(limit %.0f N), energy %.3f J, rest after %.3f s, final contact force %.1f N\n",
+                file, r.name.c_str(), r.metrics.contact_obstacle.c_str(), r.metrics.contact_link.c_str(),
+                r.result.contact_time, r.metrics.collision_time_s ? "" : "NOT",
+                r.metrics.detection_delay_ms.value_or(-1), r.metrics.collision_link.c_str(), r.result.peak_contact_force,
+                r.metrics.transient_limit_n.value_or(0), r.result.contact_energy, r.metrics.time_to_rest_s.value_or(-1),
+                r.final_contact_force);
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+const ContactRun& named(const std::vector<ContactRun>& runs, const std::string& name) {
+  for (const ContactRun& r : runs)
+    if (r.name == name) return r;
+  throw std::runtime_error("no variant " + name);
+}
+
+int bodyIndex(const Model& m, const std::string& name) {
+  for (std::size_t i = 0; i < m.body_names.size(); ++i)
+    if (m.body_names[i] == name) return static_cast<int>(i);
+  return -1;
+}
+
+TEST(MujocoContacts, TheToolHitsAPersonDetectedWithin10msUnderTheTransientLimit) {
+  const std::vector<ContactRun> runs = runFile("scenarios/collision/tool_hits_person.yaml");
+  const Model& m = *loadScenarios(test::sourcePath("scenarios/collision/tool_hits_person.yaml")).front().model;
+  ASSERT_EQ(runs.size(), 5u);
+  for (const ContactRun& r : runs) {
+    SCOPED_TRACE(r.name);
+    ASSERT_TRUE(r.result.completed()) << r.result.message;
+    ASSERT_GE(r.result.contact_time, 0) << "no contact";
+    // The hand touches first; detection within 10 ms of the first contact, never before it.
+    EXPECT_EQ(r.metrics.contact_link, "panda_link7");
+    ASSERT_TRUE(r.metrics.detection_delay_ms.has_value());
+    EXPECT_FALSE(r.metrics.false_detection);
+    EXPECT_LE(*r.metrics.detection_delay_ms, 10.0);
+    // Isolation names the touched link or one before it (the joints after it may feel nothing).
+    EXPECT_GE(r.result.collision_joint, m.n_base);
+    EXPECT_LE(r.result.collision_joint, bodyIndex(m, r.metrics.contact_link));
+    EXPECT_TRUE(r.metrics.time_to_rest_s.has_value());
+  }
+  // At the speed the Safe Motion Unit allows, every reaction keeps the peak
+  // under the lower arm's transient limit (2 x 160 N).
+  for (const char* v : {"stop", "reflex", "retract"}) {
+    const ContactRun& r = named(runs, v);
+    SCOPED_TRACE(v);
+    ASSERT_TRUE(r.metrics.peak_force_ratio.has_value());
+    EXPECT_LT(*r.metrics.peak_force_ratio, 1.0);
+    EXPECT_LT(r.metrics.min_safety_scaling, 1.0);  // the unit did slow the approach
+  }
+  // The stop rests against the person (its set point beyond the contact); the
+  // reflex and the retract leave it, and put less energy into it.
+  const ContactRun &stop = named(runs, "stop"), &reflex = named(runs, "reflex"), &retract = named(runs, "retract");
+  EXPECT_GT(stop.final_contact_force, 1.0);
+  EXPECT_LT(retract.final_contact_force, 1e-9);
+  EXPECT_LT(reflex.final_contact_force, 0.5 * stop.final_contact_force);
+  EXPECT_LT(reflex.result.contact_energy, stop.result.contact_energy);
+  EXPECT_LT(retract.result.contact_energy, stop.result.contact_energy);
+  // Without the unit the hit is faster and harder.
+  EXPECT_GT(named(runs, "no safety unit").result.peak_contact_force, 1.3 * stop.result.peak_contact_force);
+  EXPECT_GT(named(runs, "rigid shelf").result.peak_contact_force, 0);
+}
+
+TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
+  const std::vector<ContactRun> runs = runFile("scenarios/collision/chassis_hits_leg.yaml");
+  for (const ContactRun& r : runs) {
+    SCOPED_TRACE(r.name);
+    ASSERT_GE(r.result.contact_time, 0) << "no contact";
+    EXPECT_EQ(r.metrics.contact_link, "rbkairos_chassis");
+    EXPECT_FALSE(r.metrics.false_detection);  // nothing before the contact
+    ASSERT_TRUE(r.metrics.collision_time_s.has_value());
+    EXPECT_EQ(r.metrics.collision_link, "rbkairos_chassis");
+  }
+  // At full speed the hit slows the base at once: detected from its velocity within 50 ms.
+  EXPECT_LE(*named(runs, "no safety unit").metrics.detection_delay_ms, 50.0);
+}
+
+}  // namespace
+}  // namespace omniwbc
