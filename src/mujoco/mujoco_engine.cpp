@@ -213,7 +213,7 @@ double sphereIntoCylinder(const Vec3& c, double r, const Vec3& a, double R, doub
 }  // namespace
 
 // A human body region (sim/obstacle.hpp): the contact spring of ISO/TS 15066
-// between each robot shape and the cylinder, F = k delta + c delta-dot (>= 0),
+// between the deepest robot shape and the cylinder, F = k delta + c delta-dot (>= 0),
 // held over the plant step as body wrenches on both; capsules are checked at 7
 // points along their axis (the deepest counts), the chassis shell as its
 // rectangle seen from above.
@@ -227,6 +227,9 @@ void MujocoEngine::humanContacts() noexcept {
     const Vec3 a(d_->xpos[3 * hb], d_->xpos[3 * hb + 1], d_->xpos[3 * hb + 2]);
     const Vec3 v_h = d_->qvel[obstacle_dof_[k]] * o.axis;
     const double c_damp = 2 * o.damping_ratio * std::sqrt(o.stiffness * o.mass);
+    double best_depth = 0;
+    Vec3 best_n = Vec3::Zero(), best_p = Vec3::Zero();
+    const RobotGeom* best = nullptr;
     for (const RobotGeom& g : robot_geoms_) {
       const mjtNum* x = d_->geom_xpos + 3 * g.geom;
       const mjtNum* R = d_->geom_xmat + 9 * g.geom;
@@ -266,31 +269,44 @@ void MujocoEngine::humanContacts() noexcept {
           depth = std::max(0.0, o.radius - dist);
         }
       }
-      if (depth <= 0) continue;
-      mjtNum v[6];  // the robot body's [angular; linear] velocity at its origin, world axes
-      mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, g.body, v, 0);
-      const Vec3 r(p.x() - d_->xpos[3 * g.body], p.y() - d_->xpos[3 * g.body + 1], p.z() - d_->xpos[3 * g.body + 2]);
-      const Vec3 v_r = Vec3(v[3], v[4], v[5]) + Vec3(v[0], v[1], v[2]).cross(r);
-      const double approach = -(v_r - v_h).dot(n);  // > 0: the penetration grows
-      const double F = std::max(0.0, o.stiffness * depth + c_damp * approach);
-      if (F <= 0) continue;
-      // +F n on the robot at p, -F n on the person; moments about each body's COM.
-      for (const auto& [body, sign] : {std::pair{g.body, 1.0}, std::pair{hb, -1.0}}) {
-        const Vec3 f = sign * F * n;
-        const Vec3 arm(p.x() - d_->xipos[3 * body], p.y() - d_->xipos[3 * body + 1], p.z() - d_->xipos[3 * body + 2]);
-        const Vec3 mom = arm.cross(f);
-        for (int i = 0; i < 3; ++i) {
-          d_->xfrc_applied[6 * body + i] += f[i];
-          d_->xfrc_applied[6 * body + 3 + i] += mom[i];
-        }
+      if (depth > best_depth) {
+        best_depth = depth;
+        best_n = n;
+        best_p = p;
+        best = &g;
       }
-      human_contact_.force += F;
-      human_contact_.power += -F * v_r.dot(n);
-      if (F > largest) {
-        largest = F;
-        human_contact_.obstacle = static_cast<int>(k);
-        human_contact_.body = g.robot_body;
+    }
+    // One spring per body region: the deepest robot shape carries it (two
+    // shapes pressing the same region do not double its stiffness).
+    if (!best) continue;
+    const RobotGeom& g = *best;
+    const Vec3 &n = best_n, &p = best_p;
+    mjtNum v[6];  // the robot body's [angular; linear] velocity at its origin, world axes
+    mj_objectVelocity(m_.get(), d_.get(), mjOBJ_BODY, g.body, v, 0);
+    const Vec3 r(p.x() - d_->xpos[3 * g.body], p.y() - d_->xpos[3 * g.body + 1], p.z() - d_->xpos[3 * g.body + 2]);
+    const Vec3 v_r = Vec3(v[3], v[4], v[5]) + Vec3(v[0], v[1], v[2]).cross(r);
+    const double approach = -(v_r - v_h).dot(n);  // > 0: the penetration grows
+    // The spring at the step's end, predicted (delta + delta-dot dt): the force is
+    // held over the step, and taking it at the step's start overshoots the peak
+    // by about omega dt (16 % at 1 ms in the free hit of test_collision_contacts; 1 % so).
+    const double F = std::max(0.0, o.stiffness * (best_depth + dt_ * approach) + c_damp * approach);
+    if (F <= 0) continue;
+    // +F n on the robot at p, -F n on the person; moments about each body's COM.
+    for (const auto& [body, sign] : {std::pair{g.body, 1.0}, std::pair{hb, -1.0}}) {
+      const Vec3 f = sign * F * n;
+      const Vec3 arm(p.x() - d_->xipos[3 * body], p.y() - d_->xipos[3 * body + 1], p.z() - d_->xipos[3 * body + 2]);
+      const Vec3 mom = arm.cross(f);
+      for (int i = 0; i < 3; ++i) {
+        d_->xfrc_applied[6 * body + i] += f[i];
+        d_->xfrc_applied[6 * body + 3 + i] += mom[i];
       }
+    }
+    human_contact_.force += F;
+    human_contact_.power += -F * v_r.dot(n);
+    if (F > largest) {
+      largest = F;
+      human_contact_.obstacle = static_cast<int>(k);
+      human_contact_.body = g.robot_body;
     }
   }
 }

@@ -7,7 +7,10 @@
 
 #include <cstdio>
 
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "omniwbc/sim/metrics.hpp"
 #include "support/test_robots.hpp"
@@ -109,6 +112,67 @@ TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
   }
   // At full speed the hit slows the base at once: detected from its velocity within 50 ms.
   EXPECT_LE(*named(runs, "no safety unit").metrics.detection_delay_ms, 50.0);
+}
+
+TEST(MujocoContacts, AFreeHitOnTheHumanBodyGivesTheIsoPeakForce) {
+  // Ground truth of the body-region model (ISO/TS 15066 Annex A, robot-facts.md):
+  // a robot of reflected mass m_R hitting a region of mass m_H through the
+  // region's spring k at speed v peaks at F = v sqrt(mu k), mu = (1/m_H + 1/m_R)^-1.
+  // The arm coasts into the lower arm (compensated for gravity, no task or
+  // posture stiffness, no contact damping), so only the contact acts.
+  Scenario s = loadScenarios(test::sourcePath("scenarios/collision/tool_hits_person.yaml")).front();
+  const Model& m = *s.model;
+  s.safety.enabled = false;
+  s.controller.observer.detection = false;
+  s.reaction.kind = CollisionReactionConfig::Kind::None;
+  s.controller.impedance.K = Vec6(1, 1, 1, 0.1, 0.1, 0.1).asDiagonal();
+  s.controller.impedance.xi = Vec6::Constant(0.01);
+  s.controller.feed_forward = false;
+  s.controller.posture.kp = Eigen::VectorXd::Zero(m.nv);
+  s.controller.posture.kd = Eigen::VectorXd::Zero(m.nv);
+  s.trajectory.clear();
+  s.duration = 0.4;
+  s.obstacles.front().damping_ratio = 0;
+  s.obstacles.front().stance_hz = 0;  // free: the standard's model
+  // The hand (link 7's sphere at its COM) moving along +y at 0.3 m/s: qd = J^+ v.
+  const int hand = bodyIndex(m, "panda_link7");
+  Data d(m);
+  ASSERT_EQ(forwardKinematics(m, d, s.q0), Status::Ok);
+  Matrix6X J(6, m.nv);
+  const Vec3 c = m.body_inertia[static_cast<std::size_t>(hand)].com;
+  ASSERT_EQ(pointJacobian(m, d, hand, c, J), Status::Ok);
+  const Eigen::MatrixXd Ja = J.topRows<3>().rightCols(m.armDofs());
+  s.qd0 = Eigen::VectorXd::Zero(m.nv);
+  s.qd0.tail(m.armDofs()) = Ja.completeOrthogonalDecomposition().solve(Vec3(0, 0.3, 0));
+  // The person just ahead of the hand: 2 cm gap (sphere radius 0.05, cylinder 0.04).
+  const Vec3 hand_at = d.oMi[static_cast<std::size_t>(hand)].act(c);
+  s.obstacles.front().center = Vec3(hand_at.x(), hand_at.y() + 0.05 + 0.04 + 0.02, hand_at.z());
+  const Scenario sm = forEngine(s, EngineKind::Mujoco);
+  Simulator sim(sm, makeMujocoEngine);
+  const SimResult r = sim.run();
+  ASSERT_TRUE(r.completed()) << r.message;
+  ASSERT_GE(r.contact_time, 0);
+  // The state at the first contact: the hand's speed along -n (n = -y here) and m_R along n.
+  const SimLog& log = sim.log();
+  int row = 0;
+  while (row + 1 < log.rows() && log.at(row, log.t) < r.contact_time - 1e-9) ++row;
+  const Eigen::VectorXd q = log.block(row, log.q), qd = log.block(row, log.qd);
+  ASSERT_EQ(forwardKinematics(m, d, q), Status::Ok);
+  ASSERT_EQ(crba(m, d, q), Status::Ok);
+  ASSERT_EQ(pointJacobian(m, d, hand, c, J), Status::Ok);
+  const Vec3 n(0, 1, 0);
+  const double v = n.dot(J.topRows<3>() * qd);
+  const int na = m.armDofs();
+  const Eigen::MatrixXd Maa = d.M.bottomRightCorner(na, na);
+  const Eigen::VectorXd Jn = J.topRows<3>().rightCols(na).transpose() * n;
+  const double m_R = 1.0 / Jn.dot(Maa.llt().solve(Jn));
+  const Obstacle& o = sm.obstacles.front();
+  const double mu = 1.0 / (1.0 / o.mass + 1.0 / m_R);
+  const double F_iso = v * std::sqrt(mu * o.stiffness);
+  std::printf("measured: free hit at %.3f m/s, m_R %.2f kg, m_H %.1f kg, k %.0f N/m: peak %.1f N, ISO v sqrt(mu k) %.1f N\n",
+              v, m_R, o.mass, o.stiffness, r.peak_contact_force, F_iso);
+  EXPECT_GT(v, 0.25);
+  EXPECT_NEAR(r.peak_contact_force, F_iso, 0.05 * F_iso);  // 1.2 % at 1 ms (measured)
 }
 
 }  // namespace
