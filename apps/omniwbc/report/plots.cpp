@@ -212,6 +212,35 @@ std::vector<std::string> renderPlots(const std::vector<RunRecord>& runs, const s
                             quoted(pois[i].name));
     g.text += "\nunset logscale y\nunset title\n";
   }
+  if (log.collision.size > 0) {
+    // After the contact (docs/collision.md): the contact force against the
+    // region's transient limit, the estimated external force, and the residual
+    // against its band with the detection and the reaction as steps.
+    const int c = log.collision.at + 1;  // gnuplot counts from 1
+    for (const RunRecord& r : runs) {
+      const std::string f = quoted(r.file_stem + ".csv");
+      double limit = 0;
+      for (const Obstacle& o : r.sim->scenario().obstacles) limit = std::max(limit, o.transient_limit);
+      g.figure("collision_" + r.file_stem + ".png", 900, 640);
+      g.text += fmt::format("set multiplot layout 3,1 title 'after the contact: {}'\nset lmargin 10\nset rmargin 30\n", r.label);
+      // Around the first event (contact or detection), if there was one.
+      const std::optional<double> t0 = r.metrics.contact_time_s ? r.metrics.contact_time_s : r.metrics.collision_time_s;
+      if (t0) g.text += fmt::format("set xrange [{}:{}]\n", std::max(0.0, *t0 - 0.2), *t0 + 1.0);
+      g.text += fmt::format("set ylabel 'force [N]'\nplot {0} skip 1 using 1:{1} with lines lw 1.5 title 'contact "
+                            "force (engine)', {0} skip 1 using 1:(sqrt(${2}**2+${3}**2+${4}**2)) with lines lw 1.5 "
+                            "title '|f-hat| at the task frame'{5}\n",
+                            f, c + 9, c, c + 1, c + 2,
+                            limit > 0 ? fmt::format(", {} with lines dt 2 lc rgb 'red' title 'transient limit'", limit)
+                                      : std::string());
+      g.text += fmt::format("set ylabel 'max |r_i| / threshold'\nplot {0} skip 1 using 1:{1} with lines lw 1.5 "
+                            "title 'residual ratio', 1 with lines dt 2 lc rgb 'black' title 'threshold'\n",
+                            f, c + 6);
+      g.text += fmt::format("set ylabel 'event'\nset yrange [-0.1:1.1]\nplot {0} skip 1 using 1:{1} with steps lw 2 "
+                            "title 'collision detected', {0} skip 1 using 1:(${2} * 0.9) with steps lw 2 dt 2 "
+                            "title 'reaction running'\nset autoscale xy\nunset lmargin\nunset rmargin\nunset multiplot\n",
+                            f, c + 7, c + 8);
+    }
+  }
   g.text += "unset output\n";
   drawWithGnuplot(dir, "plots/plots.gp", g.text, g.outputs);
   return g.outputs;

@@ -98,6 +98,42 @@ std::string safetySection(const std::vector<RunRecord>& runs) {
   return h.empty() ? h : h + "</table>\n";
 }
 
+/// After the contact (docs/collision.md): per variant, the timeline of the first
+/// contact, its detection and isolation, the estimated force, the reaction and
+/// the rest, and the contact's peak force against the region's transient limit.
+std::string collisionSection(const std::vector<RunRecord>& runs) {
+  std::string h;
+  auto opt = [](const std::optional<double>& v, const char* f) { return v ? fmt::format(fmt::runtime(f), *v) : std::string("-"); };
+  for (const RunRecord& r : runs) {
+    const Scenario& s = r.sim->scenario();
+    if (!s.controller.observer.detection && s.obstacles.empty()) continue;
+    const SimMetrics& m = r.metrics;
+    if (h.empty())
+      h = "<h2>After the contact</h2>\n<p>The first contact with an obstacle (the engine's contact force), its "
+          "detection from the momentum observer's residual (or the base's velocity), the link it was isolated to, "
+          "the estimated external force at the task frame, the reaction, and the contact's peak force against the "
+          "body region's ISO/TS 15066 transient limit (2 F_max).</p>\n<table>\n<tr><th>variant</th><th>engine</th>"
+          "<th>contact</th><th>detected [s]</th><th>delay [ms]</th><th>isolated to</th><th>|f-hat| [N]</th>"
+          "<th>reaction</th><th>peak force [N]</th><th>limit [N]</th><th>energy [J]</th><th>to rest [s]</th></tr>\n";
+    const std::string contact =
+        m.contact_time_s ? fmt::format("{:.3f} s, {} on {}", *m.contact_time_s, escape(m.contact_obstacle), escape(m.contact_link))
+                         : std::string("none");
+    const bool ok_force = !m.peak_force_ratio || *m.peak_force_ratio < 1.0;
+    const bool ok_delay = !m.detection_delay_ms || *m.detection_delay_ms <= 10.0;
+    h += fmt::format("<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=\"{}\">{}</td><td>{}</td><td>{}</td>"
+                     "<td>{}{}</td><td class=\"{}\">{:.1f}</td><td>{}</td><td>{:.3f}</td><td>{}</td></tr>\n",
+                     escape(r.label), r.engine, contact, opt(m.collision_time_s, "{:.3f}"), ok_delay ? "good" : "bad",
+                     opt(m.detection_delay_ms, "{:.0f}"), m.collision_link.empty() ? "-" : escape(m.collision_link),
+                     opt(m.estimated_force_n, "{:.1f}"), escape(m.reaction),
+                     m.reaction_time_s ? fmt::format(" at {:.3f} s", *m.reaction_time_s) : std::string(),
+                     ok_force ? "good" : "bad", m.peak_contact_force_n, opt(m.transient_limit_n, "{:.0f}"),
+                     m.contact_energy_j, opt(m.time_to_rest_s, "{:.3f}"));
+    if (m.false_detection) h += fmt::format("<tr><td colspan=\"12\" class=\"bad\">{}: detected with no contact or unexpected push before it</td></tr>\n", escape(r.label));
+  }
+  if (h.empty()) return h;
+  return h + "</table>\n<p>The timelines are the figures <code>plots/collision_*.png</code> below.</p>\n";
+}
+
 /// MuJoCo's own pictures of the run: the video and a strip of frames.
 std::string sceneSection(const std::vector<RunRecord>& runs) {
   std::string h;
@@ -238,6 +274,7 @@ img { max-width: 100%; border: 1px solid #ddd; margin: 0.3em 0; }
   }
   html += "</table>\n<p>All metrics, per variant: <a href=\"metrics.json\">metrics.json</a>.</p>\n";
   html += safetySection(runs);
+  html += collisionSection(runs);
   if (engines.size() > 1) html += sideBySide(runs);
   html += sceneSection(runs);
   html += R"html(<h2>Replay</h2>
