@@ -117,13 +117,23 @@ void omniwbcTaskSpace(benchmark::State& st, std::string name) {
 // limits) on the states a 1 kHz loop sees: a smooth motion of every joint
 // sampled every 1 ms (2 s, then again); per-call times give the median and the
 // 99th percentile (counters p50_us, p99_us), besides Google Benchmark's mean.
-void omniwbcControllerStep(benchmark::State& st, std::string name) {
+/// What runs beside the law: the default (the momentum observer, on in whole
+/// mode), no observer, or the observer with collision detection fed measured torques.
+enum class ObserverUse { Default, Off, Detection };
+
+void omniwbcControllerStep(benchmark::State& st, std::string name, ObserverUse use) {
   const Model& m = robot(name);
   ControllerConfig c;
   c.mode = Bodies::Whole;
   c.posture.kp = Eigen::VectorXd::Constant(m.nv, 50);
   c.posture.kd = Eigen::VectorXd::Constant(m.nv, 10);
+  if (use == ObserverUse::Off) c.observer.enabled = false;
+  if (use == ObserverUse::Detection) {
+    c.observer.detection = true;
+    c.observer.detection_threshold = 1e6;  // timed without a detection latching
+  }
   Controller ctl(shareModel(m), c);
+  const Eigen::VectorXd tau_measured = Eigen::VectorXd::Constant(m.nv, 0.5);
   const State s0 = sampleState(m);
   std::vector<State> states(2000, s0);
   for (std::size_t k = 0; k < states.size(); ++k)
@@ -147,6 +157,7 @@ void omniwbcControllerStep(benchmark::State& st, std::string name) {
   // same sequence), so the two clock reads mostly stay out of the mean.
   for (auto _ : st) {
     const State& s = states[k % states.size()];
+    if (use == ObserverUse::Detection) ctl.setMeasuredTorque(tau_measured);
     if ((k++ & 3) == 0 && times.size() < times.capacity()) {
       const auto t0 = std::chrono::steady_clock::now();
       bench::ok(ctl.update(s.q, s.qd, goal));
@@ -410,7 +421,11 @@ void registerAll() {
       benchmark::RegisterBenchmark(("omniwbc/" + std::string(q) + "/" + rn).c_str(), f, rn);
     }
     if (rn == "rbkairos10") {
-      benchmark::RegisterBenchmark("omniwbc/controller_step/rbkairos10", omniwbcControllerStep, rn);
+      benchmark::RegisterBenchmark("omniwbc/controller_step/rbkairos10", omniwbcControllerStep, rn, ObserverUse::Default);
+      benchmark::RegisterBenchmark("omniwbc/controller_step_no_observer/rbkairos10", omniwbcControllerStep, rn,
+                                   ObserverUse::Off);
+      benchmark::RegisterBenchmark("omniwbc/controller_step_detection/rbkairos10", omniwbcControllerStep, rn,
+                                   ObserverUse::Detection);
       benchmark::RegisterBenchmark("omniwbc/plant_step/rbkairos10", omniwbcPlantStep, rn);
       benchmark::RegisterBenchmark("omniwbc/safety_8poi/rbkairos10", omniwbcSafety8Poi, rn);
       benchmark::RegisterBenchmark("mujoco/plant_step/rbkairos10", mujocoPlantStep, rn);

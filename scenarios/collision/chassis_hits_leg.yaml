@@ -44,6 +44,9 @@ safety:
 variants:
   - name: with the safety unit
     set: {}
+  # At full speed the hit and the base's own push spin the robot off the leg and
+  # MuJoCo diverges after about 5 s: the run ends at 3 s, 1.6 s after the hit.
   - name: no safety unit
     set:
+      duration: 3
       safety: {humans: [{path: [[0, 20, 20]]}]}

@@ -287,7 +287,7 @@ Status Controller::modelTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const 
                               const DesiredPose& desired) noexcept {
   // The law needs no bias (C enters only through coriolisProduct); a velocity
   // or position arm's admittance does.
-  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque;
+  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque || observer_.has_value();
   if (const Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame, need_bias); s != Status::Ok)
     return fail(s, "model terms (computeAllTerms)");
   q_valid_ = q;
@@ -421,15 +421,14 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
 
 // The generalized-momentum observer (estimation/momentum_observer.hpp): its
 // residual from the torques of the last cycle, and the external wrench at the
-// task frame. Needs M, g, J of modelTerms; forms C (coriolisMatrix, which
-// recomputes the same placements and velocities). A failure only invalidates
-// the estimate: the law runs on without it.
+// task frame. Needs M, b = C q-dot + g and J of modelTerms (updateFromMass:
+// no Coriolis matrix). A failure only invalidates the estimate: the law runs on without it.
 void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
   out_.external_wrench_valid = false;
   if (!observer_) return;
-  if (coriolisMatrix(model_, data_, q, qd) != Status::Ok) return;
-  const Status so = observer_->update(data_, qd, have_measured_ ? tau_measured_ : tau_applied_, cfg_.dt);
+  (void)q;
+  const Status so = observer_->updateFromMass(data_, qd, have_measured_ ? tau_measured_ : tau_applied_, cfg_.dt);
   have_measured_ = false;
   if (so != Status::Ok) return;
   out_.external_wrench_valid =

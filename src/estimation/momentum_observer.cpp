@@ -14,7 +14,50 @@ MomentumObserver::MomentumObserver(const Model& model, Eigen::VectorXd gains)
   for (Eigen::Index i = 0; i < gains_.size(); ++i)
     if (!std::isfinite(gains_[i]) || !(gains_[i] > 0))
       throw Error("observer.gain", cat("entry ", i, " must be positive and finite"));
-  p0_ = s_ = r_ = beta_ = beta_now_ = p_ = Eigen::VectorXd::Zero(n_);
+  p0_ = s_ = r_ = beta_ = beta_now_ = p_ = b_prev_ = Eigen::VectorXd::Zero(n_);
+  M_prev_ = Eigen::MatrixXd::Zero(n_, model.nv);
+  qd_prev_ = qd_mid_ = Eigen::VectorXd::Zero(model.nv);
+}
+
+Status MomentumObserver::updateFromMass(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                        const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept {
+  if (tau_applied.size() != data.M.cols() || qd.size() != data.M.cols() || data.bias.size() != data.M.rows() ||
+      M_prev_.cols() != data.M.cols() || !(dt > 0)) {
+    restart();
+    return Status::InvalidSize;
+  }
+  const auto M_a = data.M.bottomRows(n_);
+  const auto b_a = data.bias.tail(n_);
+  if (!started_) {
+    if (!qd.allFinite() || !M_a.allFinite() || !b_a.allFinite()) return Status::NonFinite;
+    r_.setZero();
+    s_.setZero();
+    p0_.noalias() = M_a * qd;
+    M_prev_ = M_a;
+    qd_prev_ = qd;
+    b_prev_ = b_a;
+    started_ = true;
+    return Status::Ok;
+  }
+  if (!tau_applied.allFinite()) {
+    restart();
+    return Status::NonFinite;
+  }
+  // The M-dot q-dot integral as (M_k - M_{k-1}) times the step's mean velocity.
+  qd_mid_ = 0.5 * (qd + qd_prev_);
+  M_prev_ -= M_a;  // -(M_k - M_{k-1})_a
+  s_ += dt * (tau_applied.tail(n_) + r_ - 0.5 * (b_a + b_prev_));
+  s_.noalias() -= M_prev_ * qd_mid_;
+  M_prev_ = M_a;
+  qd_prev_ = qd;
+  b_prev_ = b_a;
+  p_.noalias() = M_a * qd;
+  r_ = gains_.cwiseProduct(p_ - p0_ - s_);
+  if (!r_.allFinite()) {
+    restart();
+    return Status::NonFinite;
+  }
+  return Status::Ok;
 }
 
 Status MomentumObserver::reset(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {

@@ -31,7 +31,8 @@ struct ObserverRun {
 
 /// 1.5 s at 1 kHz: base and arm driven by smooth joint torques (gravity
 /// compensated plus a sinusoid), a constant wrench F at the tool from t = 0.5 s.
-ObserverRun runObserver(const Model& m, const Eigen::VectorXd& q0, const Vec6& F, double gain) {
+/// from_mass: the Controller's formulation (updateFromMass: M_k - M_{k-1} and b, no C).
+ObserverRun runObserver(const Model& m, const Eigen::VectorXd& q0, const Vec6& F, double gain, bool from_mass = false) {
   Data d(m), dd(m);
   MomentumObserver obs(m, Eigen::VectorXd::Constant(m.armDofs(), gain));
   Eigen::VectorXd q = q0, qd = Eigen::VectorXd::Zero(m.nv), tau = Eigen::VectorXd::Zero(m.nv),
@@ -44,8 +45,12 @@ ObserverRun runObserver(const Model& m, const Eigen::VectorXd& q0, const Vec6& F
     const double t = k * dt;
     // The observer sees the state and the torque applied over the last step.
     EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
-    EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
-    EXPECT_EQ(obs.update(d, qd, tau_prev, dt), Status::Ok);
+    if (from_mass) {
+      EXPECT_EQ(obs.updateFromMass(d, qd, tau_prev, dt), Status::Ok);
+    } else {
+      EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
+      EXPECT_EQ(obs.update(d, qd, tau_prev, dt), Status::Ok);
+    }
     const Vec6 w = t >= 0.5 ? F : Vec6::Zero();
     EXPECT_EQ(forwardKinematics(m, dd, q), Status::Ok);
     EXPECT_EQ(wrenchTorques(m, dd, tool.body, tool.placement.p, w, tau_ext), Status::Ok);
@@ -85,17 +90,20 @@ TEST(MomentumObserver, ResidualIsTheArmsExternalTorqueWhileTheBaseMoves) {
       q0.tail(6) << 0, -1.57, 1.57, -1.57, -1.57, 0;
     Vec6 F;
     F << 15, -20, 10, 1.0, -0.5, 0.8;
-    const ObserverRun r = runObserver(m, q0, F, 100.0);
-    const double err = (r.residual - r.truth).norm();
-    std::printf("measured: %s, 1 s after a constant push: |r - lag(J_a^T F)| = %.3g N m of %.3g; "
-                "|F-hat - F| = %.3g of |F| = %.3g\n",
-                robot, err, r.truth.norm(), (r.F_hat - F).norm(), F.norm());
-    EXPECT_LT(err, 0.01 * r.truth.norm()) << robot;
-    EXPECT_LT((r.F_hat - F).norm(), 0.02 * F.norm()) << robot;
-    // No push: the residual stays at the noise of the discretisation.
-    const ObserverRun none = runObserver(m, q0, Vec6::Zero(), 100.0);
-    std::printf("measured: %s without a push: |r| = %.3g N m\n", robot, none.residual.norm());
-    EXPECT_LT(none.residual.norm(), 0.01 * r.truth.norm()) << robot;
+    for (const bool from_mass : {false, true}) {
+      const char* how = from_mass ? "from M_k - M_{k-1}" : "from C";
+      const ObserverRun r = runObserver(m, q0, F, 100.0, from_mass);
+      const double err = (r.residual - r.truth).norm();
+      std::printf("measured: %s (%s), 1 s after a constant push: |r - lag(J_a^T F)| = %.3g N m of %.3g; "
+                  "|F-hat - F| = %.3g of |F| = %.3g\n",
+                  robot, how, err, r.truth.norm(), (r.F_hat - F).norm(), F.norm());
+      EXPECT_LT(err, 0.01 * r.truth.norm()) << robot << " " << how;
+      EXPECT_LT((r.F_hat - F).norm(), 0.02 * F.norm()) << robot << " " << how;
+      // No push: the residual stays at the noise of the discretisation.
+      const ObserverRun none = runObserver(m, q0, Vec6::Zero(), 100.0, from_mass);
+      std::printf("measured: %s (%s) without a push: |r| = %.3g N m\n", robot, how, none.residual.norm());
+      EXPECT_LT(none.residual.norm(), 0.01 * r.truth.norm()) << robot << " " << how;
+    }
   }
 }
 

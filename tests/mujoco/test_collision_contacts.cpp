@@ -104,6 +104,7 @@ TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
   const std::vector<ContactRun> runs = runFile("scenarios/collision/chassis_hits_leg.yaml");
   for (const ContactRun& r : runs) {
     SCOPED_TRACE(r.name);
+    EXPECT_TRUE(r.result.completed()) << r.result.message;
     ASSERT_GE(r.result.contact_time, 0) << "no contact";
     EXPECT_EQ(r.metrics.contact_link, "rbkairos_chassis");
     EXPECT_FALSE(r.metrics.false_detection);  // nothing before the contact

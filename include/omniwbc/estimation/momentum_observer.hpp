@@ -37,6 +37,16 @@ class MomentumObserver {
   Status update(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
                 const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept;
 
+  /// The same cycle without the Coriolis matrix (what the Controller runs): with
+  /// C^T q-dot = M-dot q-dot - C q-dot, the integrand is tau + M-dot q-dot - b
+  /// (b = C q-dot + g, data.bias) and over one step
+  ///     s_k = s_{k-1} + dt (tau_{k-1} + r_{k-1}) + (M_k - M_{k-1})_a (q-dot_k + q-dot_{k-1}) / 2
+  ///           - dt (b_k + b_{k-1})_a / 2,
+  /// second order in dt like update(); needs data.M and data.bias at (q, q-dot).
+  /// O(n^2) multiply-adds instead of forming C (docs/control.md).
+  Status updateFromMass(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept;
+
   /// r, one entry per arm joint (N m): the estimate of tau_ext,a.
   const Eigen::VectorXd& residual() const noexcept { return r_; }
   bool started() const noexcept { return started_; }
@@ -55,6 +65,9 @@ class MomentumObserver {
  private:
   int n_base_ = 0, n_ = 0;
   Eigen::VectorXd gains_, p0_, s_, r_, beta_, beta_now_, p_;
+  Eigen::MatrixXd M_prev_;             // (M_{k-1})_a, n_ x nv (updateFromMass)
+  Eigen::VectorXd qd_prev_, qd_mid_;   // nv
+  Eigen::VectorXd b_prev_;             // (b_{k-1})_a
   bool started_ = false;
 };
 
