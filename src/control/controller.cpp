@@ -52,6 +52,7 @@ Controller::Controller(const Model& model, ModelPtr owner, ControllerConfig conf
   tau_applied_ = Eigen::VectorXd::Zero(nv);
   tau_measured_ = Eigen::VectorXd::Zero(nv);
   qd_n_ = Eigen::VectorXd::Zero(nv);
+  cqd_ = bias_ = Eigen::VectorXd::Zero(nv);
   if (cfg_.observer.enabled.value_or(false)) observer_.emplace(model, Eigen::VectorXd::Constant(na, cfg_.observer.gain));
   if (cfg_.observer.enabled.value_or(false) && cfg_.observer.detection)
     detector_.emplace(model,
@@ -256,8 +257,9 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   Vec6 mu_v = Vec6::Zero();
   bool have_cv = false;
   if (const Status s = modelTerms(q, qd, desired); s != Status::Ok) return s;
-  observe(q, qd);
+  have_cqd_ = false;
   if (const Status s = feedForward(qd, admittance_now, mu_v, have_cv); s != Status::Ok) return fail(s, "feed-forward mu v");
+  observe(q, qd);  // C qd from the feed-forward's pass when it ran
   if (const Status s = primaryTask(wrench_ext, mu_v); s != Status::Ok) return fail(s, "impedance law");
   if (const Status s = secondaryTask(q, qd, desired); s != Status::Ok) return fail(s, "null-space posture task");
   assembleTorques(q, qd);
@@ -287,7 +289,7 @@ Status Controller::modelTerms(const Eigen::Ref<const Eigen::VectorXd>& q, const 
                               const DesiredPose& desired) noexcept {
   // The law needs no bias (C enters only through coriolisProduct); a velocity
   // or position arm's admittance does.
-  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque || observer_.has_value();
+  const bool need_bias = cfg_.arm_interface != ArmInterface::Torque;
   if (const Status s = computeAllTerms(model_, data_, q, qd, cfg_.frame, need_bias); s != Status::Ok)
     return fail(s, "model terms (computeAllTerms)");
   q_valid_ = q;
@@ -325,9 +327,15 @@ Status Controller::feedForward(const Eigen::Ref<const Eigen::VectorXd>& qd, bool
   const VecRef y0(qd_n_.head(ts_.n));
   const VecRef y_base(y_base_);
   Eigen::Ref<Eigen::VectorXd> c_base(c_base_);
-  const Status s = admittance_now ? taskCoriolisProductWith(model_, data_, ts_, v_S, y0, mu_v, &y_base, &c_base)
-                                  : taskCoriolisProductWith(model_, data_, ts_, v_S, y0, mu_v);
+  // The observer's C qd in the same pass.
+  const VecRef y_qd(qd);
+  Eigen::Ref<Eigen::VectorXd> c_qd(cqd_);
+  const bool with_qd = observer_.has_value();
+  const Status s = taskCoriolisProductWith(model_, data_, ts_, v_S, y0, mu_v, admittance_now ? &y_base : nullptr,
+                                           admittance_now ? &c_base : nullptr, with_qd ? &y_qd : nullptr,
+                                           with_qd ? &c_qd : nullptr);
   have_cv = admittance_now && s == Status::Ok;
+  have_cqd_ = with_qd && s == Status::Ok;
   return s;
 }
 
@@ -428,7 +436,10 @@ void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
   out_.external_wrench_valid = false;
   if (!observer_) return;
   (void)q;
-  const Status so = observer_->updateFromMass(data_, qd, have_measured_ ? tau_measured_ : tau_applied_, cfg_.dt);
+  // b = C qd + g: C qd from the feed-forward's pass, or a pass of its own.
+  if (!have_cqd_ && coriolisProduct(model_, data_, qd, cqd_) != Status::Ok) return;
+  bias_ = cqd_ + data_.gravity;
+  const Status so = observer_->updateFromMass(data_.M, qd, bias_, have_measured_ ? tau_measured_ : tau_applied_, cfg_.dt);
   have_measured_ = false;
   if (so != Status::Ok) return;
   out_.external_wrench_valid =

@@ -47,13 +47,14 @@ Status coriolisMatrix(const Model& model, Data& data, const VecRef& q, const Vec
 
 namespace {
 /// C(q, qd) y_k for K right-hand sides in one pass: the per-body velocity
-/// quantities (I_i v_i) are shared. Scratch: data.w, wd, f (and w2, wd2, f2).
+/// quantities (I_i v_i) are shared. Scratch: data.w, wd, f (w2, wd2, f2; w3, wd3, f3).
 template <int K>
 void coriolisProducts(const Model& model, Data& data, const VecRef* const (&y)[K],
                       Eigen::Ref<Eigen::VectorXd>* const (&out)[K]) {
-  std::vector<Vec6>* const W[2] = {&data.w, &data.w2};
-  std::vector<Vec6>* const Wd[2] = {&data.wd, &data.wd2};
-  std::vector<Vec6>* const F[2] = {&data.f, &data.f2};
+  static_assert(K >= 1 && K <= 3, "scratch for three products");
+  std::vector<Vec6>* const W[3] = {&data.w, &data.w2, &data.w3};
+  std::vector<Vec6>* const Wd[3] = {&data.wd, &data.wd2, &data.wd3};
+  std::vector<Vec6>* const F[3] = {&data.f, &data.f2, &data.f3};
   for (int i = 0; i < model.nv; ++i) {  // w_i = J_i y, wd_i = J-dot_i y
     const int p = model.parent[i];
     for (int k = 0; k < K; ++k) {
@@ -104,6 +105,17 @@ Status coriolisProduct2(const Model& model, Data& data, const VecRef& y1, const 
     return Status::InvalidSize;
   if (!y1.allFinite() || !y2.allFinite()) return Status::NonFinite;
   coriolisProducts<2>(model, data, {&y1, &y2}, {&out1, &out2});
+  return Status::Ok;
+}
+
+Status coriolisProduct3(const Model& model, Data& data, const VecRef& y1, const VecRef& y2, const VecRef& y3,
+                        Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2,
+                        Eigen::Ref<Eigen::VectorXd> out3) noexcept {
+  for (const auto* v : {&y1, &y2, &y3})
+    if (v->size() != model.nv) return Status::InvalidSize;
+  if (out1.size() != model.nv || out2.size() != model.nv || out3.size() != model.nv) return Status::InvalidSize;
+  if (!y1.allFinite() || !y2.allFinite() || !y3.allFinite()) return Status::NonFinite;
+  coriolisProducts<3>(model, data, {&y1, &y2, &y3}, {&out1, &out2, &out3});
   return Status::Ok;
 }
 

@@ -204,7 +204,8 @@ Status computeTaskSpace(const Model& model, Data& data, int frame, const Eigen::
 
 namespace {
 Status taskCoriolis(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, Vec6& out, const VecRef* y2,
-                    Eigen::Ref<Eigen::VectorXd>* out2, const VecRef* y0 = nullptr) {
+                    Eigen::Ref<Eigen::VectorXd>* out2, const VecRef* y0 = nullptr, const VecRef* y3 = nullptr,
+                    Eigen::Ref<Eigen::VectorXd>* out3 = nullptr) {
   out.setZero();
   if (!v.allFinite()) return Status::NonFinite;
   if (ts.y_full.size() != model.nv) return Status::InvalidSize;
@@ -213,8 +214,10 @@ Status taskCoriolis(const Model& model, Data& data, TaskSpace& ts, const Vec6& v
   if (y0) ts.x += *y0;           // and a joint-space velocity of the selection
   ts.y_full.setZero();
   ts.y_full.segment(ts.offset, ts.n) = ts.x;
-  const Status s = y2 ? coriolisProduct2(model, data, ts.y_full, *y2, ts.Cy_full, *out2)
-                      : coriolisProduct(model, data, ts.y_full, ts.Cy_full);
+  const Status s = y2 && y3 ? coriolisProduct3(model, data, ts.y_full, *y2, *y3, ts.Cy_full, *out2, *out3)
+                   : y2     ? coriolisProduct2(model, data, ts.y_full, *y2, ts.Cy_full, *out2)
+                   : y3     ? coriolisProduct2(model, data, ts.y_full, *y3, ts.Cy_full, *out3)
+                            : coriolisProduct(model, data, ts.y_full, ts.Cy_full);
   if (s != Status::Ok) return s;
   out.noalias() = ts.Jbar.transpose() * ts.Cy_full.segment(ts.offset, ts.n);
   const Vec6 jd = ts.Jdot * ts.x;
@@ -233,9 +236,10 @@ Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const 
 }
 
 Status taskCoriolisProductWith(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, const VecRef& y0,
-                               Vec6& out, const VecRef* y2, Eigen::Ref<Eigen::VectorXd>* out2) noexcept {
-  if ((y2 == nullptr) != (out2 == nullptr)) return Status::InvalidSize;
-  return taskCoriolis(model, data, ts, v, out, y2, out2, &y0);
+                               Vec6& out, const VecRef* y2, Eigen::Ref<Eigen::VectorXd>* out2, const VecRef* y3,
+                               Eigen::Ref<Eigen::VectorXd>* out3) noexcept {
+  if ((y2 == nullptr) != (out2 == nullptr) || (y3 == nullptr) != (out3 == nullptr)) return Status::InvalidSize;
+  return taskCoriolis(model, data, ts, v, out, y2, out2, &y0, y3, out3);
 }
 
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,

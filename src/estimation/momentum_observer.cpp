@@ -19,15 +19,17 @@ MomentumObserver::MomentumObserver(const Model& model, Eigen::VectorXd gains)
   qd_prev_ = qd_mid_ = Eigen::VectorXd::Zero(model.nv);
 }
 
-Status MomentumObserver::updateFromMass(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+Status MomentumObserver::updateFromMass(const Eigen::Ref<const Eigen::MatrixXd>& M,
+                                        const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                        const Eigen::Ref<const Eigen::VectorXd>& bias,
                                         const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept {
-  if (tau_applied.size() != data.M.cols() || qd.size() != data.M.cols() || data.bias.size() != data.M.rows() ||
-      M_prev_.cols() != data.M.cols() || !(dt > 0)) {
+  if (tau_applied.size() != M.cols() || qd.size() != M.cols() || bias.size() != M.rows() || M.rows() != M.cols() ||
+      M_prev_.cols() != M.cols() || !(dt > 0)) {
     restart();
     return Status::InvalidSize;
   }
-  const auto M_a = data.M.bottomRows(n_);
-  const auto b_a = data.bias.tail(n_);
+  const auto M_a = M.bottomRows(n_);
+  const auto b_a = bias.tail(n_);
   if (!started_) {
     if (!qd.allFinite() || !M_a.allFinite() || !b_a.allFinite()) return Status::NonFinite;
     r_.setZero();

@@ -46,7 +46,7 @@ ObserverRun runObserver(const Model& m, const Eigen::VectorXd& q0, const Vec6& F
     // The observer sees the state and the torque applied over the last step.
     EXPECT_EQ(computeAllTerms(m, d, q, qd, m.tool_frame), Status::Ok);
     if (from_mass) {
-      EXPECT_EQ(obs.updateFromMass(d, qd, tau_prev, dt), Status::Ok);
+      EXPECT_EQ(obs.updateFromMass(d.M, qd, d.bias, tau_prev, dt), Status::Ok);
     } else {
       EXPECT_EQ(coriolisMatrix(m, d, q, qd), Status::Ok);
       EXPECT_EQ(obs.update(d, qd, tau_prev, dt), Status::Ok);

@@ -40,6 +40,13 @@ TEST(CoriolisProduct, TwoRightHandSidesInOnePassEqualTwoProducts) {
       ASSERT_EQ(coriolisProduct2(m, d, y1, y2, out1, out2), Status::Ok);
       EXPECT_LT((out1 - e1).norm(), 1e-10 * std::max(1.0, e1.norm())) << label;
       EXPECT_LT((out2 - e2).norm(), 1e-10 * std::max(1.0, e2.norm())) << label;
+      // Three in one pass (the controller's feed-forward with the admittance and the observer).
+      Eigen::VectorXd out3(m.nv), o1(m.nv), o2(m.nv);
+      ASSERT_EQ(coriolisProduct3(m, d, y1, y2, qd, o1, o2, out3), Status::Ok);
+      const Eigen::VectorXd e3 = d.C * qd;
+      EXPECT_LT((o1 - e1).norm(), 1e-10 * std::max(1.0, e1.norm())) << label;
+      EXPECT_LT((o2 - e2).norm(), 1e-10 * std::max(1.0, e2.norm())) << label;
+      EXPECT_LT((out3 - e3).norm(), 1e-10 * std::max(1.0, e3.norm())) << label;
       // The task-space form with a second product: the same mu v, and C y2.
       TaskSpace ts(m, Bodies::Whole);
       TaskSpaceOptions opt;
@@ -99,6 +106,7 @@ TEST(CoriolisProduct, IsAllocationFree) {
   test::AllocationScope scope;
   EXPECT_EQ(coriolisProduct(m, d, qd, out), Status::Ok);
   EXPECT_EQ(coriolisProduct2(m, d, qd, q, out, out2), Status::Ok);
+  EXPECT_EQ(coriolisProduct3(m, d, qd, q, qd, out, out2, out), Status::Ok);
   EXPECT_EQ(scope.count(), 0u);
 }
 

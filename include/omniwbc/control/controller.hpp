@@ -157,7 +157,9 @@ class Controller {
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
   std::optional<CollisionDetector> detector_;
-  std::optional<BaseCollisionDetector> base_detector_;  // with detection on a robot with a base  // observer.detection
+  std::optional<BaseCollisionDetector> base_detector_;  // with detection on a robot with a base
+  Eigen::VectorXd cqd_, bias_;  // the observer's C qd (from the feed-forward's pass) and b = C qd + g
+  bool have_cqd_ = false;  // observer.detection
   bool expected_interaction_ = false;
   Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
   Eigen::VectorXd tau_measured_;     // setMeasuredTorque, for the next observer update

@@ -35,6 +35,10 @@ Status coriolisProduct(const Model& model, Data& data, const VecRef& y, Eigen::R
 /// coriolisProduct calls: the per-body momenta are shared).
 Status coriolisProduct2(const Model& model, Data& data, const VecRef& y1, const VecRef& y2,
                         Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2) noexcept;
+/// Three products in one pass.
+Status coriolisProduct3(const Model& model, Data& data, const VecRef& y1, const VecRef& y2, const VecRef& y3,
+                        Eigen::Ref<Eigen::VectorXd> out1, Eigen::Ref<Eigen::VectorXd> out2,
+                        Eigen::Ref<Eigen::VectorXd> out3) noexcept;
 /// Forward dynamics -> data.qdd = M^-1 (tau + tau_ext - C qd - g). Also leaves
 /// data.M, data.M_factor (its Cholesky factor) and data.bias. Singular if M is not positive definite.
 Status forwardDynamics(const Model& model, Data& data, const VecRef& q, const VecRef& qd, const VecRef& tau,

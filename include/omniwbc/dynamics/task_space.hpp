@@ -73,9 +73,10 @@ Status taskCoriolisProduct(const Model& model, Data& data, TaskSpace& ts, const 
 /// The same product for the joint-space velocity y = J-bar v + y0 (y0: n
 /// entries of the selection, e.g. its null-space velocity):
 /// out = J-bar^T C y - Lambda J-dot y, in one C y pass; with y2 and out2 (both
-/// or neither) also out2 = C(q, qd) y2.
+/// or neither) also out2 = C(q, qd) y2, and likewise out3 = C(q, qd) y3.
 Status taskCoriolisProductWith(const Model& model, Data& data, TaskSpace& ts, const Vec6& v, const VecRef& y0,
-                               Vec6& out, const VecRef* y2 = nullptr, Eigen::Ref<Eigen::VectorXd>* out2 = nullptr) noexcept;
+                               Vec6& out, const VecRef* y2 = nullptr, Eigen::Ref<Eigen::VectorXd>* out2 = nullptr,
+                               const VecRef* y3 = nullptr, Eigen::Ref<Eigen::VectorXd>* out3 = nullptr) noexcept;
 
 /// out = N w = w - J^T (J-bar^T w) (eq. 2.81 applied to a vector, O(6n)); w, out: n entries.
 Status nullspaceProject(const TaskSpace& ts, const Eigen::Ref<const Eigen::VectorXd>& w,

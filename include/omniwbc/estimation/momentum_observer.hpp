@@ -42,9 +42,11 @@ class MomentumObserver {
   /// (b = C q-dot + g, data.bias) and over one step
   ///     s_k = s_{k-1} + dt (tau_{k-1} + r_{k-1}) + (M_k - M_{k-1})_a (q-dot_k + q-dot_{k-1}) / 2
   ///           - dt (b_k + b_{k-1})_a / 2,
-  /// second order in dt like update(); needs data.M and data.bias at (q, q-dot).
-  /// O(n^2) multiply-adds instead of forming C (docs/control.md).
-  Status updateFromMass(const Data& data, const Eigen::Ref<const Eigen::VectorXd>& qd,
+  /// second order in dt like update(); M and b at (q, q-dot) (b from RNEA's
+  /// bias or a coriolisProduct plus g). O(n^2) multiply-adds instead of forming C
+  /// (docs/collision.md).
+  Status updateFromMass(const Eigen::Ref<const Eigen::MatrixXd>& M, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        const Eigen::Ref<const Eigen::VectorXd>& bias,
                         const Eigen::Ref<const Eigen::VectorXd>& tau_applied, double dt) noexcept;
 
   /// r, one entry per arm joint (N m): the estimate of tau_ext,a.

@@ -28,6 +28,7 @@ struct Data {
   std::vector<Vec6> Sdot;             ///< time derivatives of S
   std::vector<Vec6> w, wd;            ///< scratch of coriolisProduct (J_i y, J-dot_i y)
   std::vector<Vec6> w2, wd2, f2;      ///< scratch of coriolisProduct2's second product
+  std::vector<Vec6> w3, wd3, f3;      ///< scratch of coriolisProduct3's third product
   std::vector<SpatialInertia> Iw;     ///< body inertias
   std::vector<SpatialInertia> Ic;     ///< composite (subtree) inertias
   std::vector<Mat6> Bc;               ///< composite Coriolis factors (coriolisMatrix)
