@@ -12,6 +12,29 @@ endif()
 option(OMNIWBC_BUILD_TESTS "Build the test suite" ON)
 option(OMNIWBC_BUILD_BENCHMARKS "Build omniwbc_bench" ON)
 
+# Sanitizer and fuzzing builds (docs/reliability.md), each in a tree of its own
+# (scripts/test_sanitizers.sh: build-asan/ with g++; scripts/test_fuzz.sh:
+# build-fuzz/ with clang-19): the libraries, the CLI and the unit tests (or the
+# fuzz targets of fuzz/), without the benchmarks, ROS, Python and LTO.
+option(OMNIWBC_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer build (no benchmarks, ROS, Python)" OFF)
+option(OMNIWBC_FUZZ "libFuzzer targets of fuzz/ (clang; no tests, benchmarks, ROS, Python)" OFF)
+if(OMNIWBC_SANITIZE OR OMNIWBC_FUZZ)
+  set(OMNIWBC_BUILD_BENCHMARKS OFF)
+  set(OMNIWBC_WITH_ROS OFF)
+  set(OMNIWBC_WITH_PYTHON OFF)
+  set(OMNIWBC_LTO OFF)
+  # Every UB report is an error (no recovery), and leaks are reported (ASAN_OPTIONS=detect_leaks=1).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+endif()
+if(OMNIWBC_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "OMNIWBC_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-19")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  set(OMNIWBC_BUILD_TESTS OFF)
+endif()
+
 include(GNUInstallDirs)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -249,3 +272,8 @@ configure_package_config_file(cmake/omniwbcConfig.cmake.in ${CMAKE_CURRENT_BINAR
 write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfigVersion.cmake COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfigVersion.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/omniwbc)
+
+# The libFuzzer targets (fuzz/, OMNIWBC_FUZZ).
+if(OMNIWBC_FUZZ)
+  add_subdirectory(fuzz)
+endif()

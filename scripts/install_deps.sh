@@ -42,6 +42,9 @@ PKGS=(
   # sweeps on a batch system (docs/sweeps.md): Slurm 22.05 and its MUNGE authentication,
   # for the single-node test cluster of scripts/slurm/local_cluster.sh (no systemd units used)
   slurmctld slurmd slurm-client munge
+  # fuzzing (scripts/test_fuzz.sh, docs/reliability.md "Fuzzing"): clang 19 and its libFuzzer
+  # (the fuzz targets build with -fsanitize=fuzzer,address,undefined)
+  clang-19 libfuzzer-19-dev libclang-rt-19-dev   # libclang-rt: its sanitizer and libFuzzer runtimes
 )
 missing=()
 for p in "${PKGS[@]}"; do

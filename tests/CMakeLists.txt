@@ -106,3 +106,10 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME architecture.layers
   COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/scripts/check_architecture.py
           --source ${PROJECT_SOURCE_DIR} --targets ${PROJECT_BINARY_DIR}/architecture/targets.txt)
+
+# The sanitizer build (OMNIWBC_SANITIZE, scripts/test_sanitizers.sh): ASan owns
+# malloc, so the allocation counter counts through ASan's allocation hooks
+# instead of replacing malloc (support/alloc_counter_asan.cpp).
+if(OMNIWBC_SANITIZE)
+  set_property(TARGET omniwbc_test_support PROPERTY SOURCES support/alloc_counter_asan.cpp support/test_robots.cpp)
+endif()
