@@ -419,6 +419,8 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
                                                     out_.base_acceleration, damping_force);
         s != Status::Ok)
       return s;
+    // The brake (a stop reaction): to rest in one base period, clipped to a_max by the step.
+    if (base_brake_) out_.base_acceleration = -base_.velocity() / (cfg_.dt * cfg_.base_decimation);
     out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
   }
   out_.base_velocity = base_.velocity();

@@ -215,7 +215,8 @@ void Simulator::reactToCollision(double t, SimResult& res, const DesiredPose& de
   if (res.reaction == Kind::None) return;
   res.reaction_time = t;
   if (res.reaction == Kind::Stop) {
-    reaction_stop_ = true;  // the clock goes to rest at stop_rate
+    reaction_stop_ = true;          // the clock goes to rest at stop_rate
+    controller_.setBaseBrake(true);  // and the base at its acceleration limit
     return;
   }
   // Reflex and retract start from the measured pose (the controller's kinematics of this cycle).
@@ -320,6 +321,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   clock_.reset(0.0, 1.0);
   reaction_stop_ = false;
   reaction_.reset();
+  controller_.setBaseBrake(false);
   rest_since_ = -1;
   if (controller_.config().impedance.K != K_nominal_) (void)controller_.setStiffness(K_nominal_);
   expected_until_ = -1;

@@ -112,7 +112,21 @@ TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
     EXPECT_EQ(r.metrics.collision_link, "rbkairos_chassis");
   }
   // At full speed the hit slows the base at once: detected from its velocity within 50 ms.
-  EXPECT_LE(*named(runs, "no safety unit").metrics.detection_delay_ms, 50.0);
+  const ContactRun& fast = named(runs, "no safety unit");
+  EXPECT_LE(*fast.metrics.detection_delay_ms, 50.0);
+  // The stop reaction brakes the base at its acceleration limit: without a
+  // reaction the base's admittance goes on pushing and the peak is far higher.
+  for (Scenario s : loadScenarios(test::sourcePath("scenarios/collision/chassis_hits_leg.yaml"))) {
+    if (s.label() != "no safety unit") continue;
+    s.reaction.kind = CollisionReactionConfig::Kind::None;
+    Simulator sim(forEngine(s, EngineKind::Mujoco), makeMujocoEngine);
+    const SimResult none = sim.run();
+    ASSERT_TRUE(none.completed()) << none.message;
+    std::printf("measured: chassis hit at full speed: peak %.1f N without a reaction, %.1f N with the stop's brake\n",
+                none.peak_contact_force, fast.result.peak_contact_force);
+    EXPECT_GT(none.peak_contact_force, 1.4 * fast.result.peak_contact_force);
+    EXPECT_GT(none.contact_energy, 2.0 * fast.result.contact_energy);
+  }
 }
 
 TEST(MujocoContacts, AFreeHitOnTheHumanBodyGivesTheIsoPeakForce) {

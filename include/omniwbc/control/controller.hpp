@@ -104,6 +104,11 @@ class Controller {
   void setExpectedInteraction(bool expected) noexcept { expected_interaction_ = expected; }
   /// Forgets a latched collision (after the reaction has been handled).
   void clearCollision() noexcept;
+  /// The base brake (the stop reaction, docs/collision.md): while on, the base
+  /// command goes to rest at the base's acceleration limit instead of following
+  /// the admittance (eq. 3.13). Kept through reset().
+  void setBaseBrake(bool on) noexcept { base_brake_ = on; }
+  bool baseBrake() const noexcept { return base_brake_; }
 
   /// With PostureGains::base_follows_task: the base rates (S) the posture
   /// reference asks for at this set point (the rates of ^S T_V,ref); NaN otherwise.
@@ -159,7 +164,8 @@ class Controller {
   std::optional<CollisionDetector> detector_;
   std::optional<BaseCollisionDetector> base_detector_;  // with detection on a robot with a base
   Eigen::VectorXd cqd_, bias_;  // the observer's C qd (from the feed-forward's pass) and b = C qd + g
-  bool have_cqd_ = false;  // observer.detection
+  bool have_cqd_ = false;
+  bool base_brake_ = false;  // observer.detection
   bool expected_interaction_ = false;
   Eigen::VectorXd tau_applied_;      // the last cycle's output: what acts until this one
   Eigen::VectorXd tau_measured_;     // setMeasuredTorque, for the next observer update
