@@ -275,5 +275,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/omniwbcConfig.cmake ${CMAKE_CURRENT_BI
 
 # The libFuzzer targets (fuzz/, OMNIWBC_FUZZ).
 if(OMNIWBC_FUZZ)
+  enable_testing()
   add_subdirectory(fuzz)
 endif()

@@ -11,6 +11,8 @@
 // speeds 0, safe_output set); the arm torques stay within the model's tau_max
 // (limit_torque is on).
 #include <array>
+#include <cstdlib>
+#include <iostream>
 #include <memory>
 
 #include "fuzz_common.hpp"
@@ -38,7 +40,14 @@ struct Nominal {
   }
 };
 
+/// OMNIWBC_FUZZ_TRACE=1 prints every operation and output (to replay a crash-* input).
+const bool g_trace = std::getenv("OMNIWBC_FUZZ_TRACE") != nullptr;
+
 void checkOutput(const Model& m, const ControllerConfig& cfg, Status s, const ControllerOutput& out) {
+  if (g_trace)
+    std::cerr << "  status " << toString(s) << " fault '" << out.fault << "' safe " << out.safe_output << "\n  tau "
+              << out.tau.transpose() << "\n  base_velocity " << out.base_velocity.transpose() << "\n  arm_velocity "
+              << out.arm_velocity.transpose() << "\n  arm_position " << out.arm_position.transpose() << "\n";
   fuzz::require(out.status == s, "ControllerOutput::status differs from update()'s");
   fuzz::require(out.tau.size() == m.nv, "tau of the wrong size");
   fuzz::require(fuzz::finite(out.tau), "the controller emits a non-finite torque");
@@ -91,7 +100,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   Eigen::VectorXd q = nominal.q, qd = nominal.qd, v(m.nv), v2(m.nv);
   ctl->reset(q, qd);
   for (int op = 0; op < 24 && !in.empty(); ++op) {
-    switch (in.choice(8)) {
+    const int kind = in.choice(8);
+    if (g_trace) std::cerr << "op " << op << ": " << kind << "\n";
+    switch (kind) {
       case 0:
       case 1:
       case 2: {  // one control cycle
@@ -111,6 +122,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         Vec6 wrench = Vec6::Zero();
         in.perturb(wrench, 20.0);
         const bool with_wrench = cfg.shaping.enabled || in.choice(2) == 1;
+        if (g_trace)
+          std::cerr << "  q " << q.transpose() << "\n  qd " << qd.transpose() << "\n  p " << d.p.transpose() << " quat "
+                    << d.q.coeffs().transpose() << "\n";
         const Status s = ctl->update(q, qd, d, with_wrench ? &wrench : nullptr);
         checkOutput(m, cfg, s, ctl->output());
         break;

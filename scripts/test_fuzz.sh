@@ -18,6 +18,6 @@ cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=clang++-19 
 cmake --build "$BUILD" --target omniwbc_fuzzers -j"$JOBS"
 t1=$(date +%s)
 echo "fuzz: configure + build $((t1 - t0)) s"
-ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" -R '^fuzz\.'
+ctest --test-dir "$BUILD" --output-on-failure --no-tests=error -j"$JOBS" -R '^fuzz\.'
 t2=$(date +%s)
 echo "fuzz: run $((t2 - t1)) s ($SECONDS_EACH s per target)"

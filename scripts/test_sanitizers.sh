@@ -21,7 +21,7 @@ echo "sanitizers: configure + build $((t1 - t0)) s"
 
 # The unit tests under ASan + UBSan. Not here: the Slurm cluster test and the
 # installed-package consumer (they build or start programs of their own).
-ctest --test-dir "$BUILD" --output-on-failure -j"$JOBS" \
+ctest --test-dir "$BUILD" --output-on-failure --no-tests=error -j"$JOBS" \
   -E '^(sweep\.slurm_array|install\.find_package_consumer)$'
 t2=$(date +%s)
 echo "sanitizers: unit tests $((t2 - t1)) s"

@@ -21,7 +21,7 @@ std::vector<MotionSample> loadMotionLog(const Model& model, const std::string& p
   {
     std::stringstream ss(line);
     std::string h;
-    while (std::getline(ss, h, ',')) header.push_back(h.substr(h.find_first_not_of(' ')));
+    while (std::getline(ss, h, ',')) header.push_back(h.substr(std::min(h.find_first_not_of(' '), h.size())));
   }
   auto column = [&](const std::string& name) -> int {
     for (std::size_t i = 0; i < header.size(); ++i)
