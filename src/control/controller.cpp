@@ -216,14 +216,40 @@ Status Controller::checkInput(const Eigen::Ref<const Eigen::VectorXd>& q, const 
   const int nv = model_.nv;
   if (q.size() != nv) return fail(Status::InvalidSize, "input q", static_cast<int>(q.size()));
   if (qd.size() != nv) return fail(Status::InvalidSize, "input qd", static_cast<int>(qd.size()));
+  // Finite and within any physical range (kMaxInput*): a finite absurd state
+  // (q = 1e308, found by fuzz_controller) gave NaN arm commands with status Ok.
   for (int i = 0; i < nv; ++i)
     if (!std::isfinite(q[i])) return fail(Status::NonFinite, "input q", i);
   for (int i = 0; i < nv; ++i)
+    if (std::abs(q[i]) > kMaxInputPosition) return fail(Status::OutOfRange, "input q", i);
+  for (int i = 0; i < nv; ++i)
     if (!std::isfinite(qd[i])) return fail(Status::NonFinite, "input qd", i);
+  for (int i = 0; i < nv; ++i)
+    if (std::abs(qd[i]) > kMaxInputRate) return fail(Status::OutOfRange, "input qd", i);
   if (cfg_.shaping.enabled && !wrench_ext) return fail(Status::NotAvailable, "input wrench_ext (inertia shaping)");
   if (wrench_ext)
-    for (int i = 0; i < 6; ++i)
+    for (int i = 0; i < 6; ++i) {
       if (!std::isfinite((*wrench_ext)[i])) return fail(Status::NonFinite, "input wrench_ext", i);
+      if (std::abs((*wrench_ext)[i]) > kMaxInputWrench) return fail(Status::OutOfRange, "input wrench_ext", i);
+    }
+  return Status::Ok;
+}
+
+Status Controller::checkSetPoint(const DesiredPose& d) noexcept {
+  const double c[4] = {d.q.w(), d.q.x(), d.q.y(), d.q.z()};
+  for (int i = 0; i < 4; ++i)
+    if (!std::isfinite(c[i])) return fail(Status::NonFinite, "set point orientation", i);
+  if (!(d.q.norm() > 1e-9)) return fail(Status::Singular, "set point orientation");
+  const Vec3* parts[5] = {&d.p, &d.v, &d.w, &d.a, &d.alpha};
+  const char* names[5] = {"set point position", "set point velocity", "set point angular velocity",
+                          "set point acceleration", "set point angular acceleration"};
+  const double bounds[5] = {kMaxInputPosition, kMaxInputRate, kMaxInputRate, kMaxInputAcceleration,
+                            kMaxInputAcceleration};
+  for (int k = 0; k < 5; ++k)
+    for (int i = 0; i < 3; ++i) {
+      if (!std::isfinite((*parts[k])[i])) return fail(Status::NonFinite, names[k], i);
+      if (std::abs((*parts[k])[i]) > bounds[k]) return fail(Status::OutOfRange, names[k], i);
+    }
   return Status::Ok;
 }
 
@@ -234,6 +260,7 @@ Status Controller::update(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   out_.fault = "";
   out_.fault_index = -1;
   Status s = checkInput(q, qd, wrench_ext);
+  if (s == Status::Ok) s = checkSetPoint(desired);
   if (s == Status::Ok) s = runLaw(q, qd, desired, wrench_ext);
   if (s != Status::Ok) safeOutput(s);
   out_.status = s;

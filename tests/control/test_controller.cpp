@@ -371,6 +371,26 @@ TEST(Controller, BadInputGivesTheSafeOutputAndAStatus) {
   nonunit.q.coeffs() << NAN, 0, 0, 1;
   EXPECT_EQ(ctl.update(q0, zero, nonunit), Status::NonFinite);
   expectSafe(Status::NonFinite);
+  // Finite but absurd (fuzz_controller found q = 1e308 accepted with NaN arm commands).
+  bad = q0;
+  bad[4] = 1e308;
+  EXPECT_EQ(ctl.update(bad, zero, goal), Status::OutOfRange);
+  expectSafe(Status::OutOfRange);
+  EXPECT_STREQ(ctl.output().fault, "input q");
+  EXPECT_EQ(ctl.output().fault_index, 4);
+  Eigen::VectorXd fast = zero;
+  fast[9] = -1e155;
+  EXPECT_EQ(ctl.update(q0, fast, goal), Status::OutOfRange);
+  expectSafe(Status::OutOfRange);
+  DesiredPose far = goal;
+  far.p.x() = 1e9;
+  EXPECT_EQ(ctl.update(q0, zero, far), Status::OutOfRange);
+  expectSafe(Status::OutOfRange);
+  EXPECT_STREQ(ctl.output().fault, "set point position");
+  far = goal;
+  far.v.y() = 1e5;
+  EXPECT_EQ(ctl.update(q0, zero, far), Status::OutOfRange);
+  expectSafe(Status::OutOfRange);
   // And it recovers on the next good cycle.
   EXPECT_EQ(ctl.update(q0, zero, goal), Status::Ok);
   EXPECT_FALSE(ctl.output().safe_output);

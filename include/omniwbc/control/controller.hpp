@@ -58,6 +58,11 @@ Status checkStiffness(const Mat6& K) noexcept;
 
 class Controller {
  public:
+  /// The inputs update() takes: beyond these (finite) it gives the safe output
+  /// with Status::OutOfRange and the input named (positions m or rad, rates m/s
+  /// or rad/s, wrench N or N m, set-point accelerations m/s^2 or rad/s^2).
+  static constexpr double kMaxInputPosition = 1e6, kMaxInputRate = 1e3, kMaxInputWrench = 1e6,
+                          kMaxInputAcceleration = 1e6;
   /// Throws omniwbc::Error for a configuration that does not fit the model.
   Controller(ModelPtr model, ControllerConfig config);
 
@@ -121,6 +126,7 @@ class Controller {
   const Mat6& damping() const noexcept { return D_; }  ///< D_d of the last cycle, D axes
 
  private:
+  Status checkSetPoint(const DesiredPose& desired) noexcept;
   Status checkInput(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                     const Vec6* wrench_ext) noexcept;
   Status runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
