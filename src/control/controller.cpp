@@ -286,7 +286,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (const Status s = modelTerms(q, qd, desired); s != Status::Ok) return s;
   have_cqd_ = false;
   if (const Status s = feedForward(qd, admittance_now, mu_v, have_cv); s != Status::Ok) return fail(s, "feed-forward mu v");
-  observe(q, qd);  // C qd from the feed-forward's pass when it ran
+  observe(qd);  // C qd from the feed-forward's pass when it ran
   if (const Status s = primaryTask(wrench_ext, mu_v); s != Status::Ok) return fail(s, "impedance law");
   if (const Status s = secondaryTask(q, qd, desired); s != Status::Ok) return fail(s, "null-space posture task");
   assembleTorques(q, qd);
@@ -460,11 +460,9 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
 // residual from the torques of the last cycle, and the external wrench at the
 // task frame. Needs M, b = C q-dot + g and J of modelTerms (updateFromMass:
 // no Coriolis matrix). A failure only invalidates the estimate: the law runs on without it.
-void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& q,
-                         const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
   out_.external_wrench_valid = false;
   if (!observer_) return;
-  (void)q;
   // b = C qd + g: C qd from the feed-forward's pass, or a pass of its own.
   if (!have_cqd_ && coriolisProduct(model_, data_, qd, cqd_) != Status::Ok) return;
   bias_ = cqd_ + data_.gravity;

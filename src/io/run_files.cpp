@@ -27,6 +27,9 @@ namespace {
   throw WriteError(path, std::string("write failed: ") + std::strerror(e));
 }
 
+/// A metric that may be absent: its value, or JSON null.
+nlohmann::json optionalJson(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); }
+
 }  // namespace
 
 void writeFileAtomically(const std::string& path, const std::string& text) {
@@ -95,7 +98,7 @@ nlohmann::json metricsJson(const RunRecord& run) {
   j["rms_position_error_m"] = m.rms_position_error_m;
   j["max_orientation_error_rad"] = m.max_orientation_error_rad;
   j["overshoot_ratio"] = m.overshoot_ratio;
-  j["settling_time_s"] = m.settling_time_s ? nlohmann::json(*m.settling_time_s) : nlohmann::json(nullptr);
+  j["settling_time_s"] = optionalJson(m.settling_time_s);
   j["oscillations"] = m.oscillations;
   j["max_abs_joint_torque_nm"] = m.max_abs_joint_torque_nm;
   j["final_speed"] = m.final_speed;
@@ -103,8 +106,7 @@ nlohmann::json metricsJson(const RunRecord& run) {
   j["base_velocity_tracking_rms"] = m.base_velocity_tracking_rms;
   j["arm_motion_after_trajectory_rad"] = m.arm_motion_after_trajectory_rad;
   j["max_posture_deviation_rad"] = m.max_posture_deviation_rad;
-  j["disturbance_deflection_m"] =
-      m.disturbance_deflection_m ? nlohmann::json(*m.disturbance_deflection_m) : nlohmann::json(nullptr);
+  j["disturbance_deflection_m"] = optionalJson(m.disturbance_deflection_m);
   j["safe_output_cycles"] = run.result.safe_output_cycles;
   j["limit_flags"] = run.result.limits;
   j["velocity_limit_steps"] = run.result.velocity_clips;
@@ -130,26 +132,24 @@ nlohmann::json metricsJson(const RunRecord& run) {
   }
   if (run.sim->scenario().controller.observer.detection) {
     j["collision_detected"] = m.collision_time_s.has_value();
-    j["collision_time_s"] = m.collision_time_s ? nlohmann::json(*m.collision_time_s) : nlohmann::json();
+    j["collision_time_s"] = optionalJson(m.collision_time_s);
     j["collision_link"] = m.collision_link;
-    j["detection_delay_ms"] = m.detection_delay_ms ? nlohmann::json(*m.detection_delay_ms) : nlohmann::json();
+    j["detection_delay_ms"] = optionalJson(m.detection_delay_ms);
     j["false_detection"] = m.false_detection;
     j["max_residual_ratio"] = run.result.max_residual_ratio;
-    const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
     j["reaction"] = m.reaction;
-    j["reaction_time_s"] = opt(m.reaction_time_s);
-    j["estimated_force_n"] = opt(m.estimated_force_n);
+    j["reaction_time_s"] = optionalJson(m.reaction_time_s);
+    j["estimated_force_n"] = optionalJson(m.estimated_force_n);
   }
   if (!run.sim->scenario().obstacles.empty()) {  // contacts with the obstacles (docs/collision.md)
-    const auto opt = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(); };
-    j["contact_time_s"] = opt(m.contact_time_s);
+    j["contact_time_s"] = optionalJson(m.contact_time_s);
     j["contact_obstacle"] = m.contact_obstacle;
     j["contact_link"] = m.contact_link;
     j["peak_contact_force_n"] = m.peak_contact_force_n;
-    j["transient_limit_n"] = opt(m.transient_limit_n);
-    j["peak_force_ratio"] = opt(m.peak_force_ratio);
+    j["transient_limit_n"] = optionalJson(m.transient_limit_n);
+    j["peak_force_ratio"] = optionalJson(m.peak_force_ratio);
     j["contact_energy_j"] = m.contact_energy_j;
-    j["time_to_rest_s"] = opt(m.time_to_rest_s);
+    j["time_to_rest_s"] = optionalJson(m.time_to_rest_s);
   }
   j["log"] = run.file_stem + ".csv";
   j["engine"] = run.engine;

@@ -95,9 +95,10 @@ Simulator::Simulator(const Scenario& scenario, const EngineFactory& engine)
 Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenario, const EngineFactory& engine)
     : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
       engine_(makeEngine(owner_, plantModel(owner_, scenario), scenario, engine)),
-      wrenches_(scenario.disturbances.size()), reaction_(scenario.reaction),
+      wrenches_(scenario.disturbances.size()),
       sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
-      tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv) {
+      tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv),
+      reaction_(scenario.reaction) {
   if (scenario.q0.size() != model.nv || scenario.qd0.size() != model.nv)
     throw Error(scenario.source, "start state does not have nv entries");
   wheel_cmd_hold_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
@@ -122,7 +123,6 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
   using Kind = CollisionReactionConfig::Kind;
   if (!smu_ && scenario.reaction.kind == Kind::Stop) clock_ = TimeScaling(scenario.reaction.stop_rate);
   use_clock_ = smu_ || scenario.reaction.kind != Kind::None;
-  K_nominal_ = controller_.config().impedance.K;
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names,
               scenario.controller.observer.detection || !scenario.obstacles.empty());
   checkRunSize(scenario_, log_.width);
@@ -222,7 +222,7 @@ void Simulator::reactToCollision(double t, SimResult& res, const DesiredPose& de
   // Reflex and retract start from the measured pose (the controller's kinematics of this cycle).
   const Vec6 f = o.external_wrench_valid ? o.external_wrench : Vec6::Zero();
   reaction_.trigger(controller_.data().oMf[controller_.config().frame], desired.v, f);
-  if (reaction_.stiffnessScale() < 1.0) (void)controller_.setStiffness(K_nominal_ * reaction_.stiffnessScale());
+  if (reaction_.stiffnessScale() < 1.0) (void)controller_.setStiffness(scenario_.controller.impedance.K * reaction_.stiffnessScale());
 }
 
 void Simulator::watchContacts(double t, SimResult& res) {
@@ -323,7 +323,9 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   reaction_.reset();
   controller_.setBaseBrake(false);
   rest_since_ = -1;
-  if (controller_.config().impedance.K != K_nominal_) (void)controller_.setStiffness(K_nominal_);
+  // A reflex of an earlier run lowered the stiffness: back to the scenario's.
+  if (controller_.config().impedance.K != scenario_.controller.impedance.K)
+    (void)controller_.setStiffness(scenario_.controller.impedance.K);
   expected_until_ = -1;
   controller_.clearCollision();
   if (smu_) smu_->reset();

@@ -142,7 +142,7 @@ class Controller {
   void assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now, bool have_cv) noexcept;
   void armInterface() noexcept;
-  void observe(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+  void observe(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status fail(Status s, const char* stage, int index = -1) noexcept;
   Controller(const Model& model, ModelPtr owner, ControllerConfig config);
   /// arm_torque_set: out_.tau already holds the arm's hold torque (else gravity at q_valid_).

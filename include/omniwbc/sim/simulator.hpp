@@ -132,7 +132,6 @@ class Simulator {
   bool use_clock_ = false;        // the set point runs on clock_ (the Safe Motion Unit, or a stop reaction)
   bool reaction_stop_ = false;    // a collision was detected: the clock goes to rest
   CollisionReaction reaction_;    // reflex or retract: owns the set point once triggered
-  Mat6 K_nominal_ = Mat6::Zero(); // the stiffness before a reflex lowered it
   void reactToCollision(double t, SimResult& res, const DesiredPose& desired);
   void recordCollision(double* row);
   void watchContacts(double t, SimResult& res);
