@@ -99,6 +99,7 @@ add_library(omniwbc_core
   src/sim/sim_log.cpp
   src/sim/simulator.cpp
   src/sim/metrics.cpp
+  src/sim/metrics_accumulator.cpp
   src/sim/sweep.cpp
   src/sim/sweep_runner.cpp
 )
@@ -127,6 +128,7 @@ add_library(omniwbc_io
   src/io/wheel_load_file.cpp
   src/io/motion_log.cpp
   src/io/run_files.cpp
+  src/io/csv_log.cpp
   src/io/sweep_reader.cpp
   src/io/sweep_study.cpp
   src/io/sweep_table.cpp

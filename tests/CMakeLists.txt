@@ -36,7 +36,8 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_impedance_closed_loop.cpp control/test_trajectory.cpp control/test_controller.cpp
   control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp
   control/test_collision_detector.cpp control/test_collision_reaction.cpp)
-omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp)
+omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp
+             sim/test_long_runs.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
 omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)

@@ -1,6 +1,9 @@
 // omniwbc sim SCENARIO --out DIR: runs every variant of a scenario file in the
 // built-in simulator and writes the CSV logs, metrics.json, the plots and
 // report.html (docs/simulator.md). omniwbc demo runs the default scenario.
+#include <atomic>
+#include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -21,6 +24,7 @@
 #endif
 #include "report/plots.hpp"
 #include "report/report_html.hpp"
+#include "omniwbc/io/csv_log.hpp"
 #include "omniwbc/io/run_files.hpp"
 #ifdef OMNIWBC_HAS_MUJOCO
 #include "report/scene_frames.hpp"
@@ -53,25 +57,63 @@ std::vector<EngineKind> enginesOf(const std::string& name) {
   throw UsageError("--engine must be builtin, mujoco or both, got '" + name + "'");
 }
 
+/// The progress line on a terminal: the fraction, the simulated time and the
+/// wall time left at the present pace.
 class Progress {
  public:
-  Progress(bool enabled, std::string label) : enabled_(enabled), label_(std::move(label)) {}
+  Progress(bool enabled, std::string label, double duration)
+      : enabled_(enabled), label_(std::move(label)), duration_(duration), t0_(std::chrono::steady_clock::now()) {}
   void operator()(double f) {
     if (!enabled_) return;
     const int pct = static_cast<int>(f * 100.0);
     if (pct == last_) return;
     last_ = pct;
     const int bar = pct / 4;
-    std::fprintf(stderr, "\r  %-24s [%-25s] %3d %%", label_.c_str(), std::string(bar, '#').c_str(), pct);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    const std::string left = f > 0.01 && f < 1.0 ? fmt::format(", {:.0f} s left", wall * (1.0 - f) / f) : "";
+    std::fprintf(stderr, "\r  %-24s [%-25s] %3d %%  t = %.1f of %.1f s%s   ", label_.c_str(), std::string(bar, '#').c_str(),
+                 pct, f * duration_, duration_, left.c_str());
     if (pct >= 100) std::fprintf(stderr, "\n");
     std::fflush(stderr);
+  }
+  /// Ends the line of a run that stopped before 100 %.
+  void stop() {
+    if (enabled_ && last_ >= 0 && last_ < 100) std::fprintf(stderr, "\n");
   }
 
  private:
   bool enabled_;
   std::string label_;
+  double duration_;
+  std::chrono::steady_clock::time_point t0_;
   int last_ = -1;
 };
+
+/// Ctrl-C and SIGTERM end the run in progress at its next step (its files are
+/// closed and the folder is marked interrupted); a second one exits at once.
+std::atomic<bool> g_interrupt{false};
+extern "C" void onSimInterrupt(int) {
+  if (g_interrupt.exchange(true)) std::_Exit(130);
+}
+class InterruptGuard {
+ public:
+  InterruptGuard() : int_(std::signal(SIGINT, onSimInterrupt)), term_(std::signal(SIGTERM, onSimInterrupt)) {
+    g_interrupt = false;
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, int_);
+    std::signal(SIGTERM, term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*int_)(int);
+  void (*term_)(int);
+};
+
+/// The in-memory log the report's animation reads (the CSV streams every row at its rate).
+constexpr std::size_t kCliLogBudget = std::size_t{8} << 20;
 
 /// The scenario file's variants, or those --variant names, in the order asked.
 std::vector<Scenario> selectVariants(const SimOptions& opt) {
@@ -146,7 +188,14 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
   } catch (const Error& e) {
     throw UsageError(fmt::format("{} [{}]: {}", s.source, run.label, e.what()));
   }
-  Progress progress(show_progress, run.label);
+  Progress progress(show_progress, run.label, s.duration);
+  Simulator& sim = *sims.back();
+  sim.setLogBudget(kCliLogBudget);
+  sim.setStopFlag(&g_interrupt);
+  // The CSV log, written as the run goes.
+  report::CsvLogStream csv((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(), sim.log(),
+                           s.outputs.log_rate_hz, s.plant.dt);
+  sim.on_record = [&csv](const double* row) { csv.add(row); };
 #ifdef OMNIWBC_HAS_MUJOCO
   std::unique_ptr<report::SceneFrames> scene;
   if (mujoco) {
@@ -155,7 +204,10 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
   }
 #endif
   run.sim = sims.back().get();
-  run.result = sims.back()->run([&](double f) { progress(f); });
+  run.result = sim.run([&](double f) { progress(f); });
+  sim.on_record = nullptr;
+  progress.stop();
+  csv.close();
 #ifdef OMNIWBC_HAS_MUJOCO
   if (scene) {
     scene->finish();
@@ -167,12 +219,6 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
 #endif
   run.metrics = computeMetrics(*sims.back(), run.result);
   return run;
-}
-
-/// The run's CSV log, at the scenario's log rate.
-void writeRunLog(const SimOptions& opt, const report::RunRecord& run) {
-  report::writeFileAtomically((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(),
-                              report::csvLog(*run.sim, run.sim->scenario().outputs.log_rate_hz));
 }
 
 /// The plots (if wanted), metrics.json and report.html of all runs.
@@ -214,7 +260,7 @@ void printSummary(const SimOptions& opt, const std::vector<report::RunRecord>& r
 /// (writing its log as it ends), writes the report and prints the summary.
 /// Everything is written into --out's staging folder and moved into place when
 /// complete: a run that fails leaves none of its files.
-/// Returns the process exit status (0 ok, 3 a run diverged).
+/// Returns the process exit status (0 ok, 3 a run diverged, 130 interrupted).
 int runScenarioFile(const SimOptions& user_opt, bool print_summary) {
   SimOptions opt = user_opt;
   const std::vector<EngineKind> engines = enginesOf(opt.engine);
@@ -236,21 +282,32 @@ int runScenarioFile(const SimOptions& user_opt, bool print_summary) {
   std::vector<std::unique_ptr<Simulator>> sims;
   std::vector<report::RunRecord> runs;
   int status = 0;
+  InterruptGuard interrupt_guard;
   try {
-    for (const Scenario& file_scenario : scenarios)
+    for (const Scenario& file_scenario : scenarios) {
       for (const EngineKind kind : engines) {
         report::RunRecord run =
             runVariant(opt, file_scenario, kind, static_cast<int>(engines.size()), show_progress, sims);
+        const bool interrupted = run.result.end == SimResult::End::Interrupted;
         if (!run.result.completed()) {
           std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
-          status = 3;
+          status = interrupted ? 130 : 3;
         }
-        writeRunLog(opt, run);
         runs.push_back(std::move(run));
+        if (interrupted) break;
       }
-    writeReport(opt, runs, want_plots);
+      if (status == 130) break;
+    }
+    // An interrupted run: its files as far as it went, no plots, the folder marked "interrupted".
+    writeReport(opt, runs, want_plots && status != 130);
   } catch (const report::WriteError& e) {  // named by the file's final path, not the staging folder's
     throw report::WriteError(out.unstaged(e.where()), out.unstaged(e.problem()));
+  }
+  if (status == 130) {
+    out.complete(status, "interrupted");
+    std::cerr << fmt::format("omniwbc sim: interrupted: {} holds the runs up to the interruption ({} says \"interrupted\", "
+                             "metrics.json \"end\": \"interrupted\")\n", user_opt.out, kRunMarker);
+    return status;
   }
   out.complete(status);
   if (print_summary || !opt.quiet) printSummary(user_opt, runs);

@@ -128,7 +128,12 @@ void bindSim(py::module_& m) {
       }, "rows x columns, read-only (names in log_names)")
       .def("log_columns", [](const PySimulator& s) { return logColumns(s.sim->log()); },
            "{column name: array}, the columns of the CSV log")
-      .def("metrics", &metricsDict, "the metrics of the last run, as metrics.json has them");
+      .def("metrics", &metricsDict, "the metrics of the last run, as metrics.json has them")
+      .def("set_log_budget", [](PySimulator& s, std::size_t bytes) { s.sim->setLogBudget(bytes); }, py::arg("bytes"),
+           "the bytes the in-memory log may take (default 512 MiB; 0: no bound): past it the log keeps every 2nd "
+           "row, then every 4th, ... (log_stride); the metrics always see every step")
+      .def_property_readonly("log_stride", [](const PySimulator& s) { return s.sim->log().stride; },
+                             "plant steps between two rows of the in-memory log (1 unless thinned)");
   m.attr("has_mujoco") =
 #ifdef OMNIWBC_HAS_MUJOCO
       true;

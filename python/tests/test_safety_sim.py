@@ -116,6 +116,24 @@ def test_scenario_metrics_match_omniwbc_sim(tmp_path):
     assert np.array_equal(cols["t"], log[:, 0])
 
 
+def test_a_thinned_log_keeps_every_metric():
+    # docs/simulator.md "Long runs": the in-memory log within its budget, the metrics from every step.
+    scenario = ow.load_scenario(source("scenarios", "thesis", "whole_body_push.yaml"), "K=500")
+    full = ow.Simulator(scenario)
+    assert full.run().completed
+    thin = ow.Simulator(scenario)
+    thin.set_log_budget(200 * 8 * len(thin.log_names))
+    assert thin.run().completed
+    assert thin.log.shape[0] <= 202 and thin.log_stride > 1 and full.log_stride == 1
+    assert thin.log[-1, 0] == full.log[-1, 0]
+    stride = thin.log_stride
+    assert np.array_equal(thin.log[:-1], full.log[:-1:stride][: thin.log.shape[0] - 1])
+    a, b = full.metrics(), thin.metrics()
+    for key, value in a.items():
+        if key not in ("real_time_factor",):
+            assert b[key] == value, key
+
+
 def test_unknown_variant_and_engine_are_refused():
     path = source("scenarios", "thesis", "whole_body_push.yaml")
     with pytest.raises(KeyError, match="K=500"):

@@ -14,6 +14,7 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/io/csv_log.hpp"
 
 namespace omniwbc::report {
 
@@ -67,22 +68,7 @@ std::string fileStem(const std::string& label) {
 }
 
 std::string csvLog(const Simulator& sim, double log_rate_hz) {
-  const SimLog& log = sim.log();
-  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (log_rate_hz * sim.scenario().plant.dt))));
-  std::string out;
-  for (std::size_t i = 0; i < log.names.size(); ++i) out += (i ? "," : "") + log.names[i];
-  out += '\n';
-  const int n = log.rows();
-  for (int r = 0; r < n; ++r) {
-    if (r % every != 0 && r != n - 1) continue;
-    const double* row = &log.values[static_cast<std::size_t>(r) * log.width];
-    for (int c = 0; c < log.width; ++c) {
-      if (c) out += ',';
-      out += fmt::format("{:.9g}", row[c]);
-    }
-    out += '\n';
-  }
-  return out;
+  return csvText(sim.log(), log_rate_hz, sim.scenario().plant.dt);
 }
 
 nlohmann::json metricsJson(const RunRecord& run) {
@@ -90,6 +76,7 @@ nlohmann::json metricsJson(const RunRecord& run) {
   nlohmann::json j;
   j["stable"] = m.stable;
   j["completed"] = run.result.completed();
+  j["end"] = toString(run.result.end);
   j["end_time_s"] = run.result.end_time;
   if (!run.result.message.empty()) j["message"] = run.result.message;
   j["final_position_error_m"] = m.final_position_error_m;

@@ -1,5 +1,8 @@
 #include "omniwbc/sim/sim_log.hpp"
 
+#include <algorithm>
+#include <cstring>
+
 namespace omniwbc {
 
 void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names,
@@ -46,6 +49,37 @@ void SimLog::layout(const std::vector<std::string>& joint_names, int n_wheels, c
   add(poi, poi_cols);
   add(collision, collision_columns ? std::vector<std::string>(kCollisionNames.begin(), kCollisionNames.end())
                                    : std::vector<std::string>{});
+}
+
+void SimLog::startRows(long planned_rows) {
+  values.clear();
+  stride = 1;
+  steps_ = 0;
+  const long held = max_rows > 0 ? std::min(planned_rows, max_rows + 2) : planned_rows;
+  values.reserve(static_cast<std::size_t>(std::max(0L, held)) * static_cast<std::size_t>(width));
+}
+
+void SimLog::thin() {
+  // Keep held rows 0, 2, 4, ...: the steps that are multiples of 2 stride.
+  const std::size_t w = static_cast<std::size_t>(width);
+  const std::size_t n = values.size() / w;
+  std::size_t kept = 0;
+  for (std::size_t r = 0; r < n; r += 2, ++kept)
+    if (kept != r) std::memmove(&values[kept * w], &values[r * w], w * sizeof(double));
+  values.resize(kept * w);
+  stride *= 2;
+}
+
+void SimLog::append(const double* row) {
+  if (steps_++ % stride != 0) return;
+  values.insert(values.end(), row, row + width);
+  if (max_rows > 0 && rows() > max_rows) thin();
+}
+
+void SimLog::appendLast(const double* row) {
+  const int n = rows();
+  if (n > 0 && values[static_cast<std::size_t>(n - 1) * width + t.at] == row[t.at]) return;
+  values.insert(values.end(), row, row + width);
 }
 
 double* SimLog::addRow() {

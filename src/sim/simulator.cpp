@@ -58,6 +58,7 @@ const char* toString(SimResult::End end) noexcept {
     case SimResult::End::ControllerFault: return "controller_fault";
     case SimResult::End::StartRefused: return "start_refused";
     case SimResult::End::ModelFault: return "model_fault";
+    case SimResult::End::Interrupted: return "interrupted";
   }
   return "unknown";
 }
@@ -66,26 +67,17 @@ Simulator::Simulator(ModelPtr model, const Scenario& scenario, const EngineFacto
     : Simulator(modelOf(model, "Simulator"), model, scenario, engine) {}
 
 namespace {
-// The log is held in memory for the whole run (one row per plant step): a run
-// is refused up front when its steps or its log exceed the limits of
-// docs/simulator.md, rather than failing in the middle with std::bad_alloc.
-void checkRunSize(const Scenario& scenario, int log_width) {
-  constexpr double kMaxSteps = 1e8;
-  constexpr double kMaxLogBytes = 2.0 * 1024 * 1024 * 1024;  // 2 GiB
+// The number of plant steps is bounded (docs/simulator.md "Long runs": the log
+// streams and the in-memory log is thinned, so memory does not bound the
+// duration; this keeps step counts and times exact in 64-bit arithmetic).
+void checkRunSize(const Scenario& scenario) {
+  constexpr double kMaxSteps = 1e10;
   const double dt = scenario.plant.dt, duration = scenario.duration;
   const double steps = duration / dt;
   if (!(steps <= kMaxSteps))
-    throw Error(scenario.source, cat("duration / plant.dt = ", general(steps, 4), " steps, more than the limit of 1e8 (",
+    throw Error(scenario.source, cat("duration / plant.dt = ", general(steps, 4), " steps, more than the limit of 1e10 (",
                                       "duration ", general(duration, 6), " s, plant.dt ", general(dt, 6),
                                       " s): shorten the run or raise plant.dt"));
-  const double row_bytes = 8.0 * static_cast<double>(log_width);
-  const double bytes = (steps + 1) * row_bytes;
-  if (!(bytes <= kMaxLogBytes))
-    throw Error(scenario.source,
-                cat("the run's log would take ", general(bytes / (1024.0 * 1024 * 1024), 4), " GiB (",
-                    general(steps, 4), " steps of ", log_width, " values), more than the limit of 2 GiB: at plant.dt ",
-                    general(dt, 6), " s this robot can run at most ", general((kMaxLogBytes / row_bytes - 1) * dt, 4),
-                    " s (duration ", general(duration, 6), " s)"));
 }
 }  // namespace
 
@@ -125,7 +117,8 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
   use_clock_ = smu_ || scenario.reaction.kind != Kind::None;
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names,
               scenario.controller.observer.detection || !scenario.obstacles.empty());
-  checkRunSize(scenario_, log_.width);
+  checkRunSize(scenario_);
+  row_.assign(static_cast<std::size_t>(log_.width), 0.0);
 }
 
 
@@ -260,7 +253,7 @@ void Simulator::recordCollision(double* row) {
 void Simulator::recordRow(double t, const DesiredPose& desired) {
   const ControllerOutput& out = controller_.output();
   const int frame = controller_.config().frame;
-  double* row = log_.addRow();
+  double* row = row_.data();
   auto put = [&](const SimLog::Block& b, const auto& v) {
     for (int i = 0; i < b.size; ++i) row[b.at + i] = v[i];
   };
@@ -295,6 +288,9 @@ void Simulator::recordRow(double t, const DesiredPose& desired) {
   row[log_.safe.at] = out.safe_output ? 1.0 : 0.0;
   if (smu_) recordSafety(row, t);
   if (log_.collision.size > 0) recordCollision(row);
+  metrics_.add(row);
+  log_.append(row);
+  if (on_record) on_record(row);
 }
 
 SimResult Simulator::run(const std::function<void(double)>& progress, bool record) {
@@ -306,8 +302,10 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   const long ctl_every = std::max(1L, std::lround(1.0 / (scenario_.controller_rate_hz * dt)));
   const long progress_every = std::max(1L, steps / 100);
   const bool shaping = scenario_.controller.shaping.enabled;
-  log_.values.clear();
-  if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
+  // The in-memory log within its budget; the metrics online over every row.
+  log_.max_rows = log_budget_ > 0 ? std::max(2L, static_cast<long>(log_budget_ / (sizeof(double) * row_.size()))) : 0;
+  log_.startRows(record ? steps + 1 : 0);
+  metrics_.begin(model_, scenario_, *trajectory_, log_, static_cast<double>(steps) * dt);
   fault_ = Status::Ok;
   safety_faults_ = 0;
   protective_stop_ = false;
@@ -403,6 +401,11 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       break;
     }
     if (k == steps) break;
+    if (stop_ && stop_->load(std::memory_order_relaxed)) {
+      res.end = SimResult::End::Interrupted;
+      res.message = cat("interrupted at t = ", fixed(t, 3), " s of ", fixed(scenario_.duration, 3), " s");
+      break;
+    }
     if (use_clock_) {
       // The stop reaction brings the set point to rest at the clock's bounded deceleration.
       clock_.step(dt, reaction_stop_ ? 0.0 : smu_ ? smu_response_.scaling : 1.0);
@@ -421,6 +424,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     watchContacts(t + dt, res);
     if (progress && k % progress_every == 0) progress(static_cast<double>(k) / static_cast<double>(steps));
   }
+  if (record && log_.rows() > 0) log_.appendLast(row_.data());
   if (res.end == SimResult::End::Completed && res.safe_output_cycles > 0) res.end = SimResult::End::ControllerFault;
   if (res.contact_time >= 0) res.rest_time = rest_since_;
   res.velocity_clips = engine_->velocityClips();

@@ -231,7 +231,7 @@ TEST(CliOutput, ARunRefusedHalfWayLeavesNoFiles) {
   const std::string dir = freshDir("out_halfway");
   const std::string file = scenarioFile(dir, "two.yaml",
                                         "variants:\n  - {name: short, set: {duration: 0.2}}\n"
-                                        "  - {name: huge, set: {duration: 1e5}}\n");
+                                        "  - {name: huge, set: {duration: 1e8}}\n");
   const CliResult r = run("sim " + file + " --no-plots --quiet --out " + dir + "/out");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("[huge]"), std::string::npos) << r.err;

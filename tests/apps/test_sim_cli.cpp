@@ -2,6 +2,8 @@
 // exit status of a diverging run, and the messages for bad scenario files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -121,10 +123,12 @@ TEST(CliDemo, RunsTheWholeBodyPushAndPrintsTheSummary) {
 }
 
 
-// Issue 17 (a run's size): the log is kept in memory, one row per plant step; a
-// duration of 1e5 s or a dt of 1e-12 s ended in "internal error: std::bad_alloc".
-// Now refused before the run, exit 2, naming the file and the limit.
-TEST(CliSim, RunsBeyondTheStepAndLogLimitsAreRefusedBeforeTheyStart) {
+// Issue 17 (a run's size): a duration of 1e5 s or a dt of 1e-12 s ended in
+// "internal error: std::bad_alloc" (the whole log was reserved in memory). The
+// log now streams, so only the step count is bounded (1e10 steps: exact times
+// in 64-bit arithmetic); beyond it the run is refused before it starts, exit 2,
+// naming the file and the limit.
+TEST(CliSim, RunsBeyondTheStepLimitAreRefusedBeforeTheyStart) {
   const std::string dir = freshDir("sim_limits");
   fs::create_directories(dir);
   const std::string base = R"(start:
@@ -137,8 +141,8 @@ controller:
     std::string extra, fragment;
   };
   const Case cases[] = {
-      {"duration: 1e5\n", "more than the limit of 2 GiB: at plant.dt 0.001 s this robot can run at most"},
-      {"duration: 1\nplant: {dt: 1e-12}\n", "= 1e+12 steps, more than the limit of 1e8"},
+      {"duration: 1e8\n", "= 1e+11 steps, more than the limit of 1e10"},
+      {"duration: 1\nplant: {dt: 1e-12}\n", "= 1e+12 steps, more than the limit of 1e10"},
   };
   for (const Case& c : cases) {
     const std::string file = dir + "/big.yaml";
@@ -149,21 +153,59 @@ controller:
     EXPECT_NE(r.err.find(file + ": "), std::string::npos) << r.err;
     EXPECT_NE(r.err.find(c.fragment), std::string::npos) << r.err;
   }
-  // The longest duration the message states is the 2 GiB of 8-byte values of its
-  // rows ("steps of W values") at 1 kHz; a short run of the same file still runs.
-  std::ofstream(dir + "/big.yaml") << base << "duration: 1e5\n";
-  const CliResult r = run("sim " + dir + "/big.yaml --out " + dir + "/out --no-plots");
-  const auto at = r.err.find("can run at most ");
-  const auto w = r.err.find(" steps of ");
-  ASSERT_NE(at, std::string::npos) << r.err;
-  ASSERT_NE(w, std::string::npos) << r.err;
-  const double longest = std::stod(r.err.substr(at + 16));
-  const double width = std::stod(r.err.substr(w + 10));
-  EXPECT_NEAR(longest, (2.0 * 1024 * 1024 * 1024 / (8 * width) - 1) * 1e-3, 1.0) << r.err;
-  EXPECT_GT(longest, 600.0) << r.err;
   std::ofstream(dir + "/short.yaml") << base << "duration: 0.01\n";
   const CliResult ok = run("sim " + dir + "/short.yaml --out " + dir + "/out_ok --no-plots");
   EXPECT_EQ(ok.status, 0) << ok.err;
+}
+
+// Issue 17 item 4: Ctrl-C stops a long run cleanly. The tool exits 130; the
+// CSV written so far is closed under its final name (whole rows, the last at
+// the time reached); metrics.json says "end": "interrupted" and the folder's
+// marker "interrupted"; no temporary file is left. A second run into the folder
+// is refused without --force (it holds a run).
+TEST(CliSim, InterruptClosesTheFilesAndMarksThemIncomplete) {
+  const std::string dir = freshDir("sim_interrupt");
+  fs::create_directories(dir);
+  const std::string file = dir + "/long.yaml";
+  std::ofstream(file) << R"(description: "a long run to interrupt"
+duration: 3600
+start:
+  q: [0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]
+controller:
+  mode: whole
+outputs: {log_rate_hz: 100}
+)";
+  const std::string out = dir + "/out";
+  const CliResult cut = run("--help >/dev/null 2>&1; timeout --foreground --preserve-status -s INT 2 " +
+                            std::string(OMNIWBC_CLI) + " sim " + file + " --out " + out + " --no-plots");
+  ASSERT_EQ(cut.status, 130) << cut.err;
+  EXPECT_NE(cut.err.find("interrupted at t = "), std::string::npos) << cut.err;
+  expectNoTemporaryFiles(out);
+  EXPECT_FALSE(fs::exists(fs::path(out) / ".omniwbc-partial"));
+  const auto metrics = nlohmann::json::parse(test::readFile(out + "/metrics.json"));
+  const auto& v = metrics.at("variants").begin().value();
+  EXPECT_EQ(v.at("end").get<std::string>(), "interrupted");
+  EXPECT_FALSE(v.at("completed").get<bool>());
+  const double t_end = v.at("end_time_s").get<double>();
+  EXPECT_GT(t_end, 0.1);
+  EXPECT_LT(t_end, 3600.0);
+  EXPECT_NE(test::readFile(out + "/.omniwbc-run").find("interrupted"), std::string::npos);
+  // The CSV: whole rows at 100 Hz up to the time reached, its last row at that time.
+  std::ifstream csv(out + "/long.csv");
+  std::string line, last;
+  long rows = -1;
+  std::size_t columns = 0;
+  while (std::getline(csv, line)) {
+    const std::size_t c = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (rows < 0) columns = c;
+    else EXPECT_EQ(c, columns) << "row " << rows;
+    last = line;
+    ++rows;
+  }
+  EXPECT_NEAR(std::stod(last.substr(0, last.find(','))), t_end, 1e-9);
+  EXPECT_NEAR(static_cast<double>(rows), std::floor(t_end * 100.0 + 1e-6) + 1.0, 1.5);
+  const CliResult again = run("sim " + file + " --out " + out + " --no-plots");
+  EXPECT_EQ(again.status, 2) << again.err;
 }
 
 }  // namespace

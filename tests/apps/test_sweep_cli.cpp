@@ -162,9 +162,9 @@ TEST(SweepCli, BadFoldersAndIndicesAreUsageErrors) {
   EXPECT_EQ(run("sweep report " + dir + "/nothing").status, 2);
   const CliResult neg = run("sim " + kStudy + " --run -3 --out " + dir + "/r --quiet --no-plots");
   EXPECT_EQ(neg.status, 2) << neg.err;
-  // A study none of whose runs can start (the log would pass 2 GiB) is refused before it runs.
+  // A study none of whose runs can start (beyond 1e10 plant steps) is refused before it runs.
   std::string study = text(kStudy);
-  study.replace(study.find("duration: 1.5"), 13, "duration: 10000");
+  study.replace(study.find("duration: 1.5"), 13, "duration: 1e9");
   { std::ofstream(dir + "/long.yaml") << study; }
   const CliResult l = run("sweep " + dir + "/long.yaml --out " + dir + "/l --quiet");
   EXPECT_EQ(l.status, 2) << l.err;

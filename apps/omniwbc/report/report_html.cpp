@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include "omniwbc/io/csv_log.hpp"
 #include "omniwbc/kinematics/forward_kinematics.hpp"
 #include "omniwbc/kinematics/mecanum.hpp"
 
@@ -166,7 +167,12 @@ nlohmann::json animationJson(const RunRecord& run) {
   const Model& m = sim.model();
   const SimLog& log = sim.log();
   const double dt = sim.scenario().plant.dt;
-  const int every = std::max(1, static_cast<int>(std::lround(1.0 / (sim.scenario().outputs.animation_fps * dt))));
+  // Frames by time: the in-memory log may be thinned (docs/simulator.md "Long
+  // runs"); at most kMaxAnimationFrames, so a long run's page stays small.
+  constexpr double kMaxAnimationFrames = 3600;
+  const double t_end = log.rows() > 0 ? log.at(log.rows() - 1, log.t) : 0.0;
+  const double fps = std::min(sim.scenario().outputs.animation_fps, kMaxAnimationFrames / std::max(t_end, 1e-9));
+  CsvRowPicker frame_picker(fps, dt);
   Data data(m);
   nlohmann::json frames = nlohmann::json::array();
   Eigen::VectorXd wheel_angle = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.wheels.size()));
@@ -176,10 +182,11 @@ nlohmann::json animationJson(const RunRecord& run) {
   for (int r = 0; r < n; ++r) {
     if (m.n_base > 0 && !m.wheels.empty()) {
       const Eigen::VectorXd qd = log.block(r, log.qd);
+      const double step = r > 0 ? log.at(r, log.t) - log.at(r - 1, log.t) : 0.0;
       if (wheelSpeedsFromBaseRates(m, log.at(r, log.q, 2), qd.head<3>(), w_speed) == Status::Ok)
-        wheel_angle += dt * w_speed;
+        wheel_angle += step * w_speed;
     }
-    if (r % every != 0 && r != n - 1) continue;
+    if (!frame_picker.keep(log.at(r, log.t)) && r != n - 1) continue;
     const Eigen::VectorXd q = log.block(r, log.q);
     if (forwardKinematics(m, data, q) != Status::Ok) continue;  // a row of a diverged run: no frame
     nlohmann::json f;

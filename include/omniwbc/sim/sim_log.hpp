@@ -1,7 +1,9 @@
 #pragma once
 // The simulator's record, one row per plant step, as named column blocks of
 // one flat array (time, q, q-dot, torques, base and wheel commands, task-frame
-// and desired poses, errors, the external wrench, status).
+// and desired poses, errors, the external wrench, status). Bounded for long
+// runs (docs/simulator.md "Long runs"): past max_rows rows it keeps every 2nd
+// row, then every 4th, ... so memory does not grow with the duration.
 #include <array>
 #include <string>
 #include <vector>
@@ -77,6 +79,18 @@ struct SimLog {
               bool collision_columns = false);
   int rows() const { return width == 0 ? 0 : static_cast<int>(values.size()) / width; }
   double* addRow();
+
+  /// The bound: at most max_rows + 1 rows are held (0: no bound); `stride` plant
+  /// steps lie between two held rows (1 until the first thinning).
+  long max_rows = 0;
+  long stride = 1;
+  /// Empties the rows for a new run of about `planned_rows` steps (reserved up to the bound).
+  void startRows(long planned_rows);
+  /// The next plant step's row (width values): held if its step is a multiple
+  /// of `stride`; past max_rows, every other held row is dropped and the stride doubles.
+  void append(const double* row);
+  /// The run's last row, held in any case (the last step of a run is always in the log).
+  void appendLast(const double* row);
   double at(int row, const Block& b, int i = 0) const { return values[static_cast<std::size_t>(row) * width + b.at + i]; }
   template <int N>
   Eigen::Matrix<double, N, 1> vec(int row, const Block& b, int first = 0) const {
@@ -98,6 +112,10 @@ struct SimLog {
     return values[static_cast<std::size_t>(row) * width + poiColumn(poi_index, c)];
   }
   PoiState poiState(int row, int poi_index) const { return poiStateOf(poiValue(row, poi_index, PoiColumn::State)); }
+
+ private:
+  void thin();
+  long steps_ = 0;  // rows offered to append() since startRows()
 };
 
 }  // namespace omniwbc

@@ -4,6 +4,7 @@
 // its own rate (zero-order hold in between), the base driven only through the
 // admittance interface and the base's low-level velocity loop, the scenario's
 // external wrenches applied at their points, and the Sensor between them.
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/safety/safe_motion_unit.hpp"
 #include "omniwbc/sim/engine.hpp"
+#include "omniwbc/sim/metrics_accumulator.hpp"
 #include "omniwbc/sim/plant.hpp"
 #include "omniwbc/sim/scenario.hpp"
 #include "omniwbc/sim/scenario_trajectory.hpp"
@@ -25,8 +27,9 @@ struct SimResult {
   /// ControllerFault: the controller gave its safe output at least once;
   /// StartRefused: the engine did not accept the start state (nothing ran);
   /// ModelFault: the model refused the true state (kinematics of the log,
-  /// wrenches or the safety record; the message names the stage).
-  enum class End { Completed, Diverged, ControllerFault, StartRefused, ModelFault } end = End::Completed;
+  /// wrenches or the safety record; the message names the stage);
+  /// Interrupted: the stop flag was set (Simulator::setStopFlag, e.g. Ctrl-C).
+  enum class End { Completed, Diverged, ControllerFault, StartRefused, ModelFault, Interrupted } end = End::Completed;
   double end_time = 0;           ///< simulated s reached
   std::string message;           ///< why it ended early: the time, the status and the state
   int safe_output_cycles = 0;    ///< controller cycles that gave the safe output
@@ -57,7 +60,7 @@ struct SimResult {
   bool completed() const { return end == End::Completed; }
 };
 
-/// "completed", "diverged", "controller_fault", "start_refused" or "model_fault".
+/// "completed", "diverged", "controller_fault", "start_refused", "model_fault" or "interrupted".
 const char* toString(SimResult::End end) noexcept;
 
 /// Makes the physics for a scenario (omniwbc_mujoco provides makeMujocoEngine).
@@ -73,10 +76,20 @@ class Simulator {
   explicit Simulator(const Scenario& scenario, const EngineFactory& engine = {});
 
   /// Runs the whole scenario. progress(fraction) is called about every 1 %.
-  /// record = false skips the log (for benchmarks).
+  /// record = false skips the log and the metrics (for benchmarks).
   SimResult run(const std::function<void(double)>& progress = {}, bool record = true);
 
+  /// The in-memory log: every plant step while it fits in the log budget, then
+  /// thinned (SimLog::max_rows); the metrics and on_record see every step.
   const SimLog& log() const { return log_; }
+  /// The bytes the in-memory log may take (default kDefaultLogBudget; 0: no bound).
+  void setLogBudget(std::size_t bytes) { log_budget_ = bytes; }
+  static constexpr std::size_t kDefaultLogBudget = std::size_t{512} << 20;  // 512 MiB
+  /// The figures read off every row of the last recorded run (computeMetrics reads them).
+  const MetricsAccumulator& metricsAccumulator() const { return metrics_; }
+  /// Checked at every plant step: once set, the run ends after recording that
+  /// step, as End::Interrupted (the CLI sets it on SIGINT / SIGTERM).
+  void setStopFlag(const std::atomic<bool>* stop) { stop_ = stop; }
   const Scenario& scenario() const { return scenario_; }
   const Model& model() const { return model_; }
   const ModelPtr& modelPtr() const { return owner_; }
@@ -86,6 +99,9 @@ class Simulator {
   const Engine& engine() const { return *engine_; }
   /// Called after every recorded row with the time (the MuJoCo engine renders frames from it).
   std::function<void(double)> on_row;
+  /// Called with every recorded row (log().width values, in log().names order)
+  /// as it is made, at every plant step: a log written as the run goes.
+  std::function<void(const double* row)> on_record;
 
  private:
   void externalTorques(double t);
@@ -115,6 +131,10 @@ class Simulator {
     return s == Status::Ok;
   }
   SimLog log_;
+  std::vector<double> row_;  // this step's row, before it goes to the log, the metrics and on_record
+  MetricsAccumulator metrics_;
+  std::size_t log_budget_ = kDefaultLogBudget;
+  const std::atomic<bool>* stop_ = nullptr;
   Eigen::VectorXd tau_ext_, tau_one_, tau_hold_;
   Matrix6X J_;
   Eigen::Vector3d base_cmd_hold_ = Eigen::Vector3d::Zero();
