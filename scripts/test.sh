@@ -8,8 +8,8 @@ cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j"$(nproc)"
 bash scripts/install_python.sh
 ctest --test-dir build --output-on-failure -j"$(nproc)"
+# The library, the CLI and the unit tests under AddressSanitizer + UBSan
+# (build-asan/), then a leak check of the CLI: docs/reliability.md, "Sanitizers".
+bash scripts/test_sanitizers.sh
 # A short run of every fuzz target (build-fuzz/): docs/reliability.md, "Fuzzing".
-# The AddressSanitizer + UBSan build (scripts/test_sanitizers.sh) is not run
-# here yet: its build and tests have not been timed on a fresh clone within
-# CI's budget (docs/reliability.md, "Sanitizers").
 bash scripts/test_fuzz.sh

@@ -12,6 +12,9 @@ BUILD=${OMNIWBC_ASAN_BUILD:-build-asan}
 JOBS=${OMNIWBC_JOBS:-$(nproc)}
 export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=1:strict_init_order=1"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+# Leaks inside Debian's urdfdom when it refuses a malformed URDF (its own
+# objects, not ours): the suppressions of the fuzz runs.
+export LSAN_OPTIONS="suppressions=$(pwd)/fuzz/lsan_suppressions.txt"
 t0=$(date +%s)
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_COMPILER=g++ \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DOMNIWBC_SANITIZE=ON -DOMNIWBC_WITH_MUJOCO=OFF

@@ -90,15 +90,23 @@ class Progress {
 };
 
 /// Ctrl-C and SIGTERM end the run in progress at its next step (its files are
-/// closed and the folder is marked interrupted); a second one exits at once.
+/// closed and the folder is marked interrupted; exit 128 + the signal: 130 for
+/// SIGINT, 143 for SIGTERM); a second one exits at once.
 std::atomic<bool> g_interrupt{false};
-extern "C" void onSimInterrupt(int) {
-  if (g_interrupt.exchange(true)) std::_Exit(130);
+std::atomic<int> g_signal{0};
+extern "C" void onSimInterrupt(int sig) {
+  if (g_interrupt.exchange(true)) std::_Exit(128 + sig);
+  g_signal = sig;
 }
+/// The exit status of an interrupted run.
+int interruptStatus() { return 128 + (g_signal.load() != 0 ? g_signal.load() : SIGINT); }
 class InterruptGuard {
  public:
-  InterruptGuard() : int_(std::signal(SIGINT, onSimInterrupt)), term_(std::signal(SIGTERM, onSimInterrupt)) {
+  InterruptGuard() {
     g_interrupt = false;
+    g_signal = 0;
+    int_ = std::signal(SIGINT, onSimInterrupt);
+    term_ = std::signal(SIGTERM, onSimInterrupt);
   }
   ~InterruptGuard() {
     std::signal(SIGINT, int_);
@@ -108,8 +116,8 @@ class InterruptGuard {
   InterruptGuard& operator=(const InterruptGuard&) = delete;
 
  private:
-  void (*int_)(int);
-  void (*term_)(int);
+  void (*int_)(int) = SIG_DFL;
+  void (*term_)(int) = SIG_DFL;
 };
 
 /// The in-memory log the report's animation reads (the CSV streams every row at its rate).
@@ -174,7 +182,7 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
                              bool show_progress, std::vector<std::unique_ptr<Simulator>>& sims) {
   Scenario s = forEngine(file_scenario, kind);
   if (!opt.frames) s.mujoco.frames = false;
-  const bool mujoco = kind == EngineKind::Mujoco;
+  [[maybe_unused]] const bool mujoco = kind == EngineKind::Mujoco;
   report::RunRecord run;
   run.engine = toString(kind);
   run.label = n_engines > 1 ? fmt::format("{} [{}]", s.label(), run.engine) : s.label();
@@ -224,7 +232,13 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
 /// The plots (if wanted), metrics.json and report.html of all runs.
 void writeReport(const SimOptions& opt, const std::vector<report::RunRecord>& runs, bool want_plots) {
   std::vector<std::string> plots;
-  if (want_plots) plots = report::renderPlots(runs, opt.out);
+  try {
+    if (want_plots) plots = report::renderPlots(runs, opt.out);
+  } catch (const report::WriteError&) {
+    // Ctrl-C reaches gnuplot too (one process group): an interrupted run has no plots.
+    if (!g_interrupt) throw;
+    plots.clear();
+  }
   report::writeFileAtomically((std::filesystem::path(opt.out) / "metrics.json").string(),
                               report::scenarioJson(runs).dump(2) + "\n");
   report::writeFileAtomically((std::filesystem::path(opt.out) / "report.html").string(),
@@ -291,19 +305,21 @@ int runScenarioFile(const SimOptions& user_opt, bool print_summary) {
         const bool interrupted = run.result.end == SimResult::End::Interrupted;
         if (!run.result.completed()) {
           std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
-          status = interrupted ? 130 : 3;
+          status = interrupted ? interruptStatus() : 3;
         }
         runs.push_back(std::move(run));
         if (interrupted) break;
       }
-      if (status == 130) break;
+      if (g_interrupt) break;
     }
-    // An interrupted run: its files as far as it went, no plots, the folder marked "interrupted".
-    writeReport(opt, runs, want_plots && status != 130);
+    // An interrupted run: its files as far as it went, no plots, the folder marked "interrupted"
+    // (also when the signal came after the last step, while writing or plotting).
+    writeReport(opt, runs, want_plots && !g_interrupt);
+    if (g_interrupt) status = interruptStatus();
   } catch (const report::WriteError& e) {  // named by the file's final path, not the staging folder's
     throw report::WriteError(out.unstaged(e.where()), out.unstaged(e.problem()));
   }
-  if (status == 130) {
+  if (g_interrupt) {
     out.complete(status, "interrupted");
     std::cerr << fmt::format("omniwbc sim: interrupted: {} holds the runs up to the interruption ({} says \"interrupted\", "
                              "metrics.json \"end\": \"interrupted\")\n", user_opt.out, kRunMarker);

@@ -55,7 +55,8 @@ void SimLog::startRows(long planned_rows) {
   values.clear();
   stride = 1;
   steps_ = 0;
-  const long held = max_rows > 0 ? std::min(planned_rows, max_rows + 2) : planned_rows;
+  // Reserved up to the bound (no reallocation within it), at most 2^20 rows up front.
+  const long held = std::min(max_rows > 0 ? std::min(planned_rows, max_rows + 2) : planned_rows, 1L << 20);
   values.reserve(static_cast<std::size_t>(std::max(0L, held)) * static_cast<std::size_t>(width));
 }
 

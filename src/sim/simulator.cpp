@@ -1,5 +1,6 @@
 #include "omniwbc/sim/simulator.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -303,7 +304,10 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   const long progress_every = std::max(1L, steps / 100);
   const bool shaping = scenario_.controller.shaping.enabled;
   // The in-memory log within its budget; the metrics online over every row.
-  log_.max_rows = log_budget_ > 0 ? std::max(2L, static_cast<long>(log_budget_ / (sizeof(double) * row_.size()))) : 0;
+  // Budget 0 ("no bound") still stops at 2^30 rows: SimLog indexes rows with int.
+  constexpr long kMostRows = 1L << 30;
+  log_.max_rows = log_budget_ > 0 ? std::clamp(static_cast<long>(log_budget_ / (sizeof(double) * row_.size())), 2L, kMostRows)
+                                  : kMostRows;
   log_.startRows(record ? steps + 1 : 0);
   metrics_.begin(model_, scenario_, *trajectory_, log_, static_cast<double>(steps) * dt);
   fault_ = Status::Ok;
@@ -429,7 +433,8 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   if (res.contact_time >= 0) res.rest_time = rest_since_;
   res.velocity_clips = engine_->velocityClips();
   res.safety_faults = safety_faults_;
-  if (progress) progress(1.0);
+  // The fraction reached (a run that ended early does not show 100 %).
+  if (progress) progress(steps > 0 ? res.end_time / (static_cast<double>(steps) * dt) : 1.0);
   res.wall_seconds = std::chrono::duration<double>(Clock::now() - wall0).count();
   return res;
 }

@@ -91,6 +91,9 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
         try {
           scenario = cb.scenario(run);
           sim = std::make_unique<Simulator>(scenario, opt.engine);
+          // The metrics see every step; the in-memory log (kept CSVs) is thinned past 64 MiB
+          // (about 110 s at 1 kHz): a sweep's memory is jobs x 64 MiB at most.
+          sim->setLogBudget(std::size_t{64} << 20);
         } catch (const Error& e) {
           const SweepOutcome o = refusedOutcome(run, e.what());
           std::lock_guard<std::mutex> g(lock);

@@ -171,7 +171,11 @@ nlohmann::json animationJson(const RunRecord& run) {
   // runs"); at most kMaxAnimationFrames, so a long run's page stays small.
   constexpr double kMaxAnimationFrames = 3600;
   const double t_end = log.rows() > 0 ? log.at(log.rows() - 1, log.t) : 0.0;
-  const double fps = std::min(sim.scenario().outputs.animation_fps, kMaxAnimationFrames / std::max(t_end, 1e-9));
+  double fps = sim.scenario().outputs.animation_fps;
+  if (fps * t_end > kMaxAnimationFrames) {  // a whole number of steps per frame, rounded up: within the cap
+    const double steps = std::max(1.0, std::ceil(t_end / ((kMaxAnimationFrames - 2) * dt) - 1e-9));  // + the first and last rows
+    fps = 1.0 / (steps * dt);
+  }
   CsvRowPicker frame_picker(fps, dt);
   Data data(m);
   nlohmann::json frames = nlohmann::json::array();
@@ -217,6 +221,7 @@ nlohmann::json animationJson(const RunRecord& run) {
   }
   nlohmann::json j;
   j["label"] = run.label;
+  j["fps"] = fps;  // this run's frames per simulated second: the replay plays in real time
   j["frames"] = std::move(frames);
   j["bounds"] = {xmin, xmax, ymin, ymax};
   if (!run.result.completed()) j["end_message"] = run.result.message;

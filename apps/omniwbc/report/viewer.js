@@ -192,7 +192,7 @@
     var dt = Math.min(0.1, (stamp - lastStamp) / 1000);
     lastStamp = stamp;
     if (playing) {
-      acc += dt * data.fps;
+      acc += dt * (run.fps || data.fps);
       var steps = Math.floor(acc);
       acc -= steps;
       if (steps > 0) frame = (frame + steps) % run.frames.length;

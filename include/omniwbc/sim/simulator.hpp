@@ -32,10 +32,10 @@ struct SimResult {
   enum class End { Completed, Diverged, ControllerFault, StartRefused, ModelFault, Interrupted } end = End::Completed;
   double end_time = 0;           ///< simulated s reached
   std::string message;           ///< why it ended early: the time, the status and the state
-  int safe_output_cycles = 0;    ///< controller cycles that gave the safe output
+  long safe_output_cycles = 0;   ///< controller cycles that gave the safe output
   std::uint32_t limits = 0;      ///< every LimitFlag raised during the run
   long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
-  int safety_faults = 0;         ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
+  long safety_faults = 0;        ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
   long safety_stop_cycles = 0;   ///< controller cycles held by the Safe Motion Unit's protective stop
   /// With collision detection (controller.observer.detection): when the first
   /// collision was detected (s, < 0: none) and the joint whose link it isolated.
@@ -147,7 +147,7 @@ class Simulator {
   SafetyResponse smu_response_;
   TimeScaling clock_;
   double desired_speed_scale_ = 1.0;
-  int safety_faults_ = 0;
+  long safety_faults_ = 0;
   bool protective_stop_ = false;  // the controller is held by the unit's protective stop
   bool use_clock_ = false;        // the set point runs on clock_ (the Safe Motion Unit, or a stop reaction)
   bool reaction_stop_ = false;    // a collision was detected: the clock goes to rest
