@@ -29,7 +29,7 @@ omniwbc_test(test_kinematics kinematics/test_jacobian.cpp kinematics/test_dh_ref
 omniwbc_test(test_dynamics dynamics/test_dynamics_properties.cpp dynamics/test_task_space.cpp
   dynamics/test_realtime_dynamics.cpp dynamics/test_coriolis_product.cpp)
 omniwbc_test(test_mecanum kinematics/test_mecanum.cpp)
-omniwbc_test(test_io io/test_yaml_errors.cpp io/test_urdf.cpp io/test_export_urdf.cpp)
+omniwbc_test(test_io io/test_yaml_errors.cpp io/test_urdf.cpp io/test_export_urdf.cpp io/test_robot_size.cpp)
 omniwbc_test(test_identification identification/test_com_from_wheel_loads.cpp
   identification/test_inertial_identification.cpp)
 omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_design.cpp

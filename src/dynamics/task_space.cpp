@@ -80,7 +80,7 @@ void selectedJacobianDerivative(const Model& model, const Data& data, int body, 
   const Vec6& v = data.v[body];
   const Vec3 vp = v.head<3>() + v.tail<3>().cross(r);
   ts.Jdot.setZero();
-  for (const int j : model.support[body]) {
+  for (const int j : model.support(body)) {
     if (j < ts.offset || j >= ts.offset + ts.n) continue;
     const Vec6& S = data.S[j];
     const Vec6& Sd = data.Sdot[j];

@@ -45,7 +45,7 @@ Status inertialRegressor(const Model& model, Data& data, int body, const SE3& X,
   // Accelerations with gravity as a base acceleration (the RNEA forward pass).
   Vec6 a = Vec6::Zero();
   a.head<3>() = -model.gravity;
-  for (const int j : model.support[body]) a += data.Sdot[j] * qd[j] + data.S[j] * qdd[j];
+  for (const int j : model.support(body)) a += data.Sdot[j] * qd[j] + data.S[j] * qdd[j];
   const SE3 P = data.oMi[body] * X;
   const Vec3 r = P.p - data.ref;
   const Mat3 Rt = P.R.transpose();
@@ -66,7 +66,7 @@ Status inertialRegressor(const Model& model, Data& data, int body, const SE3& X,
     Vec6 f;  // in S axes about ref
     f.head<3>() = P.R * fP.head<3>();
     f.tail<3>() = P.R * fP.tail<3>() + r.cross(f.head<3>());
-    for (const int j : model.support[body]) Y(j, k) = data.S[j].dot(f);
+    for (const int j : model.support(body)) Y(j, k) = data.S[j].dot(f);
   }
   return Status::Ok;
 }

@@ -61,9 +61,13 @@ std::optional<double> parseExpression(std::string s) {
 // first document only; it has no merge keys (`<<` is an ordinary key to it). The
 // pass refuses each of those, keys that are not plain scalars, an alias inside its
 // own anchor, and a document that expands (through aliases) to more than
-// kMaxYamlValues values, each with the file, line and column and the field.
+// kMaxYamlValues values, and lists and mappings nested more than kMaxYamlDepth
+// deep, each with the file, line and column and the field. It runs before
+// YAML::Load builds the tree (the events come as yaml-cpp parses), so a refused
+// document is never held in memory whole.
 
 constexpr std::size_t kMaxYamlValues = 1'000'000;
+constexpr std::size_t kMaxYamlDepth = 64;  // the readers' files nest about 6 deep
 
 class StructureCheck : public YAML::EventHandler {
  public:
@@ -182,6 +186,8 @@ class StructureCheck : public YAML::EventHandler {
     const std::string p = place();
     bindAnchor(anchor);
     grow(mark, p, 1);
+    if (stack_.size() >= kMaxYamlDepth)
+      fail(mark, p, fmt::format("lists and mappings nested more than {} deep (the limit of the readers)", kMaxYamlDepth));
     if (anchor) open_anchors_.insert(anchor);
     stack_.push_back({map, p, anchor, values_ - 1, {}, {}, true, 0});
   }
@@ -231,9 +237,8 @@ void checkStructure(const std::string& text, const std::string& source) {
 
 YAML::Node YamlReader::parse(const std::string& text) const {
   try {
-    YAML::Node root = YAML::Load(text);
-    checkStructure(text, source_);
-    return root;
+    checkStructure(text, source_);  // first: refuses before the tree is built
+    return YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw Error(fmt::format("{}:{}:{}", source_, e.mark.line + 1, e.mark.column + 1), "YAML syntax: " + e.msg);
   }

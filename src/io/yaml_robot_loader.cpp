@@ -1,7 +1,6 @@
 // Reader of the omniwbc robot format (docs/robot-format.md).
 #include <algorithm>
 #include <fstream>
-#include <functional>
 #include <map>
 #include <sstream>
 
@@ -18,6 +17,11 @@ namespace {
 using detail::YamlReader;
 
 enum class DhConvention { Modified, Standard };
+
+// Size limits (docs/robot-format.md): the URDF reader's, so a robot loads from
+// either format. Data holds nv x nv matrices: 1000 joints take 3 x 8 MB.
+constexpr std::size_t kMaxRobotBytes = 16u << 20;  // 16 MiB
+constexpr std::size_t kMaxArmJoints = 1000, kMaxFrames = 1000;
 
 /// Reads the xyz and rpy keys of a mapping (other keys are checked by the caller).
 SE3 readPose(const YamlReader& rd, const YAML::Node& n, const std::string& path) {
@@ -68,24 +72,22 @@ std::vector<int> topologicalOrder(const YamlReader& rd, const std::vector<ArmRow
       rd.fail(rows[i].node, rows[i].path + ".parent", "unknown parent link '" + rows[i].parent + "'");
     parent[i] = it->second;
   }
-  std::vector<int> order, state(rows.size(), 0);  // 0 new, 1 visiting, 2 done
-  std::function<void(int, std::vector<std::string>&)> visit = [&](int i, std::vector<std::string>& chain) {
-    if (state[i] == 2) return;
-    chain.push_back(rows[i].link);
-    if (state[i] == 1) {
-      std::string loop;
-      for (const auto& l : chain) loop += (loop.empty() ? "" : " -> ") + l;
-      rd.fail(rows[i].node, rows[i].path + ".parent", "kinematic loop: " + loop);
+  // Each row's chain of parents, walked without recursion: rows on the walk are
+  // 'visiting'; reaching one again is a loop; the walk is then appended root first.
+  std::vector<int> order, state(rows.size(), 0), chain;  // 0 new, 1 visiting, 2 done
+  for (int start = 0; start < static_cast<int>(rows.size()); ++start) {
+    chain.clear();
+    for (int i = start; i >= 0 && state[i] != 2; i = parent[i]) {
+      if (state[i] == 1) {
+        std::string loop;
+        const std::size_t first = static_cast<std::size_t>(std::find(chain.begin(), chain.end(), i) - chain.begin());
+        for (std::size_t k = first; k < chain.size(); ++k) loop += rows[chain[k]].link + " -> ";
+        rd.fail(rows[i].node, rows[i].path + ".parent", "kinematic loop: " + loop + rows[i].link);
+      }
+      state[i] = 1;
+      chain.push_back(i);
     }
-    state[i] = 1;
-    if (parent[i] >= 0) visit(parent[i], chain);
-    state[i] = 2;
-    order.push_back(i);
-    chain.pop_back();
-  };
-  for (int i = 0; i < static_cast<int>(rows.size()); ++i) {
-    std::vector<std::string> chain;
-    visit(i, chain);
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) state[*it] = 2, order.push_back(*it);
   }
   return order;
 }
@@ -203,6 +205,9 @@ std::vector<ArmRow> readArmRows(const YamlReader& rd, const YAML::Node& arm) {
   const YAML::Node joints = rd.require(arm, "joints", "arm");
   rd.requireSequence(joints, "arm.joints");
   if (joints.size() == 0) rd.fail(joints, "arm.joints", "must list at least one joint");
+  if (joints.size() > kMaxArmJoints)
+    rd.fail(joints, "arm.joints", fmt::format("{} rows: more than {} joints (the limit of the robot reader)",
+                                              joints.size(), kMaxArmJoints));
   std::vector<ArmRow> rows;
   for (std::size_t i = 0; i < joints.size(); ++i)
     rows.push_back(readArmRow(rd, joints[i], fmt::format("arm.joints[{}]", i), i > 0 ? rows.back().link : ""));
@@ -251,6 +256,9 @@ std::vector<FrameSpec> readFrameSpecs(const YamlReader& rd, const YAML::Node& ro
                                  {rd.require(arm, "tool", "arm"), "arm.tool", ""}};
   if (root["frames"]) {
     rd.requireSequence(root["frames"], "frames");
+    if (root["frames"].size() > kMaxFrames)
+      rd.fail(root["frames"], "frames", fmt::format("{} entries: more than {} frames (the limit of the robot reader)",
+                                                    root["frames"].size(), kMaxFrames));
     for (std::size_t i = 0; i < root["frames"].size(); ++i)
       pending.push_back({root["frames"][i], fmt::format("frames[{}]", i), ""});
   }
@@ -324,6 +332,9 @@ std::pair<std::string, std::string> readFrames(const YamlReader& rd, const YAML:
 }  // namespace
 
 Model loadRobotYaml(const std::string& text, const std::string& source) {
+  if (text.size() > kMaxRobotBytes)
+    throw Error(source, fmt::format("the file has {} bytes, more than the limit of {} (16 MiB) of the robot reader",
+                                    text.size(), kMaxRobotBytes));
   YamlReader rd(source);
   const YAML::Node root = rd.parse(text);
   const std::string name = readHeader(rd, root);

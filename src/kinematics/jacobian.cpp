@@ -23,7 +23,7 @@ Status pointJacobian(const Model& model, const Data& data, int body, const Vec3&
   if (!point.allFinite()) return Status::NonFinite;
   J.setZero();
   const Vec3 p = data.oMi[body].act(point);
-  for (const int j : model.support[body]) {
+  for (const int j : model.support(body)) {
     const Vec3& z = data.axis[j];
     if (model.joint_type[j] == JointType::Revolute) {  // eq. 2.23 column
       J.block<3, 1>(0, j) = z.cross(p - data.oMi[j].p);
@@ -77,7 +77,7 @@ Status pointJacobianDerivative(const Model& model, const Data& data, int body, c
   Jd.setZero();
   Vec3 p, pd;
   pointAndVelocity(data, body, point, p, pd);
-  for (const int j : model.support[body]) Jd.col(j) = jacobianColumnDerivative(model, data, j, p, pd);
+  for (const int j : model.support(body)) Jd.col(j) = jacobianColumnDerivative(model, data, j, p, pd);
   return Status::Ok;
 }
 
@@ -89,7 +89,7 @@ Status pointJdotQd(const Model& model, const Data& data, int body, const Vec3& p
   out.setZero();
   Vec3 p, pd;
   pointAndVelocity(data, body, point, p, pd);
-  for (const int j : model.support[body]) out += jacobianColumnDerivative(model, data, j, p, pd) * qd[j];
+  for (const int j : model.support(body)) out += jacobianColumnDerivative(model, data, j, p, pd) * qd[j];
   return Status::Ok;
 }
 

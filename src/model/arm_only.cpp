@@ -26,11 +26,6 @@ Model armOnly(const Model& in) {
     m.limits.push_back(in.limits[i]);
   }
   m.nv = in.nv - off;
-  m.support.assign(m.nv, {});
-  for (int i = 0; i < m.nv; ++i) {
-    if (m.parent[i] >= 0) m.support[i] = m.support[m.parent[i]];
-    m.support[i].push_back(i);
-  }
   auto remap = [&](int f) {
     if (f < 0 || in.frames[f].body < off) return -1;
     for (std::size_t k = 0; k < m.frames.size(); ++k)

@@ -51,7 +51,7 @@ Status check(const Model& model, const Data& data) noexcept {
   // The model's arrays (a hand-edited Model must keep them consistent).
   if (model.parent.size() != nv || model.joint_placement.size() != nv || model.joint_type.size() != nv ||
       model.joint_axis.size() != nv || model.body_inertia.size() != nv || model.limits.size() != nv ||
-      model.support.size() != nv || model.joint_names.size() != nv || model.body_names.size() != nv)
+      model.joint_names.size() != nv || model.body_names.size() != nv)
     return Status::InvalidSize;
   for (std::size_t i = 0; i < nv; ++i)
     if (model.parent[i] >= static_cast<int>(i) || model.parent[i] < -1) return Status::UnknownIndex;

@@ -102,13 +102,9 @@ Model ModelBuilder::build() {
                                                                  std::to_string(L.q_max) + ")");
   }
   checkPlanarBase(m);
-  // Supports (ancestor chains), root first.
-  m.support.assign(m.nv, {});
-  for (int i = 0; i < m.nv; ++i) {
+  // Topological order: Model::support walks the parents (nothing stored per body).
+  for (int i = 0; i < m.nv; ++i)
     if (m.parent[i] >= i) throw Error(src, "bodies are not in topological order");
-    if (m.parent[i] >= 0) m.support[i] = m.support[m.parent[i]];
-    m.support[i].push_back(i);
-  }
   auto find = [&](const std::string& n, const char* what) {
     if (n.empty()) return -1;
     const int id = m.frameId(n);

@@ -44,11 +44,6 @@ Model withWheelJoints(const Model& in) {
   m.body_inertia[Model::kChassisBody] = chassis;
   for (auto& f : m.frames)
     if (f.body >= Model::kBaseDofs) f.body += nw;
-  m.support.assign(m.nv, {});
-  for (int i = 0; i < m.nv; ++i) {
-    if (m.parent[i] >= 0) m.support[i] = m.support[m.parent[i]];
-    m.support[i].push_back(i);
-  }
   m.name = in.name + "_wheels";
   return m;
 }

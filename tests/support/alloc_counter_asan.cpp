@@ -13,8 +13,12 @@ extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*on_malloc)(const
 
 namespace {
 thread_local std::size_t g_allocations = 0;
+thread_local std::size_t g_bytes = 0;
 
-void onAllocation(const volatile void*, std::size_t) { ++g_allocations; }
+void onAllocation(const volatile void*, std::size_t n) {
+  ++g_allocations;
+  g_bytes += n;
+}
 void onDeallocation(const volatile void*) {}
 
 const int g_installed = __sanitizer_install_malloc_and_free_hooks(&onAllocation, &onDeallocation);
@@ -22,4 +26,5 @@ const int g_installed = __sanitizer_install_malloc_and_free_hooks(&onAllocation,
 
 namespace omniwbc::test {
 std::size_t allocationCount() noexcept { return g_allocations + static_cast<std::size_t>(g_installed * 0); }
+std::size_t allocatedBytes() noexcept { return g_bytes; }
 }  // namespace omniwbc::test

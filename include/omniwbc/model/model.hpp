@@ -30,6 +30,35 @@ struct JointLimits {
   double taud_max = kInf;              ///< torque rate
 };
 
+/// The support of a body: the body and its ancestors, walked from the body to the
+/// root through Model::parent (O(depth), nothing stored: a model's size stays
+/// linear in its bodies; docs/reliability.md, "Reader limits").
+class SupportRange {
+ public:
+  class iterator {
+   public:
+    iterator(const int* parent, int body) : parent_(parent), body_(body) {}
+    int operator*() const { return body_; }
+    iterator& operator++() {
+      body_ = parent_[body_];
+      return *this;
+    }
+    bool operator!=(const iterator& o) const { return body_ != o.body_; }
+    bool operator==(const iterator& o) const { return body_ == o.body_; }
+
+   private:
+    const int* parent_;
+    int body_;
+  };
+  SupportRange(const int* parent, int body) : parent_(parent), body_(body) {}
+  iterator begin() const { return {parent_, body_}; }
+  iterator end() const { return {parent_, -1}; }
+
+ private:
+  const int* parent_;
+  int body_;
+};
+
 /// A named frame rigidly attached to a body: ^body_frame T.
 struct Frame {
   std::string name;
@@ -64,7 +93,6 @@ struct Model {
   std::vector<Vec3> joint_axis;            ///< unit axis in the body (joint) frame
   std::vector<Inertia> body_inertia;       ///< in the body frame
   std::vector<JointLimits> limits;
-  std::vector<std::vector<int>> support;   ///< ancestors of each body including itself, root first
 
   std::vector<Frame> frames;
   Vec3 gravity = Vec3(0, 0, -9.81);
@@ -81,6 +109,8 @@ struct Model {
   int tool_frame = -1;      ///< E by default
 
   int armDofs() const { return nv - n_base; }
+  /// The body and its ancestors, the body first (parent[i] < i: see check()).
+  SupportRange support(int body) const { return {parent.data(), body}; }
   /// Index of a frame by name, or -1.
   int frameId(std::string_view frame_name) const;
   /// Index of a body by name, or -1.
