@@ -37,6 +37,9 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp
   control/test_collision_detector.cpp control/test_collision_reaction.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp)
+# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller.
+omniwbc_test(test_sim_faults sim/test_faults.cpp)
+omniwbc_test(test_control_soak control/test_controller_soak.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
 omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)
@@ -79,7 +82,7 @@ endif()
 
 # The MuJoCo engine: its generated model against omniwbc's, the rollers, the error routing.
 if(OMNIWBC_WITH_MUJOCO)
-  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp mujoco/test_collision_contacts.cpp)
+  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp mujoco/test_collision_contacts.cpp mujoco/test_mujoco_faults.cpp)
   target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
 endif()
 

@@ -1,5 +1,6 @@
 // Reading scenario files (docs/scenario-format.md), strictly: every key is
 // known, every number finite and in range, every name resolved on the robot.
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -41,7 +42,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   Scenario read(const YAML::Node& root, const std::string& name, const std::string& variant) override {
     r_.allowOnly(root, "", {"name", "description", "robot", "decouple_base", "duration", "start", "controller",
                             "plant", "trajectory", "disturbances", "sensors", "safety", "outputs", "mujoco", "variants",
-                            "sweep", "obstacles"});
+                            "sweep", "obstacles", "faults"});
     Scenario s;
     s.name = name;
     s.variant = variant;
@@ -62,6 +63,13 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     readPlant(root["plant"], s);
     readModelError(root["plant"], model, s);
     readController(r_.require(root, "controller", ""), model, s);
+    // The base command watchdog must not fire between two controller cycles.
+    if (!(s.plant.base_command_timeout > 1.0 / s.controller_rate_hz)) {
+      const YAML::Node p = root["plant"], t = p ? p["base_command_timeout"] : YAML::Node();
+      r_.fail(t ? t : root["controller"], t ? "plant.base_command_timeout" : "controller.rate_hz",
+              fmt::format("plant.base_command_timeout = {} s must be longer than the controller period {} s",
+                          s.plant.base_command_timeout, 1.0 / s.controller_rate_hz));
+    }
     if (!s.base_time_constant_given) s.controller.observer.base_time_constant = s.plant.base_time_constant;
     if (root["trajectory"]) readTrajectory(root["trajectory"], s);
     if (root["disturbances"]) readDisturbances(root["disturbances"], model, s);
@@ -70,6 +78,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     if (root["safety"]) readSafety(root["safety"], model, s);
     if (root["outputs"]) readOutputs(root["outputs"], s);
     if (root["mujoco"]) readMujoco(root["mujoco"], s);
+    if (root["faults"]) readFaults(root["faults"], model, s);
     try {
       s.controller = completeConfig(model, s.controller);
     } catch (const Error& e) {
@@ -163,7 +172,8 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   void readPlant(const YAML::Node& n, Scenario& s) const {
     if (!n) return;
     r_.allowOnly(n, "plant", {"dt", "base_drive", "base_time_constant", "torque_limits", "velocity_limits",
-                              "divergence_speed", "chassis_error", "payload"});
+                              "divergence_speed", "chassis_error", "payload", "base_command_timeout",
+                              "base_stop_deceleration"});
     PlantConfig& p = s.plant;
     if (n["dt"]) p.dt = r_.positive(n["dt"], "plant.dt");
     if (p.dt > 0.01) r_.fail(n["dt"], "plant.dt", "must be at most 0.01 s");
@@ -176,6 +186,103 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     if (n["torque_limits"]) p.torque_limits = flag(n["torque_limits"], "plant.torque_limits");
     if (n["velocity_limits"]) p.velocity_limits = flag(n["velocity_limits"], "plant.velocity_limits");
     if (n["divergence_speed"]) p.divergence_speed = r_.positive(n["divergence_speed"], "plant.divergence_speed");
+    // The base command watchdog (docs/reliability.md, "Faults in the loop").
+    if (n["base_command_timeout"])
+      p.base_command_timeout = r_.inRange(n["base_command_timeout"], "plant.base_command_timeout", 0, 1e3, "(]");
+    if (const YAML::Node d = n["base_stop_deceleration"]) {
+      const Eigen::VectorXd a = vector(d, "plant.base_stop_deceleration", 3);
+      for (int i = 0; i < 3; ++i)
+        if (!(a[i] > 0) || a[i] > 1e3)
+          r_.fail(d[static_cast<std::size_t>(i)], fmt::format("plant.base_stop_deceleration[{}]", i),
+                  "must be in (0, 1000] (m/s^2, m/s^2, rad/s^2)");
+      p.base_stop_deceleration = a;
+    }
+  }
+
+  /// A coordinate of q by its joint name or its index.
+  int coordinateOf(const Model& m, const YAML::Node& n, const std::string& path) const {
+    if (n.IsScalar()) {
+      const std::string name = n.as<std::string>();
+      for (int i = 0; i < m.nv; ++i)
+        if (m.joint_names[static_cast<std::size_t>(i)] == name) return i;
+      if (name.empty() || (!std::isdigit(static_cast<unsigned char>(name[0])) && name[0] != '-' && name[0] != '+')) {
+        std::string names;
+        for (const std::string& j : m.joint_names) names += (names.empty() ? "" : ", ") + j;
+        r_.fail(n, path, "unknown joint '" + name + "' (the robot has: " + names + ")");
+      }
+    }
+    return r_.wholeNumber(n, path, 0, m.nv - 1);
+  }
+
+  /// faults: the faults in the loop (docs/scenario-format.md; reactions in docs/reliability.md).
+  void readFaults(const YAML::Node& n, const Model& m, Scenario& s) const {
+    using K = FaultEvent::Kind;
+    r_.requireSequence(n, "faults");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      const std::string path = fmt::format("faults[{}]", i);
+      const YAML::Node f = n[i];
+      r_.requireMap(f, path);
+      FaultEvent e;
+      e.kind = r_.choice<K>(r_.require(f, "kind", path), path + ".kind",
+                            {{"dropout", K::Dropout},
+                             {"frozen_odometry", K::FrozenOdometry},
+                             {"spike", K::Spike},
+                             {"base_command_loss", K::BaseCommandLoss},
+                             {"torque_bias", K::TorqueBias}});
+      switch (e.kind) {
+        case K::Dropout: r_.allowOnly(f, path, {"kind", "start", "duration", "signals"}); break;
+        case K::FrozenOdometry:
+        case K::BaseCommandLoss: r_.allowOnly(f, path, {"kind", "start", "duration"}); break;
+        case K::Spike: r_.allowOnly(f, path, {"kind", "start", "duration", "joint", "q", "qd", "period"}); break;
+        case K::TorqueBias: r_.allowOnly(f, path, {"kind", "start", "duration", "joint", "value", "bias"}); break;
+      }
+      e.start = r_.inRange(r_.require(f, "start", path), path + ".start", 0, 1e6);
+      // A single spike lasts one plant step; every other fault (and a periodic spike) needs its duration.
+      const bool needs_duration = e.kind != K::Spike || f["period"];
+      if (needs_duration || f["duration"])
+        e.duration = r_.inRange(r_.require(f, "duration", path), path + ".duration", 0, 1e6, "(]");
+      if ((e.kind == K::FrozenOdometry || e.kind == K::BaseCommandLoss) && m.n_base == 0)
+        r_.fail(f["kind"], path + ".kind", "the robot has no mobile base");
+      if (e.kind == K::Dropout && f["signals"]) {
+        const YAML::Node sig = f["signals"];
+        if (!sig.IsSequence() || sig.size() == 0 || sig.size() > 2)
+          r_.fail(sig, path + ".signals", "must list q, qd or both");
+        e.q = e.qd = false;
+        for (std::size_t k = 0; k < sig.size(); ++k) {
+          const std::string pk = fmt::format("{}.signals[{}]", path, k);
+          bool& flag = r_.choice<int>(sig[k], pk, {{"q", 0}, {"qd", 1}}) == 0 ? e.q : e.qd;
+          if (flag) r_.fail(sig[k], pk, "is listed twice");
+          flag = true;
+        }
+      }
+      if (e.kind == K::Spike) {
+        e.joint = coordinateOf(m, r_.require(f, "joint", path), path + ".joint");
+        if (!f["q"] && !f["qd"]) r_.fail(f, path, "a spike needs q, qd or both (its magnitude)");
+        if (f["q"]) e.spike_q = r_.number(f["q"], path + ".q");
+        if (f["qd"]) e.spike_qd = r_.number(f["qd"], path + ".qd");
+        if (f["period"]) {
+          e.period = r_.inRange(f["period"], path + ".period", s.plant.dt, 1e6);
+          if (e.period > e.duration) r_.fail(f["period"], path + ".period", "must not exceed the duration");
+        }
+      }
+      if (e.kind == K::TorqueBias) {
+        constexpr double kMaxBias = 1e4;  // N m
+        e.bias = Eigen::VectorXd::Zero(m.nv);
+        if (f["bias"] && (f["joint"] || f["value"])) r_.fail(f, path, "give bias (a list) or joint and value, not both");
+        if (f["bias"]) {
+          const YAML::Node b = f["bias"];
+          if (!b.IsSequence() || static_cast<int>(b.size()) != m.armDofs())
+            r_.fail(b, path + ".bias", fmt::format("must be a list of {} numbers (N m per arm joint)", m.armDofs()));
+          for (int j = 0; j < m.armDofs(); ++j)
+            e.bias[m.n_base + j] = r_.bounded(b[static_cast<std::size_t>(j)], fmt::format("{}.bias[{}]", path, j), kMaxBias, "N m");
+        } else {
+          const int j = coordinateOf(m, r_.require(f, "joint", path), path + ".joint");
+          if (j < m.n_base) r_.fail(f["joint"], path + ".joint", "must be an arm joint (the torque sensors are the arm's)");
+          e.bias[j] = r_.bounded(r_.require(f, "value", path), path + ".value", kMaxBias, "N m");
+        }
+      }
+      s.faults.push_back(e);
+    }
   }
 
   /// The true robot against the file's (ModelError): plant.chassis_error and plant.payload.
@@ -496,7 +603,12 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   }
 
   void readSensors(const YAML::Node& n, Scenario& s) const {
-    r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed", "velocity"});
+    r_.allowOnly(n, "sensors", {"noise", "quantisation", "delay", "seed", "velocity", "stale_timeout"});
+    if (n["stale_timeout"]) {
+      s.sensors.stale_timeout = r_.inRange(n["stale_timeout"], "sensors.stale_timeout", 0, 1e3, "(]");
+      if (s.sensors.stale_timeout < s.plant.dt)
+        r_.fail(n["stale_timeout"], "sensors.stale_timeout", "must be at least plant.dt");
+    }
     if (n["velocity"])
       s.sensors.differentiate_qd = r_.choice<bool>(n["velocity"], "sensors.velocity",
                                                    {{"measured", false}, {"differentiated", true}});

@@ -53,6 +53,8 @@ MujocoEngine::MujocoEngine(const Model& model, ModelPtr owner, const Scenario& s
     : owner_(std::move(owner)), model_(model), cfg_(scenario.mujoco), dt_(scenario.plant.dt),
       divergence_speed_(scenario.plant.divergence_speed),
       odometry_(scenario.mujoco.base_pose == ScenarioMujoco::BasePose::Odometry) {
+  command_timeout_ = scenario.plant.base_command_timeout;
+  stop_deceleration_ = scenario.plant.base_stop_deceleration;
   if (model.n_base != Model::kBaseDofs) throw Error(scenario.source, "the MuJoCo engine needs a mobile base");
   MecanumMjcfOptions mo = cfg_.model;
   mo.timestep = dt_ / cfg_.substeps;
@@ -99,7 +101,7 @@ MujocoEngine::MujocoEngine(const Model& model, ModelPtr owner, const Scenario& s
     if (rb >= 0 && (t == mjGEOM_SPHERE || t == mjGEOM_CAPSULE || t == mjGEOM_BOX)) robot_geoms_.push_back({g, b, rb});
   }
   q_ = qd_ = q_odo_ = qd_odo_ = Eigen::VectorXd::Zero(model.nv);
-  wheel_speed_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
+  wheel_speed_ = wheel_watchdog_ = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(model.wheels.size()));
 }
 
 MujocoEngine::~MujocoEngine() = default;
@@ -153,6 +155,7 @@ Status MujocoEngine::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) 
   fault_.clear();
   mj_resetData(m_.get(), d_.get());
   bad_qacc_ = 0;
+  wheel_watchdog_.setZero();
   contact_ = human_contact_ = ContactReading{};
   const mjtNum level[4] = {1, 0, 0, 0};
   const Eigen::VectorXd still = Eigen::VectorXd::Zero(model_.nv);
@@ -374,8 +377,20 @@ Status MujocoEngine::step(const EngineInput& in) noexcept {
   if (in.tau.size() != model_.nv) return Status::InvalidSize;
   if (!in.tau.allFinite() || !in.wheel_speeds.allFinite()) return Status::NonFinite;
   const bool wheels = in.wheel_speeds.size() == static_cast<Eigen::Index>(wheel_act_.size());
+  // The base command watchdog (PlantConfig::base_command_timeout, the same as
+  // the built-in engine's): a stale command is held and slowed to rest, the
+  // wheel speeds scaled together (eq. 2.30 is linear: the body twist keeps its
+  // direction) so that no axis of the twist slows faster than base_stop_deceleration.
+  if (!(in.base_command_age > command_timeout_)) {
+    if (wheels) wheel_watchdog_ = in.wheel_speeds;
+    else wheel_watchdog_.setZero();
+  } else {
+    Eigen::Vector3d twist;
+    if (bodyTwistFromWheelSpeeds(model_, wheel_watchdog_, twist) != Status::Ok) twist.setZero();
+    wheel_watchdog_ *= twist.isZero(0.0) ? 0.0 : baseStopFactor(twist, stop_deceleration_, dt_);
+  }
   for (std::size_t i = 0; i < wheel_act_.size(); ++i)
-    d_->ctrl[wheel_act_[i]] = wheels ? wheel_gain_[i] * in.wheel_speeds[static_cast<Eigen::Index>(i)] : 0.0;
+    d_->ctrl[wheel_act_[i]] = wheel_gain_[i] * wheel_watchdog_[static_cast<Eigen::Index>(i)];
   for (int j = 0; j < model_.armDofs(); ++j) d_->ctrl[arm_act_[j]] = in.tau[nb + j];  // ctrlrange clips
   mju_zero(d_->xfrc_applied, 6 * m_->nbody);
   for (std::size_t i = 0; i < in.n_wrenches; ++i) {

@@ -20,6 +20,18 @@ Plant::Plant(const Model& model, ModelPtr owner, PlantConfig config)
   if (cfg_.base_drive == BaseDrive::Velocity && !(cfg_.base_time_constant > 0))
     throw Error("plant.base_time_constant", "must be positive");
   if (!(cfg_.divergence_speed > 0)) throw Error("plant.divergence_speed", "must be positive");
+  if (!(cfg_.base_command_timeout > 0)) throw Error("plant.base_command_timeout", "must be positive");
+  if (!cfg_.base_stop_deceleration.allFinite() || !(cfg_.base_stop_deceleration.array() > 0).all())
+    throw Error("plant.base_stop_deceleration", "must be positive");
+}
+
+double baseStopFactor(const Eigen::Vector3d& twist, const Eigen::Vector3d& decel, double dt) noexcept {
+  // The largest uniform reduction s |v_i| <= a_i dt on every axis: the twist
+  // keeps its direction and the slowest axis to stop sets the pace.
+  double s = 1.0;
+  for (int i = 0; i < 3; ++i)
+    if (std::abs(twist[i]) > 0) s = std::min(s, decel[i] * dt / std::abs(twist[i]));
+  return std::isfinite(s) ? 1.0 - s : 0.0;
 }
 
 Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
@@ -27,6 +39,7 @@ Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref
   if (!q.allFinite() || !qd.allFinite()) return Status::NonFinite;
   q_ = q;
   qd_ = qd;
+  v_watchdog_ = model_.n_base == 3 ? Eigen::Vector3d(qd.head<3>()) : Eigen::Vector3d::Zero();
   t_ = 0;
   have_M_ = false;
   velocity_clips_ = 0;
@@ -35,9 +48,26 @@ Status Plant::reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref
 
 Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& v_cmd,
                    const Eigen::Ref<const Eigen::VectorXd>& tau_ext) noexcept {
+  return step(tau, v_cmd, tau_ext, 0.0);
+}
+
+Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& v_in,
+                   const Eigen::Ref<const Eigen::VectorXd>& tau_ext, double base_command_age) noexcept {
   const int nv = model_.nv, nb = model_.n_base;
   if (tau.size() != nv || tau_ext.size() != nv) return Status::InvalidSize;
-  if (!tau.allFinite() || !tau_ext.allFinite() || !v_cmd.allFinite()) return Status::NonFinite;
+  if (!tau.allFinite() || !tau_ext.allFinite() || !v_in.allFinite()) return Status::NonFinite;
+  // The base command watchdog (PlantConfig::base_command_timeout): a fresh
+  // command is followed; a stale one is replaced by the held command slowed to
+  // rest at base_stop_deceleration (applied to the twist in V, rates in S).
+  if (!(base_command_age > cfg_.base_command_timeout)) {
+    v_watchdog_ = v_in;
+  } else if (nb == 3) {
+    const double c = std::cos(q_[2]), s = std::sin(q_[2]);
+    const Eigen::Vector3d twist(c * v_watchdog_[0] + s * v_watchdog_[1], -s * v_watchdog_[0] + c * v_watchdog_[1],
+                                v_watchdog_[2]);
+    v_watchdog_ *= baseStopFactor(twist, cfg_.base_stop_deceleration, cfg_.dt);
+  }
+  const Eigen::Vector3d& v_cmd = v_watchdog_;
   tau_applied_ = tau;
   for (int j = nb; j < nv && cfg_.torque_limits; ++j)
     tau_applied_[j] = std::clamp(tau_applied_[j], -model_.limits[j].tau_max, model_.limits[j].tau_max);

@@ -42,6 +42,12 @@ Model trueModel(const Model& nominal, const ModelError& e) {
   return m;
 }
 
+bool faultActive(const std::vector<FaultEvent>& faults, FaultEvent::Kind kind, double t) noexcept {
+  for (const FaultEvent& f : faults)
+    if (f.kind == kind && f.active(t)) return true;
+  return false;
+}
+
 const char* toString(EngineKind engine) noexcept { return engine == EngineKind::Mujoco ? "mujoco" : "builtin"; }
 
 Scenario forEngine(Scenario s, EngineKind engine) {

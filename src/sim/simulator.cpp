@@ -96,7 +96,7 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
     : owner_(std::move(owner)), model_(model), scenario_(scenario), controller_(owner_, scenario.controller),
       engine_(makeEngine(owner_, plantModel(owner_, scenario), scenario, engine)),
       wrenches_(scenario.disturbances.size()),
-      sensor_(scenario.sensors, model.nv, scenario.plant.dt), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
+      sensor_(scenario.sensors, model.nv, scenario.plant.dt, model.n_base, scenario.faults), truth_(model), tau_ext_(Eigen::VectorXd::Zero(model.nv)),
       tau_one_(Eigen::VectorXd::Zero(model.nv)), tau_hold_(Eigen::VectorXd::Zero(model.nv)), J_(6, model.nv),
       reaction_(scenario.reaction) {
   if (scenario.q0.size() != model.nv || scenario.qd0.size() != model.nv)
@@ -310,7 +310,8 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
   if (record) log_.values.reserve(static_cast<std::size_t>(steps + 1) * static_cast<std::size_t>(log_.width));
   fault_ = Status::Ok;
   safety_faults_ = 0;
-  protective_stop_ = false;
+  protective_stop_ = stale_hold_ = false;
+  base_cmd_time_ = 0;
   if (const Status s0 = engine_->reset(scenario_.q0, scenario_.qd0); s0 != Status::Ok) {
     res.end = SimResult::End::StartRefused;
     res.message = cat("the ", engine_->name(), " engine refused the start state (", toString(s0), "): ", engine_->faultMessage());
@@ -336,7 +337,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
     const double t = static_cast<double>(k) * dt;
     truth_current_ = false;  // the true kinematics, computed when first needed (updateTruth())
     externalTorques(t);
-    sensor_.measure(engine_->sensedQ(), engine_->sensedQd());
+    sensor_.measure(engine_->sensedQ(), engine_->sensedQd(), t);  // with the scenario's sensor faults
     DesiredPose desired;
     if (use_clock_) {
       // The set point runs on the relaxed clock: same path, bounded deceleration.
@@ -364,15 +365,22 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
         clock_.clampRate(0.0);
         protective_stop_ = true;
         ++res.safety_stop_cycles;
+      } else if (const double limit = scenario_.sensors.stale_timeout; sensor_.baseAge() > limit) {
+        // Stale measurements (docs/reliability.md, "Faults in the loop"): the safe
+        // output until they are fresh; with a fresh arm (a frozen odometry) the arm is damped to rest.
+        if (sensor_.age() > limit) controller_.holdSafe("sensors: stale joint state");
+        else controller_.holdSafe("sensors: stale odometry", sensor_.q(), sensor_.qd());
+        stale_hold_ = true;
+        ++res.stale_sensor_cycles;
       } else {
-        if (protective_stop_) controller_.reset(sensor_.q(), sensor_.qd());
-        protective_stop_ = false;
+        if (protective_stop_ || stale_hold_) controller_.reset(sensor_.q(), sensor_.qd());
+        protective_stop_ = stale_hold_ = false;
         // A declared push (disturbances[].expected) is no collision, nor the observer's lag after it.
         controller_.setExpectedInteraction(t <= expected_until_);
         // The observer's torques: what the engine applied (its torque limits
         // included), as the Panda's joint torque sensors measure them.
         if (const Eigen::VectorXd* applied = engine_->appliedTorque(); applied && k > 0)
-          controller_.setMeasuredTorque(*applied);
+          controller_.setMeasuredTorque(sensor_.torque(*applied, t));  // with a torque_bias fault
         const Status s = controller_.update(sensor_.q(), sensor_.qd(), desired, shaping ? &wrench_task_ : nullptr);
         const ControllerOutput& o = controller_.output();
         if (t > expected_until_) res.max_residual_ratio = std::max(res.max_residual_ratio, o.collision_ratio);
@@ -389,8 +397,11 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       }
       const ControllerOutput& out = controller_.output();
       tau_hold_ = out.tau;
-      base_cmd_hold_ = out.base_velocity;
-      wheel_cmd_hold_ = out.wheel_speeds;
+      if (!faultActive(scenario_.faults, FaultEvent::Kind::BaseCommandLoss, t)) {  // a lost stream: the engine keeps the last
+        base_cmd_hold_ = out.base_velocity;
+        wheel_cmd_hold_ = out.wheel_speeds;
+        base_cmd_time_ = t;
+      }
     }
     if (record) {
       recordRow(t, desired);
@@ -409,7 +420,7 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       if (smu_) clampWithinThreshold();
     }
     const EngineInput in{tau_hold_, base_cmd_hold_, wheel_cmd_hold_, tau_ext_,
-                         wrenches_.data(), n_wrenches_};
+                         wrenches_.data(), n_wrenches_, t - base_cmd_time_};
     const Status ps = engine_->step(in);
     if (ps != Status::Ok) {
       res.end = SimResult::End::Diverged;

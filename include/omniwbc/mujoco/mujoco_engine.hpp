@@ -89,6 +89,11 @@ class MujocoEngine final : public Engine {
   std::vector<RobotGeom> robot_geoms_;             // the shapes a human obstacle can touch
   ContactReading contact_, human_contact_;
   Eigen::VectorXd q_, qd_, q_odo_, qd_odo_, wheel_speed_;
+  // The base command watchdog (PlantConfig::base_command_timeout): the wheel
+  // speed commands it holds and slows to rest at plant.base_stop_deceleration.
+  Eigen::VectorXd wheel_watchdog_;
+  double command_timeout_ = 0.1;
+  Eigen::Vector3d stop_deceleration_ = Eigen::Vector3d::Ones();
   long bad_qacc_ = 0;
 };
 

@@ -28,6 +28,10 @@ struct EngineInput {
   const Eigen::VectorXd& tau_ext;        ///< nv: the disturbances as J^T F on omniwbc's model of the truth
   const AppliedWrench* wrenches = nullptr;  ///< the same disturbances as wrenches (engines with their own bodies)
   std::size_t n_wrenches = 0;              ///< entries of wrenches
+  /// s since the controller last sent the base command (base_velocity,
+  /// wheel_speeds): beyond PlantConfig::base_command_timeout the engine's base
+  /// command watchdog brings the base to rest (docs/reliability.md).
+  double base_command_age = 0.0;
 };
 
 /// The robot's contacts with the scenario's obstacles in the last step

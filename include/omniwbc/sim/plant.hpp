@@ -25,7 +25,22 @@ struct PlantConfig {
   /// loop tuned for the controller's model drives a heavier true robot with
   /// M_nominal / M_true of the force it needs (Simulator sets it from ModelError).
   Eigen::Vector3d base_gain_scale = Eigen::Vector3d::Ones();
+  /// The base's command watchdog (docs/reliability.md, "Faults in the loop"), as
+  /// a mobile base's own controller has one (a cmd_vel timeout): a base command
+  /// older than this (EngineInput::base_command_age, s) is replaced by one that
+  /// goes to rest at base_stop_deceleration. Both engines (built-in: the base
+  /// rates of the velocity loop; MuJoCo: the wheel speed commands).
+  double base_command_timeout = 0.1;
+  /// The watchdog's deceleration of the body twist (v_x, v_y in m/s^2, omega_z
+  /// in rad/s^2, axes of V); the twist keeps its direction, so it is at rest
+  /// after max_i |v_i| / a_i.
+  Eigen::Vector3d base_stop_deceleration = Eigen::Vector3d(1.0, 1.0, 2.0);
 };
+
+/// One step of the base command watchdog: the factor (in [0, 1)) that scales a
+/// held body twist (V axes) so that no axis slows by more than decel_i dt in
+/// the step (0 once the twist is within one step of rest).
+double baseStopFactor(const Eigen::Vector3d& twist, const Eigen::Vector3d& decel, double dt) noexcept;
 
 class Plant {
  public:
@@ -42,6 +57,12 @@ class Plant {
   /// the state is then left at the last finite values.
   Status step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& base_velocity_cmd,
               const Eigen::Ref<const Eigen::VectorXd>& tau_ext) noexcept;
+  /// The same with the age of the base command (s since the controller sent
+  /// it): beyond config().base_command_timeout the watchdog brings the base to rest.
+  Status step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Vector3d& base_velocity_cmd,
+              const Eigen::Ref<const Eigen::VectorXd>& tau_ext, double base_command_age) noexcept;
+  /// The base rates (S) the velocity loop followed in the last step (the watchdog's when it acted).
+  const Eigen::Vector3d& baseCommandApplied() const noexcept { return v_watchdog_; }
 
   const Eigen::VectorXd& q() const noexcept { return q_; }
   const Eigen::VectorXd& qd() const noexcept { return qd_; }
@@ -65,6 +86,7 @@ class Plant {
   double t_ = 0;
   bool have_M_ = false;
   long velocity_clips_ = 0;  // data_.M is from the last step's forward dynamics
+  Eigen::Vector3d v_watchdog_ = Eigen::Vector3d::Zero();  // the base command the watchdog holds and slows
 };
 
 }  // namespace omniwbc

@@ -56,7 +56,34 @@ struct SensorModel {
   double delay = 0.0;                    ///< s, a whole number of plant steps
   bool differentiate_qd = false;         ///< qd from the backward difference of the measured q (as in Gazebo)
   unsigned seed = 1;
+  /// s: a measurement older than this (a dropout, a frozen odometry: FaultEvent)
+  /// is stale and the simulator holds the controller's safe output until a fresh
+  /// one arrives (docs/reliability.md, "Faults in the loop").
+  double stale_timeout = 0.02;
 };
+
+/// A fault in the loop (the scenario's faults:, docs/scenario-format.md; the
+/// reactions in docs/reliability.md), the same on every engine: it acts on what
+/// the controller receives (Sensor) or on the base command stream (Simulator).
+struct FaultEvent {
+  enum class Kind {
+    Dropout,          ///< the chosen signals hold their last value (stale)
+    FrozenOdometry,   ///< the base's pose and rates hold their last value
+    Spike,            ///< spike_q / spike_qd added to one coordinate for one plant step
+    BaseCommandLoss,  ///< no new base command reaches the engine (its watchdog stops the base)
+    TorqueBias,       ///< bias added to the measured joint torques (the observer's input)
+  } kind = Kind::Dropout;
+  double start = 0.0, duration = 0.0;    ///< s: active on [start, start + duration)
+  bool q = true, qd = true;              ///< Dropout: the signals that hold
+  int joint = -1;                        ///< Spike: the coordinate (index in q)
+  double spike_q = 0.0, spike_qd = 0.0;  ///< Spike: m or rad, m/s or rad/s
+  double period = 0.0;                   ///< Spike: repeated every period s while active; 0: once at start
+  Eigen::VectorXd bias;                  ///< TorqueBias: N m per coordinate (nv; base rows 0)
+  bool active(double t) const noexcept { return t >= start && t < start + duration; }
+};
+
+/// Whether a fault of this kind is active at time t.
+bool faultActive(const std::vector<FaultEvent>& faults, FaultEvent::Kind kind, double t) noexcept;
 
 /// A person walking: positions in S at times, linear in between, held outside.
 struct HumanPath {
@@ -132,6 +159,7 @@ struct Scenario {
   std::vector<WrenchProfile> disturbances;
   std::vector<Obstacle> obstacles;  ///< MuJoCo only
   SensorModel sensors;
+  std::vector<FaultEvent> faults;        ///< faults in the loop (docs/reliability.md)
   ScenarioSafety safety;
   CollisionReactionConfig reaction;  ///< controller.observer.detection.reaction (docs/collision.md)
   ScenarioOutputs outputs;

@@ -34,6 +34,9 @@ struct SimResult {
   long velocity_clips = 0;       ///< plant steps in which an arm joint hit its speed limit
   int safety_faults = 0;         ///< Safe Motion Unit cycles that refused their input (scaling 0 then)
   long safety_stop_cycles = 0;   ///< controller cycles held by the Safe Motion Unit's protective stop
+  /// Controller cycles held at the safe output because a measurement was older
+  /// than sensors.stale_timeout (a dropout or a frozen odometry, docs/reliability.md).
+  long stale_sensor_cycles = 0;
   /// With collision detection (controller.observer.detection): when the first
   /// collision was detected (s, < 0: none) and the joint whose link it isolated.
   double collision_time = -1;
@@ -129,6 +132,8 @@ class Simulator {
   double desired_speed_scale_ = 1.0;
   int safety_faults_ = 0;
   bool protective_stop_ = false;  // the controller is held by the unit's protective stop
+  bool stale_hold_ = false;       // the controller is held because a measurement is stale
+  double base_cmd_time_ = 0;      // when the engine last received a base command (a lost stream: earlier)
   bool use_clock_ = false;        // the set point runs on clock_ (the Safe Motion Unit, or a stop reaction)
   bool reaction_stop_ = false;    // a collision was detected: the clock goes to rest
   CollisionReaction reaction_;    // reflex or retract: owns the set point once triggered
