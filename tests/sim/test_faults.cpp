@@ -229,7 +229,20 @@ TEST(sim_FaultsBuiltin, SpikesAreBoundedByTheTorqueRateLimitOrRefused) {
   double dev = 0;
   for (int k = 0; k < r.log.rows(); ++k) dev = std::max(dev, std::abs(r.positionError(k) - ref.positionError(k)));
   EXPECT_LT(dev, 0.005) << "20 spikes of 0.2 rad and 2 rad/s on joint 2";
-  std::printf("spikes (builtin): error deviation %.5f m, largest torque step / (taud_max dt) %.3f\n", dev, worst_rate);
+  // Without the torque-rate limit the same spikes reach the arm as torque steps (to tau_max): a larger deviation.
+  const std::string spikes = "  - {kind: spike, start: 0.5, joint: panda_joint2, q: 0.2, qd: 2, period: 0.05, duration: 1.0}\n";
+  std::string unlimited = faultScenario(spikes);
+  unlimited.replace(unlimited.find("trajectory:"), 0, "  limits: {torque_rate: false}\n");
+  const FaultRun ref_off = runFaults(faultScenarioLoaded(faultScenario("").replace(
+      faultScenario("").find("trajectory:"), 0, "  limits: {torque_rate: false}\n")));
+  const FaultRun off = runFaults(faultScenarioLoaded(unlimited));
+  double dev_off = 0, tau_step_off = 0;
+  for (int k = 0; k < off.log.rows(); ++k) dev_off = std::max(dev_off, std::abs(off.positionError(k) - ref_off.positionError(k)));
+  for (int k = 1; k < off.log.rows(); ++k)
+    tau_step_off = std::max(tau_step_off, std::abs(off.log.at(k, off.log.tau, 4) - off.log.at(k - 1, off.log.tau, 4)));
+  EXPECT_GT(tau_step_off, 2 * m.limits[4].taud_max * s.controller.dt);
+  std::printf("spikes (builtin): error deviation %.5f m, largest torque step / (taud_max dt) %.3f; without the rate limit "
+              "%.5f m, torque steps up to %.1f N m\n", dev, worst_rate, dev_off, tau_step_off);
 
   const FaultRun absurd = runFaults(faultScenarioLoaded(faultScenario(
       "  - {kind: spike, start: 0.5, joint: panda_joint2, q: 1e7, period: 0.1, duration: 0.5}\n")));
