@@ -37,9 +37,6 @@ omniwbc_test(test_control control/test_pose_error.cpp control/test_damping_desig
   control/test_admittance.cpp control/test_mode_switch.cpp control/test_momentum_observer.cpp
   control/test_collision_detector.cpp control/test_collision_reaction.cpp)
 omniwbc_test(test_sim sim/test_simulator.cpp sim/test_thesis_scenarios.cpp sim/test_sweep.cpp sim/test_collision.cpp)
-# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller.
-omniwbc_test(test_sim_faults sim/test_faults.cpp)
-omniwbc_test(test_control_soak control/test_controller_soak.cpp)
 omniwbc_test(test_safety safety/test_safe_motion_unit.cpp)
 # The Safe Motion Unit on the achieved speeds of every safety scenario (both engines with MuJoCo).
 omniwbc_test(test_safety_scenarios sim/test_safety_scenarios.cpp)
@@ -47,6 +44,9 @@ if(OMNIWBC_WITH_MUJOCO)
   target_link_libraries(test_safety_scenarios PRIVATE omniwbc_mujoco)
   target_compile_definitions(test_safety_scenarios PRIVATE OMNIWBC_TEST_MUJOCO=1)
 endif()
+# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller.
+omniwbc_test(test_sim_faults sim/test_faults.cpp)
+omniwbc_test(test_control_soak control/test_controller_soak.cpp)
 if(OMNIWBC_WITH_MUJOCO)
   omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp
     apps/test_sweep_cli.cpp apps/test_output_cli.cpp)
