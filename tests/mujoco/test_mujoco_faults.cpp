@@ -68,7 +68,7 @@ TEST(mujoco_Faults, SpikesAreBoundedOrRefused) {
   ASSERT_TRUE(r.result.completed()) << r.result.message;
   double dev = 0;
   for (int k = 0; k < r.log.rows(); ++k) dev = std::max(dev, std::abs(r.positionError(k) - ref.positionError(k)));
-  EXPECT_LT(dev, 0.005);
+  EXPECT_LT(dev, 0.001);  // the built-in engine's bound (tests/sim/test_faults.cpp)
   std::printf("spikes (mujoco): error deviation %.5f m\n", dev);
   const FaultRun absurd =
       runMujoco("  - {kind: spike, start: 0.5, joint: panda_joint2, q: 1e7, period: 0.1, duration: 0.5}\n", 1.5);

@@ -228,7 +228,9 @@ TEST(sim_FaultsBuiltin, SpikesAreBoundedByTheTorqueRateLimitOrRefused) {
   EXPECT_LE(worst_rate, 1.0 + 1e-9);
   double dev = 0;
   for (int k = 0; k < r.log.rows(); ++k) dev = std::max(dev, std::abs(r.positionError(k) - ref.positionError(k)));
-  EXPECT_LT(dev, 0.005) << "20 spikes of 0.2 rad and 2 rad/s on joint 2";
+  // 1 mm: what the spikes do through torques held to the rate limit (and more than they do without it, below).
+  constexpr double kSpikeBound = 0.001;
+  EXPECT_LT(dev, kSpikeBound) << "20 spikes of 0.2 rad and 2 rad/s on joint 2";
   // Without the torque-rate limit the same spikes reach the arm as torque steps (to tau_max): a larger deviation.
   const std::string spikes = "  - {kind: spike, start: 0.5, joint: panda_joint2, q: 0.2, qd: 2, period: 0.05, duration: 1.0}\n";
   std::string unlimited = faultScenario(spikes);
@@ -241,6 +243,7 @@ TEST(sim_FaultsBuiltin, SpikesAreBoundedByTheTorqueRateLimitOrRefused) {
   for (int k = 1; k < off.log.rows(); ++k)
     tau_step_off = std::max(tau_step_off, std::abs(off.log.at(k, off.log.tau, 4) - off.log.at(k - 1, off.log.tau, 4)));
   EXPECT_GT(tau_step_off, 2 * m.limits[4].taud_max * s.controller.dt);
+  EXPECT_GT(dev_off, kSpikeBound);  // the bound holds because of the limit
   std::printf("spikes (builtin): error deviation %.5f m, largest torque step / (taud_max dt) %.3f; without the rate limit "
               "%.5f m, torque steps up to %.1f N m\n", dev, worst_rate, dev_off, tau_step_off);
 
