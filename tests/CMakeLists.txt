@@ -45,6 +45,9 @@ if(OMNIWBC_WITH_MUJOCO)
   target_link_libraries(test_safety_scenarios PRIVATE omniwbc_mujoco)
   target_compile_definitions(test_safety_scenarios PRIVATE OMNIWBC_TEST_MUJOCO=1)
 endif()
+# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller.
+omniwbc_test(test_sim_faults sim/test_faults.cpp)
+omniwbc_test(test_control_soak control/test_controller_soak.cpp)
 if(OMNIWBC_WITH_MUJOCO)
   omniwbc_test(test_cli apps/test_cli.cpp apps/test_sim_cli.cpp apps/test_safety_cli.cpp apps/test_mujoco_cli.cpp
     apps/test_sweep_cli.cpp apps/test_output_cli.cpp)
@@ -80,7 +83,7 @@ endif()
 
 # The MuJoCo engine: its generated model against omniwbc's, the rollers, the error routing.
 if(OMNIWBC_WITH_MUJOCO)
-  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp mujoco/test_collision_contacts.cpp)
+  omniwbc_test(test_mujoco mujoco/test_mujoco_engine.cpp mujoco/test_collision_contacts.cpp mujoco/test_mujoco_faults.cpp)
   target_link_libraries(test_mujoco PRIVATE omniwbc_mujoco)
 endif()
 
