@@ -442,6 +442,7 @@ class SimResult:
     message: str
     safe_output_cycles: int
     safety_faults: int
+    stale_sensor_cycles: int
     limits: int
     velocity_clips: int
     wall_seconds: float

@@ -101,6 +101,7 @@ void bindSim(py::module_& m) {
       .def_readonly("message", &SimResult::message)
       .def_readonly("safe_output_cycles", &SimResult::safe_output_cycles)
       .def_readonly("safety_faults", &SimResult::safety_faults)
+      .def_readonly("stale_sensor_cycles", &SimResult::stale_sensor_cycles)
       .def_readonly("limits", &SimResult::limits)
       .def_readonly("velocity_clips", &SimResult::velocity_clips)
       .def_readonly("wall_seconds", &SimResult::wall_seconds)

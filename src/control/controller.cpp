@@ -91,6 +91,17 @@ void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
   if (base_detector_) base_detector_->restart(qd.head<2>());
 }
 
+void Controller::resume(const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
+  const Eigen::VectorXd& last = out_.tau;
+  const bool continuous = last.size() == model_.nv && last.allFinite();
+  reset(q, qd);
+  if (continuous) {  // tau_prev_ is preallocated (nv): no allocation
+    tau_prev_ = last;
+    have_prev_ = true;
+  }
+}
+
 Status Controller::setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept {
   if (q_desired.size() != model_.nv) return Status::InvalidSize;
   if (!q_desired.allFinite()) return Status::NonFinite;

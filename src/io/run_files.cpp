@@ -95,6 +95,7 @@ nlohmann::json metricsJson(const RunRecord& run) {
   j["max_posture_deviation_rad"] = m.max_posture_deviation_rad;
   j["disturbance_deflection_m"] = optionalJson(m.disturbance_deflection_m);
   j["safe_output_cycles"] = run.result.safe_output_cycles;
+  j["stale_sensor_cycles"] = run.result.stale_sensor_cycles;  // faults: the safe output on stale measurements
   j["limit_flags"] = run.result.limits;
   j["velocity_limit_steps"] = run.result.velocity_clips;
   j["real_time_factor"] = m.real_time_factor;

@@ -20,6 +20,7 @@ void Sensor::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   qd_meas_ = qd_held_ = qd_out_ = qd;
   q_prev_ = q;
   age_ = base_age_ = 0;
+  age_steps_ = base_age_steps_ = 0;
 }
 
 double Sensor::quantise(double x, double quantum) { return quantum > 0 ? quantum * std::round(x / quantum) : x; }
@@ -65,8 +66,11 @@ void Sensor::measure(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double
     if (hold_base) qd_held_.tail(na) = qd_meas_.tail(na);
     else qd_held_ = qd_meas_;
   }
-  age_ = hold_q || hold_qd ? age_ + dt_ : 0.0;
-  base_age_ = hold_q || hold_qd || hold_base ? base_age_ + dt_ : 0.0;
+  // Whole steps, so a hold of N steps is N dt (no accumulated rounding).
+  age_steps_ = hold_q || hold_qd ? age_steps_ + 1 : 0;
+  base_age_steps_ = hold_q || hold_qd || hold_base ? base_age_steps_ + 1 : 0;
+  age_ = static_cast<double>(age_steps_) * dt_;
+  base_age_ = static_cast<double>(base_age_steps_) * dt_;
   q_out_ = q_held_;
   qd_out_ = qd_held_;
   // Spikes: added for one plant step at start and then every period while active.

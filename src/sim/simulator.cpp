@@ -119,6 +119,16 @@ Simulator::Simulator(const Model& model, ModelPtr owner, const Scenario& scenari
   log_.layout(model.joint_names, static_cast<int>(model.wheels.size()), poi_names,
               scenario.controller.observer.detection || !scenario.obstacles.empty());
   checkRunSize(scenario_);
+  // Faults the engine cannot carry are refused, not ignored (docs/reliability.md, "Faults in the loop").
+  for (const FaultEvent& f : scenario_.faults) {
+    if (f.kind == FaultEvent::Kind::TorqueBias && !engine_->appliedTorque())
+      throw Error(scenario.source, cat("faults: torque_bias needs the engine's applied joint torques (the observer's "
+                                       "input), which the ", engine_->name(), " engine does not give: use the built-in engine"));
+    if (f.kind == FaultEvent::Kind::BaseCommandLoss && !engine && plantOf(scenario_, model_, model_).base_drive != BaseDrive::Velocity)
+      throw Error(scenario.source, "faults: base_command_loss needs a velocity-driven base (plant.base_drive: velocity, "
+                                   "not torque or locked, nor controller.mode: arm): the watchdog acts on the base's "
+                                   "velocity command");
+  }
   row_.assign(static_cast<std::size_t>(log_.width), 0.0);
 }
 
@@ -363,11 +373,14 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
       if (smu_ && smu_response_.protective_stop) {
         // The Safe Motion Unit's protective stop: base command 0, the arm damped
         // to rest against gravity, the path clock held (restarted from the state after).
-        controller_.holdSafe("safety: protective stop", sensor_.q(), sensor_.qd());
+        // With stale measurements, no damping against a velocity the arm may no longer have.
+        if (sensor_.age() > scenario_.sensors.stale_timeout + 1e-9) controller_.holdSafe("safety: protective stop");
+        else controller_.holdSafe("safety: protective stop", sensor_.q(), sensor_.qd());
         clock_.clampRate(0.0);
         protective_stop_ = true;
         ++res.safety_stop_cycles;
-      } else if (const double limit = scenario_.sensors.stale_timeout; sensor_.baseAge() > limit) {
+      } else if (const double limit = scenario_.sensors.stale_timeout + 1e-9; sensor_.baseAge() > limit) {
+        // (limit: a hold of exactly stale_timeout is ridden through)
         // Stale measurements (docs/reliability.md, "Faults in the loop"): the safe
         // output until they are fresh; with a fresh arm (a frozen odometry) the arm is damped to rest.
         if (sensor_.age() > limit) controller_.holdSafe("sensors: stale joint state");
@@ -375,7 +388,8 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
         stale_hold_ = true;
         ++res.stale_sensor_cycles;
       } else {
-        if (protective_stop_ || stale_hold_) controller_.reset(sensor_.q(), sensor_.qd());
+        // After a hold: restarted from the fresh state, the torque rate limited from the hold's torque.
+        if (protective_stop_ || stale_hold_) controller_.resume(sensor_.q(), sensor_.qd());
         protective_stop_ = stale_hold_ = false;
         // A declared push (disturbances[].expected) is no collision, nor the observer's lag after it.
         controller_.setExpectedInteraction(t <= expected_until_);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "omniwbc/core/error.hpp"
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #include "sim/fault_runs.hpp"
 
@@ -75,6 +76,20 @@ TEST(mujoco_Faults, SpikesAreBoundedOrRefused) {
   ASSERT_TRUE(absurd.allFinite());
   EXPECT_EQ(absurd.result.safe_output_cycles, 5);
   EXPECT_EQ(absurd.result.end_time, ref.result.end_time);
+}
+
+// MuJoCo gives no applied-torque reading (the observer's input): a torque_bias
+// fault is refused there rather than ignored (review: it did nothing on MuJoCo).
+TEST(mujoco_Faults, ATorqueBiasIsRefusedOnAnEngineWithoutTorqueReadings) {
+  const Scenario s = faultScenarioLoaded(
+      faultScenario("  - {kind: torque_bias, start: 0.5, duration: 1.0, joint: panda_joint4, value: 5}\n"));
+  try {
+    Simulator sim(forEngine(s, EngineKind::Mujoco), makeMujocoEngine);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("torque_bias needs the engine's applied joint torques"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -173,8 +173,21 @@ TEST(sim_FaultsBuiltin, LongDropoutGivesTheSafeOutputUntilFreshData) {
   const double v_hold = r.baseSpeed(r.row(t0 + timeout));
   const double hold = d - timeout - 2e-3;
   EXPECT_LT(r.baseSpeed(r.row(t0 + d - 1e-3)), v_hold * std::exp(-hold / s.plant.base_time_constant) + 0.01);
+  // When the data returns the law restarts from the hold's torque (Controller::resume): no arm
+  // torque steps by more than the torque-rate limit taud_max per controller period (before:
+  // reset() dropped the limit for the first command, a jump bounded by tau_max only).
+  const Model& m = *s.model;
+  const double period = 1.0 / s.controller_rate_hz;
+  double worst = 0;
+  for (int k = std::max(1, r.row(t0 + d - 2e-3)); k < r.row(t0 + d + 0.3); ++k)
+    for (int j = m.n_base; j < m.nv; ++j) {
+      const double step = std::abs(r.log.at(k, r.log.tau, j) - r.log.at(k - 1, r.log.tau, j));
+      worst = std::max(worst, step / (m.limits[j].taud_max * period));
+    }
+  EXPECT_LE(worst, 1.0 + 1e-9);
   double e_max = 0;
   for (int k = r.row(t0); k < r.log.rows(); ++k) e_max = std::max(e_max, r.positionError(k));
+  std::printf("long dropout (builtin): torque steps after the hold at most %.3f of the rate limit\n", worst);
   std::printf("long dropout (builtin): %ld stale cycles, base %.3f -> %.4f m/s in the hold, largest error after %.4f m\n",
               r.result.stale_sensor_cycles, v_hold, r.baseSpeed(r.row(t0 + d - 1e-3)), e_max);
 }
@@ -291,3 +304,24 @@ controller:
 
 }  // namespace
 }  // namespace omniwbc
+
+namespace omniwbc::test {
+namespace {
+
+// Faults the engine cannot carry are refused when the simulator is made, not
+// ignored (review: base_command_loss did nothing on a torque-driven base).
+TEST(sim_FaultsBuiltin, ABaseCommandLossOnABaseWithoutAVelocityLoopIsRefused) {
+  const Scenario s = faultScenarioLoaded(
+      faultScenario("  - {kind: base_command_loss, start: 1.0, duration: 0.5}\n", 3.0, "plant: {base_drive: torque}\n"));
+  try {
+    Simulator sim(s);
+    FAIL() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("velocity-driven base"), std::string::npos) << e.what();
+  }
+  // The same fault on the velocity-driven default base is accepted.
+  EXPECT_NO_THROW(Simulator(faultScenarioLoaded(faultScenario("  - {kind: base_command_loss, start: 1.0, duration: 0.5}\n"))));
+}
+
+}  // namespace
+}  // namespace omniwbc::test

@@ -88,6 +88,9 @@ class Controller {
 
   /// Restarts the admittance integrators from a measured state (nv each).
   void reset(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
+  /// reset(q, qd) after a hold (holdSafe): the torque-rate limit goes on from the
+  /// hold's last torque, so the first command after it does not jump.
+  void resume(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   /// Run-time changes; InvalidSize / NonFinite leave the old values.
   Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
   Status setStiffness(const Mat6& K) noexcept;

@@ -43,6 +43,7 @@ class Sensor {
   Eigen::VectorXd q_out_, qd_out_, tau_out_;
   std::vector<FaultEvent> faults_;
   double dt_, age_ = 0, base_age_ = 0;
+  long age_steps_ = 0, base_age_steps_ = 0;
   SweepRandom rng_;  // the library's own generator: the same noise with every standard library
 };
 
