@@ -5,6 +5,7 @@
 
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/dynamics/rigid_body_dynamics.hpp"
+#include "omniwbc/kinematics/mecanum.hpp"
 
 namespace omniwbc {
 
@@ -62,10 +63,7 @@ Status Plant::step(const Eigen::Ref<const Eigen::VectorXd>& tau, const Eigen::Ve
   if (!(base_command_age > cfg_.base_command_timeout)) {
     v_watchdog_ = v_in;
   } else if (nb == 3) {
-    const double c = std::cos(q_[2]), s = std::sin(q_[2]);
-    const Eigen::Vector3d twist(c * v_watchdog_[0] + s * v_watchdog_[1], -s * v_watchdog_[0] + c * v_watchdog_[1],
-                                v_watchdog_[2]);
-    v_watchdog_ *= baseStopFactor(twist, cfg_.base_stop_deceleration, cfg_.dt);
+    v_watchdog_ *= baseStopFactor(bodyTwistFromBaseRates(q_[2], v_watchdog_), cfg_.base_stop_deceleration, cfg_.dt);
   }
   const Eigen::Vector3d& v_cmd = v_watchdog_;
   tau_applied_ = tau;

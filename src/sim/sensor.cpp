@@ -10,7 +10,7 @@ Sensor::Sensor(const SensorModel& model, int nv, double dt, int n_base, std::vec
       q_meas_(Eigen::VectorXd::Zero(nv)), qd_meas_(Eigen::VectorXd::Zero(nv)), q_prev_(Eigen::VectorXd::Zero(nv)),
       q_held_(Eigen::VectorXd::Zero(nv)), qd_held_(Eigen::VectorXd::Zero(nv)), q_out_(Eigen::VectorXd::Zero(nv)),
       qd_out_(Eigen::VectorXd::Zero(nv)), tau_out_(Eigen::VectorXd::Zero(nv)), faults_(std::move(faults)), dt_(dt),
-      rng_(model.seed) {}
+      stale_steps_(static_cast<long>(std::floor(model.stale_timeout / dt + 1e-6))), rng_(model.seed) {}
 
 void Sensor::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   for (auto& v : q_line_) v = q;
@@ -19,7 +19,6 @@ void Sensor::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   q_meas_ = q_held_ = q_out_ = q;
   qd_meas_ = qd_held_ = qd_out_ = qd;
   q_prev_ = q;
-  age_ = base_age_ = 0;
   age_steps_ = base_age_steps_ = 0;
 }
 
@@ -69,8 +68,6 @@ void Sensor::measure(const Eigen::VectorXd& q, const Eigen::VectorXd& qd, double
   // Whole steps, so a hold of N steps is N dt (no accumulated rounding).
   age_steps_ = hold_q || hold_qd ? age_steps_ + 1 : 0;
   base_age_steps_ = hold_q || hold_qd || hold_base ? base_age_steps_ + 1 : 0;
-  age_ = static_cast<double>(age_steps_) * dt_;
-  base_age_ = static_cast<double>(base_age_steps_) * dt_;
   q_out_ = q_held_;
   qd_out_ = qd_held_;
   // Spikes: added for one plant step at start and then every period while active.

@@ -83,9 +83,4 @@ void SimLog::appendLast(const double* row) {
   values.insert(values.end(), row, row + width);
 }
 
-double* SimLog::addRow() {
-  values.resize(values.size() + static_cast<std::size_t>(width), 0.0);
-  return &values[values.size() - static_cast<std::size_t>(width)];
-}
-
 }  // namespace omniwbc

@@ -374,16 +374,15 @@ SimResult Simulator::run(const std::function<void(double)>& progress, bool recor
         // The Safe Motion Unit's protective stop: base command 0, the arm damped
         // to rest against gravity, the path clock held (restarted from the state after).
         // With stale measurements, no damping against a velocity the arm may no longer have.
-        if (sensor_.age() > scenario_.sensors.stale_timeout + 1e-9) controller_.holdSafe("safety: protective stop");
+        if (sensor_.stale()) controller_.holdSafe("safety: protective stop");
         else controller_.holdSafe("safety: protective stop", sensor_.q(), sensor_.qd());
         clock_.clampRate(0.0);
         protective_stop_ = true;
         ++res.safety_stop_cycles;
-      } else if (const double limit = scenario_.sensors.stale_timeout + 1e-9; sensor_.baseAge() > limit) {
-        // (limit: a hold of exactly stale_timeout is ridden through)
+      } else if (sensor_.baseStale()) {
         // Stale measurements (docs/reliability.md, "Faults in the loop"): the safe
         // output until they are fresh; with a fresh arm (a frozen odometry) the arm is damped to rest.
-        if (sensor_.age() > limit) controller_.holdSafe("sensors: stale joint state");
+        if (sensor_.stale()) controller_.holdSafe("sensors: stale joint state");
         else controller_.holdSafe("sensors: stale odometry", sensor_.q(), sensor_.qd());
         stale_hold_ = true;
         ++res.stale_sensor_cycles;

@@ -302,12 +302,6 @@ controller:
               low.result.max_residual_ratio, 4 / th, high.result.collision_time - 0.5, std::log(16 / (16 - th)) / gain);
 }
 
-}  // namespace
-}  // namespace omniwbc
-
-namespace omniwbc::test {
-namespace {
-
 // Faults the engine cannot carry are refused when the simulator is made, not
 // ignored (review: base_command_loss did nothing on a torque-driven base).
 TEST(sim_FaultsBuiltin, ABaseCommandLossOnABaseWithoutAVelocityLoopIsRefused) {
@@ -324,4 +318,4 @@ TEST(sim_FaultsBuiltin, ABaseCommandLossOnABaseWithoutAVelocityLoopIsRefused) {
 }
 
 }  // namespace
-}  // namespace omniwbc::test
+}  // namespace omniwbc

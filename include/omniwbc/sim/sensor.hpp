@@ -26,9 +26,13 @@ class Sensor {
   const Eigen::VectorXd& q() const { return q_out_; }
   const Eigen::VectorXd& qd() const { return qd_out_; }
   /// s since the joint state (every coordinate) was last fresh: 0 unless a dropout holds it.
-  double age() const { return age_; }
+  double age() const { return static_cast<double>(age_steps_) * dt_; }
   /// s since the base's coordinates were last fresh (a dropout or a frozen odometry).
-  double baseAge() const { return base_age_; }
+  double baseAge() const { return static_cast<double>(base_age_steps_) * dt_; }
+  /// Older than SensorModel::stale_timeout, counted in whole plant steps (a
+  /// hold of exactly the timeout is not stale): the joint state, the base's coordinates.
+  bool stale() const { return age_steps_ > stale_steps_; }
+  bool baseStale() const { return base_age_steps_ > stale_steps_; }
   /// The joint torques a torque sensor reports at time t: `applied` plus the
   /// active torque biases (no allocation; the reference lives until the next call).
   const Eigen::VectorXd& torque(const Eigen::VectorXd& applied, double t);
@@ -42,7 +46,8 @@ class Sensor {
   Eigen::VectorXd q_held_, qd_held_;  // what is published before spikes (held entries keep their value)
   Eigen::VectorXd q_out_, qd_out_, tau_out_;
   std::vector<FaultEvent> faults_;
-  double dt_, age_ = 0, base_age_ = 0;
+  double dt_;
+  long stale_steps_;  // the plant steps of stale_timeout
   long age_steps_ = 0, base_age_steps_ = 0;
   SweepRandom rng_;  // the library's own generator: the same noise with every standard library
 };

@@ -78,7 +78,6 @@ struct SimLog {
   void layout(const std::vector<std::string>& joint_names, int n_wheels, const std::vector<std::string>& poi_names = {},
               bool collision_columns = false);
   int rows() const { return width == 0 ? 0 : static_cast<int>(values.size()) / width; }
-  double* addRow();
 
   /// The bound: at most max_rows + 1 rows are held (0: no bound); `stride` plant
   /// steps lie between two held rows (1 until the first thinning).
