@@ -1,6 +1,7 @@
 # The ROS 1 layer (docs/ros.md), built by omniwbc's own CMake from Debian's
 # ROS packages without a catkin workspace:
-#   - omniwbc_msgs: C++ headers (gencpp) and Python modules (genpy) of its messages;
+#   - omniwbc_msgs and spencer_tracking_msgs (SPENCER's two people-tracker
+#     messages): C++ headers (gencpp) and Python modules (genpy);
 #   - omniwbc_ros: the nodes, linked with omniwbc::core and omniwbc::io, at C++17
 #     (Debian's ROS message headers do not compile as C++20);
 #   - both laid out as ROS packages under build/ros/share, so that
@@ -11,43 +12,53 @@ pkg_check_modules(ROSCPP REQUIRED IMPORTED_TARGET roscpp tf2_ros dynamic_reconfi
 
 set(OMNIWBC_ROS_SHARE ${PROJECT_BINARY_DIR}/ros/share)
 set(OMNIWBC_ROS_PY ${PROJECT_BINARY_DIR}/ros/python)
-set(MSG_PKG_DIR ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_msgs)
 set(MSG_INCLUDE ${PROJECT_BINARY_DIR}/ros/include)
 set(ROS_PY /usr/bin/python3)
-set(MSG_SEARCH -Iomniwbc_msgs:${MSG_PKG_DIR}/msg -Istd_msgs:/usr/share/std_msgs/msg
-               -Igeometry_msgs:/usr/share/geometry_msgs/msg)
+set(MSG_SEARCH -Iomniwbc_msgs:${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_msgs/msg
+               -Ispencer_tracking_msgs:${CMAKE_CURRENT_SOURCE_DIR}/spencer_tracking_msgs/msg
+               -Istd_msgs:/usr/share/std_msgs/msg -Igeometry_msgs:/usr/share/geometry_msgs/msg)
 
-# Messages: C++ headers (gencpp, one command per definition) and Python
-# modules (genpy: every definition, then each package's __init__ once, in one
-# command so a parallel build cannot write an __init__ that misses a module).
-set(msg_headers "")
-set(msg_py "")
-set(py_commands "")
-foreach(kind msg srv)
-  file(GLOB defs ${MSG_PKG_DIR}/${kind}/*.${kind})
-  if(kind STREQUAL "msg")
-    set(gen /usr/lib/genpy/genmsg_py.py)
-  else()
-    set(gen /usr/lib/genpy/gensrv_py.py)
-  endif()
-  foreach(def ${defs})
-    get_filename_component(name ${def} NAME_WE)
-    set(h ${MSG_INCLUDE}/omniwbc_msgs/${name}.h)
-    add_custom_command(OUTPUT ${h}
-      COMMAND ${ROS_PY} /usr/lib/gencpp/gen_cpp.py ${def} ${MSG_SEARCH} -p omniwbc_msgs
-              -o ${MSG_INCLUDE}/omniwbc_msgs -e /usr/share/gencpp
-      DEPENDS ${def} VERBATIM)
-    list(APPEND msg_headers ${h})
-    list(APPEND msg_py ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/_${name}.py)
-    list(APPEND py_commands COMMAND ${ROS_PY} ${gen} ${def} ${MSG_SEARCH} -p omniwbc_msgs
-                            -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind})
-    list(APPEND all_defs ${def})
+# A package's messages: C++ headers (gencpp, one command per definition) and
+# Python modules (genpy: every definition, then each kind's __init__ once, in
+# one command so a parallel build cannot write an __init__ that misses a
+# module). Appends the outputs to msg_outputs.
+function(omniwbc_ros_messages pkg)
+  set(dir ${CMAKE_CURRENT_SOURCE_DIR}/${pkg})
+  set(outputs "")
+  set(py_outputs "")
+  set(py_commands "")
+  set(defs_all "")
+  foreach(kind msg srv)
+    file(GLOB defs ${dir}/${kind}/*.${kind})
+    if(NOT defs)
+      continue()
+    endif()
+    if(kind STREQUAL "msg")
+      set(gen /usr/lib/genpy/genmsg_py.py)
+    else()
+      set(gen /usr/lib/genpy/gensrv_py.py)
+    endif()
+    foreach(def ${defs})
+      get_filename_component(name ${def} NAME_WE)
+      set(h ${MSG_INCLUDE}/${pkg}/${name}.h)
+      add_custom_command(OUTPUT ${h}
+        COMMAND ${ROS_PY} /usr/lib/gencpp/gen_cpp.py ${def} ${MSG_SEARCH} -p ${pkg} -o ${MSG_INCLUDE}/${pkg} -e /usr/share/gencpp
+        DEPENDS ${def} VERBATIM)
+      list(APPEND outputs ${h})
+      list(APPEND py_outputs ${OMNIWBC_ROS_PY}/${pkg}/${kind}/_${name}.py)
+      list(APPEND py_commands COMMAND ${ROS_PY} ${gen} ${def} ${MSG_SEARCH} -p ${pkg} -o ${OMNIWBC_ROS_PY}/${pkg}/${kind})
+      list(APPEND defs_all ${def})
+    endforeach()
+    list(APPEND py_outputs ${OMNIWBC_ROS_PY}/${pkg}/${kind}/__init__.py)
+    list(APPEND py_commands COMMAND ${ROS_PY} ${gen} --initpy -p ${pkg} -o ${OMNIWBC_ROS_PY}/${pkg}/${kind})
   endforeach()
-  list(APPEND msg_py_init ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind}/__init__.py)
-  set(init_${kind} COMMAND ${ROS_PY} ${gen} --initpy -p omniwbc_msgs -o ${OMNIWBC_ROS_PY}/omniwbc_msgs/${kind})
-endforeach()
-add_custom_command(OUTPUT ${msg_py} ${msg_py_init} ${py_commands} ${init_msg} ${init_srv} DEPENDS ${all_defs} VERBATIM)
-file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_msgs/__init__.py "")
+  add_custom_command(OUTPUT ${py_outputs} ${py_commands} DEPENDS ${defs_all} VERBATIM)
+  file(WRITE ${OMNIWBC_ROS_PY}/${pkg}/__init__.py "")
+  set(msg_outputs ${msg_outputs} ${outputs} ${py_outputs} PARENT_SCOPE)
+endfunction()
+set(msg_outputs "")
+omniwbc_ros_messages(omniwbc_msgs)
+omniwbc_ros_messages(spencer_tracking_msgs)  # SPENCER's definitions (docs/ros.md, omniwbc_safety)
 
 # dynamic_reconfigure: the .cfg is its own generator (a Python script) that
 # writes the C++ header and the Python description.
@@ -58,7 +69,7 @@ add_custom_command(OUTPUT ${cfg_header} ${OMNIWBC_ROS_PY}/omniwbc_ros/cfg/Impeda
           ${MSG_INCLUDE}/omniwbc_ros ${OMNIWBC_ROS_PY}/omniwbc_ros
   DEPENDS ${cfg} VERBATIM)
 file(WRITE ${OMNIWBC_ROS_PY}/omniwbc_ros/__init__.py "")
-add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_headers} ${msg_py} ${msg_py_init} ${cfg_header})
+add_custom_target(omniwbc_msgs ALL DEPENDS ${msg_outputs} ${cfg_header})
 
 # The nodes.
 function(omniwbc_ros_node name)
@@ -71,7 +82,7 @@ function(omniwbc_ros_node name)
   target_compile_options(${name} PRIVATE -Wall -Wextra)
 endfunction()
 omniwbc_ros_node(omniwbc_controller omniwbc_ros/src/controller_node.cpp omniwbc_ros/src/controller_adapter.cpp
-                 omniwbc_ros/src/ros_conversions.cpp)
+                 omniwbc_ros/src/controller_outputs.cpp omniwbc_ros/src/ros_conversions.cpp)
 omniwbc_ros_node(omniwbc_sim omniwbc_ros/src/sim_node.cpp omniwbc_ros/src/sim_engine.cpp omniwbc_ros/src/ros_conversions.cpp)
 if(TARGET omniwbc_mujoco)  # ~engine mujoco (OMNIWBC_HAS_MUJOCO comes with the target)
   target_link_libraries(omniwbc_sim PRIVATE omniwbc_mujoco)
@@ -88,7 +99,7 @@ add_dependencies(omniwbc_ros_cli omniwbc_cli)
 
 # The packages as ROS finds them: package.xml, launch and test files, the
 # nodes in bin/, and the Python messages on PYTHONPATH (setup.sh).
-foreach(pkg omniwbc_msgs omniwbc_ros)
+foreach(pkg omniwbc_msgs spencer_tracking_msgs omniwbc_ros)
   configure_file(${pkg}/package.xml ${OMNIWBC_ROS_SHARE}/${pkg}/package.xml COPYONLY)
 endforeach()
 foreach(dir launch test rviz scripts)
@@ -103,7 +114,8 @@ if(OMNIWBC_BUILD_TESTS)
   # The controller node's cycle without a master: allocation-free, bad input refused.
   find_package(GTest REQUIRED)
   add_executable(test_controller_adapter omniwbc_ros/test/test_controller_adapter.cpp
-    omniwbc_ros/src/controller_adapter.cpp omniwbc_ros/src/ros_conversions.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+    omniwbc_ros/src/controller_adapter.cpp omniwbc_ros/src/controller_outputs.cpp omniwbc_ros/src/ros_conversions.cpp
+    ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
   add_dependencies(test_controller_adapter omniwbc_msgs)
   set_target_properties(test_controller_adapter PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON CXX_EXTENSIONS OFF)
   target_include_directories(test_controller_adapter PRIVATE ${MSG_INCLUDE} ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/src

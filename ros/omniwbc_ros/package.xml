@@ -18,6 +18,7 @@
   <depend>visualization_msgs</depend>
   <depend>diagnostic_msgs</depend>
   <depend>omniwbc_msgs</depend>
+  <depend>spencer_tracking_msgs</depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rviz</exec_depend>

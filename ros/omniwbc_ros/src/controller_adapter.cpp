@@ -56,35 +56,83 @@ std::string ControllerAdapter::equilibrium(const geometry_msgs::PoseStamped& p) 
   return trajectory(g);
 }
 
-std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g) {
-  const Vec3 pos = toVec3(g.pose.position);
-  const geometry_msgs::Quaternion& o = g.pose.orientation;
+namespace {
+
+/// Why a pose cannot be a goal; empty if it can.
+std::string badPose(const geometry_msgs::Pose& pose) {
+  const geometry_msgs::Quaternion& o = pose.orientation;
   const double n = std::sqrt(o.w * o.w + o.x * o.x + o.y * o.y + o.z * o.z);
-  if (!pos.allFinite() || !std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
+  if (!toVec3(pose.position).allFinite() || !std::isfinite(n) || std::abs(n - 1.0) > 1e-3)
     return cat("a non-finite position or an orientation that is not a unit quaternion (norm ", n, ")");
+  return {};
+}
+
+}  // namespace
+
+std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g) {
+  if (std::string why = badPose(g.pose); !why.empty()) return why;
   if (!(std::isfinite(g.duration) && g.duration >= 0)) return cat("duration ", g.duration, " is not >= 0");
   if (!g.law.empty() && g.law != "trapezoid" && g.law != "quintic")
     return "law '" + g.law + "' is not one of: trapezoid, quintic";
   if (!started_) return "no robot state yet";
   PoseTrajectorySpec spec;
-  spec.p1 = pos;
-  spec.q1 = toQuaternion(o);
+  spec.p1 = toVec3(g.pose.position);
+  spec.q1 = toQuaternion(g.pose.orientation);
   spec.duration = g.duration;
   spec.law = g.law == "quintic" ? TimeLaw::Quintic : TimeLaw::Trapezoid;
   spec.limits = params_.limits;
   spec.duration_policy = params_.duration_policy;
-  return startPath(spec);
+  return startLegs({spec});
 }
 
-std::string ControllerAdapter::startPath(PoseTrajectorySpec spec) {
-  // From where the set point is now, under the path limits.
-  spec.p0 = desired_.p;
-  spec.q0 = desired_.q;
-  try {
-    path_.emplace(spec);
-  } catch (const Error& e) {
-    return e.what();
+std::string ControllerAdapter::path(const nav_msgs::Path& p) {
+  if (p.poses.empty()) return "no poses";
+  if (p.poses.size() > kMaxPathPoses) return cat(p.poses.size(), " poses: at most ", kMaxPathPoses);
+  bool timed = false;
+  for (const geometry_msgs::PoseStamped& ps : p.poses) timed = timed || !ps.header.stamp.isZero();
+  std::vector<PoseTrajectorySpec> specs(p.poses.size());
+  ros::Time previous = p.header.stamp;
+  for (std::size_t i = 0; i < p.poses.size(); ++i) {
+    const geometry_msgs::PoseStamped& ps = p.poses[i];
+    if (std::string why = badPose(ps.pose); !why.empty()) return cat("pose ", i, ": ", why);
+    if (!ps.header.frame_id.empty() && ps.header.frame_id != p.header.frame_id)
+      return cat("pose ", i, ": frame '", ps.header.frame_id, "' is not the path's '", p.header.frame_id, "'");
+    PoseTrajectorySpec& spec = specs[i];
+    spec.p1 = toVec3(ps.pose.position);
+    spec.q1 = toQuaternion(ps.pose.orientation);
+    spec.limits = params_.limits;
+    if (timed) {
+      if (ps.header.stamp <= previous)
+        return cat("pose ", i, ": stamp ", ps.header.stamp.toSec(), " s is not after ", i == 0 ? "the path's " : "the last ",
+                   previous.toSec(), " s");
+      spec.duration = (ps.header.stamp - previous).toSec();
+      spec.duration_policy = params_.duration_policy;
+      previous = ps.header.stamp;
+    }
   }
+  if (!started_) return "no robot state yet";
+  return startLegs(std::move(specs));
+}
+
+std::string ControllerAdapter::startLegs(std::vector<PoseTrajectorySpec> specs) {
+  // From where the set point is now, each leg from the end of the last.
+  std::vector<PoseTrajectory> legs;
+  legs.reserve(specs.size());
+  Vec3 p = desired_.p;
+  Eigen::Quaterniond q = desired_.q;
+  for (std::size_t i = 0; i < specs.size(); ++i) {
+    specs[i].p0 = p;
+    specs[i].q0 = q;
+    try {
+      legs.emplace_back(specs[i]);
+    } catch (const Error& e) {
+      return specs.size() == 1 ? std::string(e.what()) : cat("pose ", i, ": ", e.what());
+    }
+    p = specs[i].p1;
+    q = specs[i].q1;
+  }
+  legs_ = std::move(legs);
+  leg_ = 0;
   clock_.reset(0.0, std::min({1.0, scaling_, limit_}));  // a person near: the new path starts slowed down too
   return {};
 }
@@ -157,7 +205,7 @@ std::string ControllerAdapter::setMode(Bodies mode) {
   if (s == Status::NotAvailable)
     return ctl_.blending() ? "a switch is still blending" : unavailable(mode);
   if (s != Status::Ok) return cat("refused: ", toString(s));
-  path_.reset();  // the new task frame holds where it is
+  leg_ = legs_.size();  // the new task frame holds where it is
   holdCurrentPose();
   return {};
 }
@@ -174,7 +222,7 @@ void ControllerAdapter::holdCurrentPose() noexcept {
 
 void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
   nominal_twist_.setZero();
-  if (!path_) {
+  if (!pathActive()) {
     nominal_base_rate_ = ctl_.active().baseReferenceRate(desired_);  // held: zero, or NaN without base_follows_task
     return;
   }
@@ -185,16 +233,18 @@ void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
     s = 0.0;
   clock_.step(dt, s);
   clock_.clampRate(limit_);  // within a threshold the limit is hard
-  desired_ = path_->at(clock_.apply(*path_));
-  const DesiredPose nominal = path_->at(path_->law(clock_.tau()));  // at rate 1: what the safety unit scales
+  const PoseTrajectory& leg = legs_[leg_];
+  desired_ = leg.at(clock_.apply(leg));
+  const DesiredPose nominal = leg.at(leg.law(clock_.tau()));  // at rate 1: what the safety unit scales
   nominal_twist_ << nominal.v, nominal.w;
   nominal_base_rate_ = ctl_.active().baseReferenceRate(nominal);  // what the safety unit scales, with the twist
-  if (clock_.tau() >= path_->duration()) {
-    desired_.v.setZero();
+  if (clock_.tau() >= leg.duration()) {
+    desired_.v.setZero();  // every leg ends at rest
     desired_.w.setZero();
     desired_.a.setZero();
     desired_.alpha.setZero();
-    path_.reset();
+    ++leg_;
+    if (pathActive()) clock_.reset(0.0, clock_.rate());  // the next leg at the clock rate in force
   }
 }
 
@@ -261,8 +311,8 @@ void ControllerAdapter::fillState(ros::Time stamp) noexcept {
   state_.fault = out.fault;
   state_.speed_scaling = scaling_;
   state_.speed_limit = limit_;
-  state_.time_rate = path_ ? clock_.rate() : 0.0;
-  state_.trajectory_active = path_.has_value();
+  state_.time_rate = pathActive() ? clock_.rate() : 0.0;
+  state_.trajectory_active = pathActive();
   state_.cycles = cycles_;
   state_.missed_cycles = missed_;
   state_.input_stamp = input_stamp_;

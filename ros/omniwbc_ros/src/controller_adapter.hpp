@@ -4,12 +4,13 @@
 // may throw); after start-up the inputs and cycle() do not allocate (tested with
 // the allocation counter, ros/omniwbc_ros/test/test_controller_adapter.cpp),
 // publishing is the node's.
-#include <optional>
 #include <string>
+#include <vector>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/Twist.h>
 #include <geometry_msgs/WrenchStamped.h>
+#include <nav_msgs/Path.h>
 #include <omniwbc_msgs/ControllerState.h>
 #include <omniwbc_msgs/TrajectoryGoal.h>
 #include <ros/time.h>
@@ -58,6 +59,13 @@ class ControllerAdapter {
   void odometry(const nav_msgs::Odometry& o) { (void)robot_.odometry(o); }
   std::string equilibrium(const geometry_msgs::PoseStamped& p);
   std::string trajectory(const omniwbc_msgs::TrajectoryGoal& g);
+  /// ~path: the poses in turn, each leg a PoseTrajectory (trapezoid) from rest
+  /// to rest. Stamps all zero: each leg in the shortest time ~path_*_max allow;
+  /// otherwise pose i is reached at its stamp, counted from the path's header
+  /// stamp (strictly increasing; ~duration_policy applies to each leg). At most
+  /// kMaxPathPoses poses; the whole path is refused if one pose is, naming it.
+  std::string path(const nav_msgs::Path& p);
+  static constexpr std::size_t kMaxPathPoses = 1000;
   void speedScaling(double s, ros::WallTime now) noexcept;
   void speedLimit(double s) noexcept;
   std::string externalWrench(const geometry_msgs::WrenchStamped& w, ros::WallTime now);
@@ -87,7 +95,9 @@ class ControllerAdapter {
   void setCycleTime(double seconds) noexcept { cycle_time_ = seconds; }
 
  private:
-  std::string startPath(PoseTrajectorySpec spec);
+  /// The legs in turn from the set point in force; each spec's p0/q0 is set here.
+  std::string startLegs(std::vector<PoseTrajectorySpec> specs);
+  bool pathActive() const noexcept { return leg_ < legs_.size(); }
   std::string unavailable(Bodies mode) const;
   void holdCurrentPose() noexcept;
   void advanceSetPoint(double dt, ros::WallTime now) noexcept;
@@ -113,7 +123,8 @@ class ControllerAdapter {
   Vec6 nominal_twist_ = Vec6::Zero();
   Eigen::Vector3d nominal_base_rate_ = Eigen::Vector3d::Zero();
   Data gravity_;  // g(q) for subtract_gravity
-  std::optional<PoseTrajectory> path_;
+  std::vector<PoseTrajectory> legs_;  // the path being run: legs_[leg_] now
+  std::size_t leg_ = 0;
   TimeScaling clock_;
   std_msgs::Float64MultiArray effort_, wheels_;
   geometry_msgs::Twist cmd_vel_;

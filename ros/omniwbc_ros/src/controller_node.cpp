@@ -7,7 +7,7 @@
 // in:  joint_states (sensor_msgs/JointState, arm joints by name), odom
 //      (nav_msgs/Odometry: x, y, yaw and the base twist in V), ~equilibrium_pose
 //      (geometry_msgs/PoseStamped), ~trajectory (omniwbc_msgs/TrajectoryGoal: a goal
-//      with a duration and a time law), ~speed_scaling and ~speed_limit
+//      with a duration and a time law), ~path (nav_msgs/Path: the poses in turn), ~speed_scaling and ~speed_limit
 //      (std_msgs/Float64, from the safety node), ~external_wrench (WrenchStamped)
 // out: ~arm_effort_command (std_msgs/Float64MultiArray, ros_control's
 //      JointGroupEffortController convention), ~cmd_vel (geometry_msgs/Twist in V),
@@ -38,6 +38,7 @@
 #include <tf2_ros/transform_listener.h>
 
 #include "controller_adapter.hpp"
+#include "controller_outputs.hpp"
 #include "omniwbc/core/error.hpp"
 
 namespace omniwbc::ros_adapter {
@@ -119,7 +120,12 @@ std::string realtimeScheduling(int priority) {
 class ControllerNode {
  public:
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : nh_(nh), pnh_(pnh), adapter_(scenarioOf(pnh), readParams(pnh)) {
+      : nh_(nh), pnh_(pnh), adapter_(scenarioOf(pnh), readParams(pnh)),
+        effort_pub_(pnh_.advertise<std_msgs::Float64MultiArray>("arm_effort_command", 1)),
+        cmd_vel_pub_(pnh_.advertise<geometry_msgs::Twist>("cmd_vel", 1)),
+        wheel_pub_(pnh_.advertise<std_msgs::Float64MultiArray>("wheel_speeds", 1)),
+        state_pub_(pnh_.advertise<omniwbc_msgs::ControllerState>("state", 10)),
+        outputs_(adapter_, sinks()) {
     const ControllerParams& p = adapter_.params();
     std::string trigger = "timer";
     pnh_.param<std::string>("trigger", trigger, trigger);
@@ -130,13 +136,10 @@ class ControllerNode {
     odom_sub_ = nh_.subscribe("odom", 10, &ControllerNode::odometry, this, ros::TransportHints().tcpNoDelay());
     goal_sub_ = pnh_.subscribe("equilibrium_pose", 1, &ControllerNode::equilibrium, this);
     traj_sub_ = pnh_.subscribe("trajectory", 1, &ControllerNode::trajectory, this);
+    path_sub_ = pnh_.subscribe("path", 1, &ControllerNode::path, this);
     scale_sub_ = pnh_.subscribe("speed_scaling", 1, &ControllerNode::speedScaling, this);
     limit_sub_ = pnh_.subscribe("speed_limit", 1, &ControllerNode::speedLimit, this);
     wrench_sub_ = pnh_.subscribe("external_wrench", 1, &ControllerNode::externalWrench, this);
-    effort_pub_ = pnh_.advertise<std_msgs::Float64MultiArray>("arm_effort_command", 1);
-    cmd_vel_pub_ = pnh_.advertise<geometry_msgs::Twist>("cmd_vel", 1);
-    wheel_pub_ = pnh_.advertise<std_msgs::Float64MultiArray>("wheel_speeds", 1);
-    state_pub_ = pnh_.advertise<omniwbc_msgs::ControllerState>("state", 10);
     diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
     stiffness_srv_ = pnh_.advertiseService("set_stiffness", &ControllerNode::setStiffness, this);
     // The server starts from the parameters (franka's names, as launch files set
@@ -153,11 +156,24 @@ class ControllerNode {
     retry_timer_ = nh_.createWallTimer(ros::WallDuration(0.05), [this](const ros::WallTimerEvent&) { retryPending(); });
     int priority = 0;
     pnh_.param("realtime_priority", priority, priority);
+    const std::string scheduling = realtimeScheduling(priority);
+    outputs_.start();  // after the scheduling: the publish thread runs at normal priority
     ROS_INFO("omniwbc_controller: mode %s, %.0f Hz (%s), state timeout %.3f s%s", modeName(adapter_.controller().mode()),
-             p.rate, trigger.c_str(), p.state_timeout, realtimeScheduling(priority).c_str());
+             p.rate, trigger.c_str(), p.state_timeout, scheduling.c_str());
   }
+  ~ControllerNode() { outputs_.stop(); }  // before the publishers go
 
  private:
+  OutputSinks sinks() {
+    OutputSinks s;
+    s.effort = [this](const std_msgs::Float64MultiArray& m) { effort_pub_.publish(m); };
+    s.cmd_vel = [this](const geometry_msgs::Twist& m) { cmd_vel_pub_.publish(m); };
+    s.wheel_speeds = [this](const std_msgs::Float64MultiArray& m) { wheel_pub_.publish(m); };
+    s.state = [this](const omniwbc_msgs::ControllerState& m) { state_pub_.publish(m); };
+    s.desired_tf = [this](const geometry_msgs::TransformStamped& t) { tf_.sendTransform(t); };
+    return s;
+  }
+
   void jointStates(const sensor_msgs::JointState& js) {
     const ros::WallTime received = ros::WallTime::now();
     adapter_.jointStates(js);
@@ -173,33 +189,63 @@ class ControllerNode {
   }
   void trajectory(const omniwbc_msgs::TrajectoryGoal& g) { goal(g, "trajectory"); }
 
+  void path(const nav_msgs::Path& p) {
+    pending_goal_.reset();
+    if (inWorld(p.header)) {
+      pending_path_.reset();
+      report("path", adapter_.path(p));
+      return;
+    }
+    pending_path_ = p;
+    waitForTransform("path");
+  }
+
   /// A goal in S is taken at once. In another frame it goes through TF: the
   /// listener starts with the first such goal (it costs a thread and every /tf
   /// message), and a goal whose transform is not known yet is retried for 1 s.
   void goal(const omniwbc_msgs::TrajectoryGoal& g, const char* topic) {
-    const std::string& world = adapter_.params().world_frame;
-    if (g.header.frame_id.empty() || g.header.frame_id == world) {
-      pending_.reset();
+    pending_path_.reset();
+    if (inWorld(g.header)) {
+      pending_goal_.reset();
       report(topic, adapter_.trajectory(g));
       return;
     }
+    pending_goal_ = g;
+    waitForTransform(topic);
+  }
+
+  bool inWorld(const std_msgs::Header& h) const {
+    return h.frame_id.empty() || h.frame_id == adapter_.params().world_frame;
+  }
+  void waitForTransform(const char* topic) {
     if (!tf_listener_) tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_);
-    pending_ = g;
     pending_topic_ = topic;
     pending_since_ = ros::WallTime::now();
     retryPending();
   }
 
   void retryPending() {
-    if (!pending_) return;
-    omniwbc_msgs::TrajectoryGoal w = *pending_;
+    if (!pending_goal_ && !pending_path_) return;
+    const std::string& world = adapter_.params().world_frame;
     std::string why;
-    if (toWorld(tf_buffer_, adapter_.params().world_frame, w.header, w.pose, why)) {
-      pending_.reset();
-      report(pending_topic_, adapter_.trajectory(w));
-    } else if ((ros::WallTime::now() - pending_since_).toSec() > 1.0) {
-      pending_.reset();
-      report(pending_topic_, why);
+    bool ok = true;
+    if (pending_goal_) {
+      omniwbc_msgs::TrajectoryGoal w = *pending_goal_;
+      ok = toWorld(tf_buffer_, world, w.header, w.pose, why);
+      if (ok) report(pending_topic_, adapter_.trajectory(w));
+    } else {
+      nav_msgs::Path w = *pending_path_;
+      for (std::size_t i = 0; ok && i < w.poses.size(); ++i) {
+        ok = toWorld(tf_buffer_, world, w.header, w.poses[i].pose, why);
+        w.poses[i].header.frame_id.clear();  // now in S, as the path
+      }
+      w.header.frame_id = world;
+      if (ok) report(pending_topic_, adapter_.path(w));
+    }
+    if (ok || (ros::WallTime::now() - pending_since_).toSec() > 1.0) {
+      if (!ok) report(pending_topic_, why);
+      pending_goal_.reset();
+      pending_path_.reset();
     }
   }
 
@@ -270,25 +316,16 @@ class ControllerNode {
     cycle(ros::WallTime::now());
   }
 
+  /// The 1 kHz path: the cycle, then its messages handed to the publish thread
+  /// (ControllerOutputs): nothing here allocates.
   void cycle(ros::WallTime start) {
     last_cycle_ = start;
     if (!adapter_.cycle(start)) return;  // before the robot's first state
-    effort_pub_.publish(adapter_.effort());
-    cmd_vel_pub_.publish(adapter_.cmdVel());
-    wheel_pub_.publish(adapter_.wheelSpeeds());
+    outputs_.commands(adapter_);
     adapter_.setCycleTime((ros::WallTime::now() - start).toSec());
     if (!adapter_.stateDue()) return;
     adapter_.fillState(ros::Time::now());
-    state_pub_.publish(adapter_.state());
-    // tf2 refuses a second transform with the same stamp: with use_sim_time the
-    // clock can stand still for a few cycles when the simulator runs slow.
-    if (adapter_.state().header.stamp <= last_tf_stamp_) return;
-    last_tf_stamp_ = adapter_.state().header.stamp;
-    geometry_msgs::TransformStamped t;
-    t.header = adapter_.state().header;
-    t.child_frame_id = "omniwbc_desired";
-    t.transform = adapter_.desiredTransform();
-    tf_.sendTransform(t);
+    outputs_.state(adapter_);
   }
 
   /// /diagnostics at 1 Hz: OK, WARN (a limit clipped, the safe output after bad
@@ -322,6 +359,7 @@ class ControllerNode {
     kv("fault", s.fault);
     kv("cycles", std::to_string(s.cycles));
     kv("missed cycles", std::to_string(s.missed_cycles));
+    kv("messages overwritten before publishing", std::to_string(outputs_.overwritten()));
     kv("speed scaling", std::to_string(s.speed_scaling));
     a.status.push_back(d);
     diag_pub_.publish(a);
@@ -335,18 +373,20 @@ class ControllerNode {
   bool have_gains_ = false;
   bool on_joint_states_ = false;
   double period_ = 1e-3;
-  ros::Subscriber js_sub_, odom_sub_, goal_sub_, traj_sub_, scale_sub_, limit_sub_, wrench_sub_;
-  ros::Publisher effort_pub_, cmd_vel_pub_, wheel_pub_, state_pub_, diag_pub_;
+  ros::Subscriber js_sub_, odom_sub_, goal_sub_, traj_sub_, path_sub_, scale_sub_, limit_sub_, wrench_sub_;
+  ros::Publisher effort_pub_, cmd_vel_pub_, wheel_pub_, state_pub_;
+  ControllerOutputs outputs_;
+  ros::Publisher diag_pub_;
   ros::ServiceServer stiffness_srv_;
   ros::SteadyTimer timer_;
   ros::WallTimer diag_timer_, retry_timer_;
   tf2_ros::TransformBroadcaster tf_;
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  std::optional<omniwbc_msgs::TrajectoryGoal> pending_;
+  std::optional<omniwbc_msgs::TrajectoryGoal> pending_goal_;
+  std::optional<nav_msgs::Path> pending_path_;
   const char* pending_topic_ = "";
   ros::WallTime pending_since_;
-  ros::Time last_tf_stamp_;
   ros::WallTime last_cycle_;
 };
 

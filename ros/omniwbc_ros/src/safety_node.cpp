@@ -1,7 +1,8 @@
 // omniwbc_safety: the generalized Safe Motion Unit as a ROS 1 node (docs/ros.md),
 // the thesis' service made general: Algorithm 1 of omniwbc::SafeMotionUnit.
 // in:  joint_states, odom (the robot's state), ~persons (geometry_msgs/PoseArray
-//      in S), the controller's ~state (its nominal desired twist)
+//      in S) and ~tracked_persons (spencer_tracking_msgs/TrackedPersons in S, the
+//      SPENCER people tracker's output), the controller's ~state (its nominal desired twist)
 // out: ~speed_scaling (std_msgs/Float64, for the controller's time law),
 //      ~speed_limit (std_msgs/Float64, the hard cap while a person is within a
 //      POI's threshold), ~state (omniwbc_msgs/SafetyState: per POI the limits
@@ -18,6 +19,7 @@
 #include <nav_msgs/Odometry.h>
 #include <omniwbc_msgs/CheckSafety.h>
 #include <omniwbc_msgs/ControllerState.h>
+#include <spencer_tracking_msgs/TrackedPersons.h>
 #include <omniwbc_msgs/SafetyState.h>
 #include <ros/ros.h>
 #include <sensor_msgs/JointState.h>
@@ -66,6 +68,7 @@ class SafetyNode {
     js_sub_ = nh_.subscribe("joint_states", 10, &SafetyNode::jointStates, this);
     odom_sub_ = nh_.subscribe("odom", 10, &SafetyNode::odometry, this);
     persons_sub_ = pnh_.subscribe("persons", 1, &SafetyNode::persons, this);
+    tracked_sub_ = pnh_.subscribe("tracked_persons", 1, &SafetyNode::trackedPersons, this);
     state_sub_ = nh_.subscribe("controller_state", 1, &SafetyNode::controllerState, this);
     scaling_pub_ = pnh_.advertise<std_msgs::Float64>("speed_scaling", 1);
     limit_pub_ = pnh_.advertise<std_msgs::Float64>("speed_limit", 1);
@@ -81,20 +84,44 @@ class SafetyNode {
   void odometry(const nav_msgs::Odometry& o) { (void)robot_->odometry(o); }
 
   void persons(const geometry_msgs::PoseArray& p) {
-    if (!p.header.frame_id.empty() && p.header.frame_id != world_frame_) {
-      ROS_WARN_THROTTLE(1.0, "omniwbc_safety: persons in '%s' dropped: give them in '%s' (S)",
-                        p.header.frame_id.c_str(), world_frame_.c_str());
+    std::vector<Vec3> at;
+    for (const geometry_msgs::Pose& q : p.poses) at.push_back(toVec3(q.position));
+    takePersons(from_pose_array_, p.header, at, "persons");
+  }
+  /// SPENCER's tracker output, as the thesis used it: every track, occluded
+  /// ones too (a person the tracker lost sight of is still there).
+  void trackedPersons(const spencer_tracking_msgs::TrackedPersons& p) {
+    std::vector<Vec3> at;
+    for (const spencer_tracking_msgs::TrackedPerson& t : p.tracks) at.push_back(toVec3(t.pose.pose.position));
+    takePersons(from_tracker_, p.header, at, "tracked_persons");
+  }
+  struct PersonSource {
+    Eigen::Matrix3Xd at = Eigen::Matrix3Xd(3, 0);
+    ros::WallTime last;
+    bool fresh(double timeout) const { return !last.isZero() && (ros::WallTime::now() - last).toSec() <= timeout; }
+  };
+  void takePersons(PersonSource& source, const std_msgs::Header& h, const std::vector<Vec3>& at, const char* topic) {
+    if (!h.frame_id.empty() && h.frame_id != world_frame_) {
+      ROS_WARN_THROTTLE(1.0, "omniwbc_safety: %s in '%s' dropped: give them in '%s' (S)", topic, h.frame_id.c_str(),
+                        world_frame_.c_str());
       return;
     }
-    for (const geometry_msgs::Pose& q : p.poses)
-      if (!std::isfinite(q.position.x) || !std::isfinite(q.position.y) || !std::isfinite(q.position.z)) {
-        ROS_WARN_THROTTLE(1.0, "omniwbc_safety: persons with a non-finite position dropped");
+    for (std::size_t i = 0; i < at.size(); ++i)
+      if (!at[i].allFinite()) {
+        ROS_WARN_THROTTLE(1.0, "omniwbc_safety: %s dropped: person %zu has a non-finite position", topic, i);
         return;
       }
-    humans_.resize(3, static_cast<Eigen::Index>(p.poses.size()));
-    for (std::size_t i = 0; i < p.poses.size(); ++i)
-      humans_.col(static_cast<Eigen::Index>(i)) = toVec3(p.poses[i].position);
-    last_persons_ = ros::WallTime::now();
+    source.at.resize(3, static_cast<Eigen::Index>(at.size()));
+    for (std::size_t i = 0; i < at.size(); ++i) source.at.col(static_cast<Eigen::Index>(i)) = at[i];
+    source.last = ros::WallTime::now();
+  }
+  /// The people of every source heard from within ~persons_timeout.
+  Eigen::Matrix3Xd freshPersons() const {
+    const bool a = from_pose_array_.fresh(persons_timeout_), b = from_tracker_.fresh(persons_timeout_);
+    Eigen::Matrix3Xd all(3, (a ? from_pose_array_.at.cols() : 0) + (b ? from_tracker_.at.cols() : 0));
+    if (a) all.leftCols(from_pose_array_.at.cols()) = from_pose_array_.at;
+    if (b) all.rightCols(from_tracker_.at.cols()) = from_tracker_.at;
+    return all;
   }
 
   /// Every controller state: Algorithm 1 on its nominal twist; s (and the hard
@@ -114,8 +141,7 @@ class SafetyNode {
       request_.time_rate = s.time_rate;
       // The bodies the controller moves now (its mode can switch at run time).
       request_.moving = s.mode == "base" ? Bodies::Base : s.mode == "arm" ? Bodies::Arm : Bodies::Whole;
-      const bool fresh = (ros::WallTime::now() - last_persons_).toSec() <= persons_timeout_;
-      request_.humans = fresh ? humans_ : Eigen::Matrix3Xd(3, 0);
+      request_.humans = freshPersons();
       evaluated = unit_->evaluate(request_, response_) == Status::Ok;
       if (evaluated) {
         scaling.data = response_.scaling;
@@ -304,8 +330,7 @@ class SafetyNode {
   std::unique_ptr<SafeMotionUnit> unit_;
   SafetyRequest request_;
   SafetyResponse response_;
-  Eigen::Matrix3Xd humans_ = Eigen::Matrix3Xd(3, 0);
-  ros::WallTime last_persons_;
+  PersonSource from_pose_array_, from_tracker_;
   double persons_timeout_ = 1.0;
   std::optional<RobotStateInput> robot_;
   std::unique_ptr<Data> data_;
@@ -314,7 +339,7 @@ class SafetyNode {
   int markers_every_ = 10;
   long evaluations_ = 0;
   std::string world_frame_;
-  ros::Subscriber js_sub_, odom_sub_, persons_sub_, state_sub_;
+  ros::Subscriber js_sub_, odom_sub_, persons_sub_, tracked_sub_, state_sub_;
   ros::Publisher scaling_pub_, limit_pub_, state_pub_, markers_pub_;
   ros::ServiceServer check_srv_;
 };

@@ -15,13 +15,15 @@
 //      (std_srvs/SetBool: stop or restart the odometry, to test a watchdog)
 // The base follows cmd_vel as each engine takes it (the Plant's velocity loop
 // on the rates in S; MuJoCo's wheel servos on the wheel speeds of eq. 2.30)
-// and stops when no command came for ~command_timeout (the base controller's
-// own watchdog). An engine fault (divergence, a MuJoCo error or bad-state
+// and stops when no command came for the scenario's plant.base_command_timeout
+// (the base controller's own watchdog, the engine's: slowed to rest at
+// plant.base_stop_deceleration). An engine fault (divergence, a MuJoCo error or bad-state
 // warning) is logged with ROS_ERROR and stops the robot's outputs (the
 // controller's watchdog then holds the arm); /clock runs on. ~lockstep: each
 // step waits for a command sent after the last state (with the controller's
 // ~trigger joint_states, one control cycle per plant step, whatever the load).
 #include <cmath>
+#include <limits>
 
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
@@ -118,9 +120,13 @@ class SimNode {
   }
 
   void cmdVel(const geometry_msgs::Twist& t) {
-    twist_V_ = Eigen::Vector3d(t.linear.x, t.linear.y, t.angular.z);
-    if (!twist_V_.allFinite()) twist_V_.setZero();
-    last_cmd_ = ros::WallTime::now();
+    const Eigen::Vector3d v(t.linear.x, t.linear.y, t.angular.z);
+    if (!v.allFinite()) {  // not a command: the last one ages, and the watchdog stops the base
+      ROS_WARN_THROTTLE(1.0, "omniwbc_sim: cmd_vel with a non-finite entry dropped");
+      return;
+    }
+    twist_V_ = v;
+    last_cmd_time_ = time();
   }
 
   bool applyWrench(omniwbc_msgs::ApplyWrench::Request& req, omniwbc_msgs::ApplyWrench::Response& res) {
@@ -188,9 +194,10 @@ class SimNode {
     }
     waiting_ = fresh_command_ = false;
     // The base command in V: rates in S for the Plant's base loop, wheel
-    // speeds (eq. 2.30) for MuJoCo's wheel servos; zero after the timeout.
-    Eigen::Vector3d twist = Eigen::Vector3d::Zero();
-    if ((ros::WallTime::now() - last_cmd_).toSec() <= command_timeout_) twist = twist_V_;
+    // speeds (eq. 2.30) for MuJoCo's wheel servos. Its age in simulated time
+    // goes to the engine, whose base watchdog (plant.base_command_timeout)
+    // slows a stale command to rest at plant.base_stop_deceleration.
+    const Eigen::Vector3d& twist = twist_V_;
     const Eigen::Vector3d rates = baseRatesFromBodyTwist(engine.q()[2], twist);
     if (wheelSpeedsFromBodyTwist(m, twist, wheel_speeds_) != Status::Ok) wheel_speeds_.setZero();
     // The push: J^T F on the model's truth for the Plant, the wrench itself
@@ -203,7 +210,7 @@ class SimNode {
           wrenchTorques(m, *data_, push_.body, push_.point, push_.wrench, tau_ext_) != Status::Ok)
         tau_ext_.setZero();
     }
-    const EngineInput in{tau_, rates, wheel_speeds_, tau_ext_, &push_, n_push};
+    const EngineInput in{tau_, rates, wheel_speeds_, tau_ext_, &push_, n_push, time() - last_cmd_time_};
     const Status s = engine.step(in);
     ++steps_;
     checkWarnings();
@@ -304,7 +311,7 @@ class SimNode {
   Eigen::VectorXd tau_, tau_ext_, wheel_speeds_;
   std::vector<double> torques_;
   Eigen::Vector3d twist_V_ = Eigen::Vector3d::Zero();
-  ros::WallTime last_cmd_;
+  double last_cmd_time_ = -std::numeric_limits<double>::infinity();  // s of simulated time: none yet
   double command_timeout_ = 0.1;
   int odom_every_ = 1, tf_every_ = 10;
   AppliedWrench push_;

@@ -4,9 +4,15 @@
 // NaN; stale and bad inputs give the documented safe output, named.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <mutex>
+#include <thread>
+
+#include <spencer_tracking_msgs/TrackedPersons.h>
 
 #include "controller_adapter.hpp"
+#include "controller_outputs.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "support/alloc_counter.hpp"
 
@@ -163,6 +169,243 @@ TEST(ControllerAdapter, GoalWithADurationArrivesOnTime) {
     if (!b.state().trajectory_active) break;
   }
   EXPECT_GT(stretched * 1e-3, 15.0 / 8.0 / 0.5 - 0.01);  // the quintic's peak 15/(8T) m/s per m within 0.5 m/s
+}
+
+// ~path (nav_msgs/Path): the set point passes through every pose in turn, at
+// rest, each at its stamp (counted from the path's header stamp); the legs
+// change without allocating; an untimed path takes each leg's shortest time
+// within the limits; a bad pose refuses the whole path, naming the pose.
+TEST(ControllerAdapter, PathRunsThroughEveryPoseInTurnOnTime) {
+  Robot r;
+  ControllerAdapter a(r.sc, ControllerParams{});
+  a.jointStates(r.js);
+  a.odometry(r.odom);
+  ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+  a.fillState(ros::Time(0.0));
+  const geometry_msgs::Pose start = a.state().desired_pose;
+  nav_msgs::Path path;
+  path.header.stamp = ros::Time(10.0);
+  const double offsets[3][3] = {{0.1, 0, 0}, {0.1, 0.1, 0}, {0, 0.1, 0.05}};
+  for (int i = 0; i < 3; ++i) {
+    geometry_msgs::PoseStamped ps;
+    ps.header.stamp = ros::Time(12.0 + 2.0 * i);
+    ps.pose = start;
+    ps.pose.position.x += offsets[i][0];
+    ps.pose.position.y += offsets[i][1];
+    ps.pose.position.z += offsets[i][2];
+    path.poses.push_back(ps);
+  }
+  const Eigen::Quaterniond turned = toQuaternion(start.orientation) * Eigen::Quaterniond(Eigen::AngleAxisd(0.2, Vec3::UnitZ()));
+  path.poses[2].pose.orientation = toPose(Vec3::Zero(), turned).orientation;
+  ASSERT_EQ(a.path(path), "");
+  int reached[3] = {-1, -1, -1};
+  std::size_t allocations = 0;
+  int cycles = 0;
+  for (; cycles < 8000; ++cycles) {
+    test::AllocationScope scope;
+    a.jointStates(r.js);
+    a.odometry(r.odom);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(cycles * 1e-3));
+    allocations += scope.count();
+    const Vec3 d = toVec3(a.state().desired_pose.position);
+    for (int i = 0; i < 3; ++i)
+      if (reached[i] < 0 && (d - toVec3(path.poses[static_cast<std::size_t>(i)].pose.position)).norm() < 1e-9) {
+        reached[i] = cycles + 1;  // cycles run so far
+        double speed = 0;
+        for (double v : a.state().desired_twist) speed += v * v;
+        EXPECT_LT(std::sqrt(speed), 1e-3) << "pose " << i << " is passed at rest";
+      }
+    if (!a.state().trajectory_active) break;
+  }
+  EXPECT_EQ(allocations, 0u);
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(reached[i] * 1e-3, 2.0 * (i + 1), 3e-3) << "pose " << i;
+  EXPECT_LT(toQuaternion(a.state().desired_pose.orientation).angularDistance(turned), 1e-9);
+
+  // Untimed: each leg in its shortest time within ~path_*_max (0.5 m/s, 0.5 m/s^2; 0.5 rad/s, 0.5 rad/s^2).
+  for (auto& ps : path.poses) ps.header.stamp = ros::Time(0);
+  path.poses.resize(1);
+  path.poses[0].pose = start;  // back, 0.1 m away along y... from where the last path ended
+  ASSERT_EQ(a.path(path), "");
+  const double length = (toVec3(start.position) - toVec3(a.state().desired_pose.position)).norm();
+  const double angle = toQuaternion(start.orientation).angularDistance(turned);
+  // The time-optimal trapezoid (or triangle) of each motion under its (v, a) limits; the slower one times the leg.
+  auto fastest = [](double d, double v, double acc) { return d < v * v / acc ? 2 * std::sqrt(d / acc) : d / v + v / acc; };
+  const PathLimits lim;
+  const double shortest = std::max(fastest(length, lim.v_max, lim.a_max), fastest(angle, lim.w_max, lim.alpha_max));
+  int untimed = 0;
+  for (; untimed < 10000; ++untimed) {
+    a.jointStates(r.js);
+    a.odometry(r.odom);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(10.0 + untimed * 1e-3));
+    if (!a.state().trajectory_active) break;
+  }
+  EXPECT_NEAR((untimed + 1) * 1e-3, shortest, 2e-3);
+  EXPECT_LT((toVec3(a.state().desired_pose.position) - toVec3(start.position)).norm(), 1e-9);
+
+  // Refusals name the pose; nothing starts.
+  nav_msgs::Path bad = path;
+  bad.poses.clear();
+  EXPECT_EQ(a.path(bad), "no poses");
+  bad = path;
+  bad.header.stamp = ros::Time(5.0);
+  bad.poses.push_back(path.poses[0]);
+  bad.poses[0].header.stamp = ros::Time(6.0);
+  bad.poses[1].header.stamp = ros::Time(6.0);
+  EXPECT_NE(a.path(bad).find("pose 1: stamp 6 s is not after the last 6 s"), std::string::npos) << a.path(bad);
+  bad.poses[1].header.stamp = ros::Time(7.0);
+  bad.poses[1].pose.orientation.w += 0.5;
+  EXPECT_NE(a.path(bad).find("pose 1: a non-finite position or an orientation"), std::string::npos) << a.path(bad);
+  bad = path;
+  bad.poses[0].header.frame_id = "panda_link0";
+  EXPECT_NE(a.path(bad).find("pose 0: frame 'panda_link0'"), std::string::npos);
+  bad = path;
+  bad.poses.assign(ControllerAdapter::kMaxPathPoses + 1, path.poses[0]);
+  EXPECT_NE(a.path(bad).find("at most 1000"), std::string::npos);
+  bad = path;  // a leg too short for the limits: 1 m in 0.5 s
+  bad.header.stamp = ros::Time(1.0);
+  bad.poses[0].header.stamp = ros::Time(1.5);
+  bad.poses[0].pose.position.x += 1.0;
+  EXPECT_NE(a.path(bad).find("v_max"), std::string::npos) << a.path(bad);
+  a.cycle(ros::WallTime::now());
+  a.fillState(ros::Time(20.0));
+  EXPECT_FALSE(a.state().trajectory_active);
+}
+
+// ros/spencer_tracking_msgs re-creates SPENCER's two tracker messages: the
+// MD5 sums (over the field types and names) must be the ones SPENCER's own
+// generated code carries, or the tracker's topic would not connect
+// (28bdd0d6..., 21c0b1a5...: as in the rosserial/roslisp/JavaScript code
+// generated from spencer_people_tracking's messages in public repositories).
+TEST(SpencerMessages, HaveTheMd5SumsOfSpencersOwn) {
+  EXPECT_STREQ(ros::message_traits::MD5Sum<spencer_tracking_msgs::TrackedPerson>::value(),
+               "28bdd0d6d6551c668e4fde8aecdf1885");
+  EXPECT_STREQ(ros::message_traits::MD5Sum<spencer_tracking_msgs::TrackedPersons>::value(),
+               "21c0b1a57c4933e68f39aa3802861828");
+  EXPECT_STREQ(ros::message_traits::DataType<spencer_tracking_msgs::TrackedPersons>::value(),
+               "spencer_tracking_msgs/TrackedPersons");
+}
+
+// The hand-off to the publish thread: the writer never sees a partly read
+// buffer and the reader never a partly written one (each message's entries
+// all equal its number), the numbers arrive in order, the last one always
+// arrives, and every message not published is counted as overwritten.
+TEST(PublishThread, LatestMessageIsNeverTornAndTheLastOneArrives) {
+  PublishThread thread;
+  std_msgs::Float64MultiArray proto;
+  proto.data.assign(7, -1.0);
+  std::atomic<long> received{0}, torn{0}, out_of_order{0};
+  double last = -1.0;
+  LatestMessage<std_msgs::Float64MultiArray>& slot =
+      thread.add(proto, std::function<void(const std_msgs::Float64MultiArray&)>(
+                            [&](const std_msgs::Float64MultiArray& m) {
+                              for (double v : m.data)
+                                if (v != m.data[0]) ++torn;
+                              if (m.data[0] <= last) ++out_of_order;
+                              last = m.data[0];
+                              ++received;
+                            }));
+  thread.start();
+  const int n = 200000;
+  std::size_t allocations = 0;
+  for (int k = 0; k < n; ++k) {
+    test::AllocationScope scope;
+    std_msgs::Float64MultiArray& m = slot.back();
+    for (double& v : m.data) v = k;
+    slot.commit();
+    thread.notify();
+    allocations += scope.count();
+    if (k % 1000 == 0) std::this_thread::yield();
+  }
+  thread.stop();
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(torn.load(), 0);
+  EXPECT_EQ(out_of_order.load(), 0);
+  EXPECT_EQ(last, n - 1.0);
+  EXPECT_GT(received.load(), 0);
+  EXPECT_EQ(static_cast<unsigned long>(received.load()) + slot.overwritten(), static_cast<unsigned long>(n));
+}
+
+// The node's 1 kHz path as it runs: cycle, the commands and ~state handed to
+// ControllerOutputs (the node's own class), with a path running and the
+// watchdog's safe output at the end: the control thread allocates nothing,
+// and what the sinks (the node's publishers) last received is the last cycle's.
+TEST(ControllerOutputs, TheCycleAndItsHandOffAllocateNothingAndTheLastCommandIsPublished) {
+  Robot r;
+  ControllerAdapter a(r.sc, ControllerParams{});
+  std::mutex mu;
+  std_msgs::Float64MultiArray last_effort;
+  geometry_msgs::Twist last_cmd_vel;
+  omniwbc_msgs::ControllerState last_state;
+  long efforts = 0, states = 0, tfs = 0, tf_not_increasing = 0, non_finite = 0;
+  ros::Time last_tf;
+  OutputSinks sinks;
+  sinks.effort = [&](const std_msgs::Float64MultiArray& m) {
+    std::lock_guard<std::mutex> l(mu);
+    if (!finite(m)) ++non_finite;
+    last_effort = m;
+    ++efforts;
+  };
+  sinks.cmd_vel = [&](const geometry_msgs::Twist& m) {
+    std::lock_guard<std::mutex> l(mu);
+    last_cmd_vel = m;
+  };
+  sinks.wheel_speeds = [&](const std_msgs::Float64MultiArray& m) {
+    std::lock_guard<std::mutex> l(mu);
+    if (!finite(m)) ++non_finite;
+  };
+  sinks.state = [&](const omniwbc_msgs::ControllerState& m) {
+    std::lock_guard<std::mutex> l(mu);
+    last_state = m;
+    ++states;
+  };
+  sinks.desired_tf = [&](const geometry_msgs::TransformStamped& t) {
+    std::lock_guard<std::mutex> l(mu);
+    if (t.header.stamp <= last_tf) ++tf_not_increasing;
+    last_tf = t.header.stamp;
+    ++tfs;
+  };
+  ControllerOutputs out(a, sinks);
+  out.start();
+  a.jointStates(r.js);
+  a.odometry(r.odom);
+  ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+  a.fillState(ros::Time(1.0));
+  geometry_msgs::PoseStamped goal;
+  goal.pose = a.state().tool_pose;
+  goal.pose.position.y += 0.2;
+  ASSERT_EQ(a.equilibrium(goal), "");
+  std::size_t allocations = 0;
+  const ros::WallTime t0 = ros::WallTime::now();
+  for (int k = 0; k < 3000; ++k) {
+    test::AllocationScope scope;
+    if (k < 2900) {
+      a.jointStates(r.js);
+      a.odometry(r.odom);
+    }
+    a.cycle(t0 + ros::WallDuration(k * 1e-3));
+    out.commands(a);
+    if (a.stateDue()) {
+      a.fillState(ros::Time(2.0 + k * 1e-3));
+      out.state(a);
+    }
+    allocations += scope.count();
+    if (k % 10 == 0) std::this_thread::sleep_for(std::chrono::microseconds(200));  // let the publisher run
+  }
+  out.stop();  // publishes what is left
+  EXPECT_EQ(allocations, 0u);
+  std::lock_guard<std::mutex> l(mu);
+  EXPECT_EQ(non_finite, 0);
+  EXPECT_GT(efforts, 10);
+  EXPECT_GT(states, 10);
+  EXPECT_EQ(tf_not_increasing, 0);
+  EXPECT_GT(tfs, 10);
+  EXPECT_EQ(last_effort.data, a.effort().data);
+  EXPECT_EQ(last_cmd_vel.linear.y, a.cmdVel().linear.y);
+  EXPECT_EQ(last_state.cycles, a.state().cycles);
+  EXPECT_TRUE(last_state.safe_output);  // the inputs went stale at the end
+  EXPECT_EQ(last_state.fault, "stale joint states");
 }
 
 }  // namespace

@@ -4,7 +4,8 @@ safety node's scaling drops below 1 and the tool moves slower than the path's
 nominal speed. A person 1 m from the tool while the robot moves towards them:
 every POI's achieved speed (from the measured state) stays under its curve, and
 the reported POI velocities match the finite differences of their positions.
-The ~check service answers per POI."""
+The same person given as SPENCER's TrackedPersons slows it as well. The
+~check service answers per POI."""
 import copy
 import unittest
 
@@ -13,6 +14,7 @@ import rostest
 from geometry_msgs.msg import Point, Pose, PoseArray, PoseStamped
 from omniwbc_msgs.msg import PointOfInterest, SafetyState
 from omniwbc_msgs.srv import CheckSafety, CheckSafetyRequest
+from spencer_tracking_msgs.msg import TrackedPerson, TrackedPersons
 from std_msgs.msg import Float64
 
 from omniwbc_ros_testing import CTL, SIM, Latest, distance, wait_until_running, wait_until_still
@@ -21,22 +23,23 @@ SAFETY = "/omniwbc_safety"
 
 
 class Safety(unittest.TestCase):
-    def test_a_person_near_the_tool_slows_the_motion(self):
+    def slowed_by_a_person_beside_the_tool(self, topic, kind, to_message, dx):
+        """A person 0.6 m beside the tool on `topic` while the tool is sent dx along x."""
         tool = Latest(SIM + "/tool_pose", PoseStamped)
-        start = wait_until_running()
+        wait_until_running()
+        start = wait_until_still()
         scaling = []
         rospy.Subscriber(SAFETY + "/speed_scaling", Float64, lambda m: scaling.append(m.data), queue_size=100)
-        people = rospy.Publisher(SAFETY + "/persons", PoseArray, queue_size=1)
-        person = PoseArray()
-        person.header.frame_id = "odom"
+        people = rospy.Publisher(topic, kind, queue_size=1)
         p = Pose()
         p.position.x = start.pose.position.x
         p.position.y = start.pose.position.y + 0.6  # 0.6 m beside the tool
-        person.poses.append(p)
+        person = to_message(p)
+        person.header.frame_id = "odom"
         goal = PoseStamped()
         goal.header.frame_id = "odom"
         goal.pose = copy.deepcopy(start.pose)
-        goal.pose.position.x += 1.0
+        goal.pose.position.x += dx
         pub = rospy.Publisher(CTL + "/equilibrium_pose", PoseStamped, queue_size=1, latch=True)
         rospy.sleep(0.3)
         t0 = rospy.Time.now()
@@ -45,9 +48,9 @@ class Safety(unittest.TestCase):
             person.header.stamp = rospy.Time.now()
             people.publish(person)
             rospy.sleep(0.02)
-        travelled = tool.msg.pose.position.x - start.pose.position.x
+        travelled = abs(tool.msg.pose.position.x - start.pose.position.x)
         low = min(scaling) if scaling else 1.0
-        rospy.loginfo("min scaling %.3f, tool travelled %.3f m in 3 s", low, travelled)
+        rospy.loginfo("%s: min scaling %.3f, tool travelled %.3f m in 3 s", topic, low, travelled)
         self.assertLess(low, 1.0)
         # Unscaled the path (v_max 0.5 m/s, a_max 0.5 m/s^2: a trapezoid of
         # 3 s) has covered the whole 1 m after 3 s; scaled it is behind.
@@ -55,6 +58,28 @@ class Safety(unittest.TestCase):
         msg = f"min scaling {low:.3f}, mean {mean:.3f}, {len(scaling)} values"
         self.assertLess(travelled, 0.95, msg)
         self.assertGreater(travelled, 0.05, msg)  # slowed, not stopped
+        # The person leaves (nothing published for ~persons_timeout): the path runs on to the goal.
+        wait_until_still()
+        self.assertLess(distance(tool.msg.pose.position, goal.pose.position), 0.01)
+
+    def test_a_person_near_the_tool_slows_the_motion(self):
+        def pose_array(p):
+            m = PoseArray()
+            m.poses.append(p)
+            return m
+        self.slowed_by_a_person_beside_the_tool(SAFETY + "/persons", PoseArray, pose_array, 1.0)
+
+    def test_a_tracked_person_near_the_tool_slows_the_motion(self):
+        """The same with SPENCER's tracker message (spencer_tracking_msgs/TrackedPersons)."""
+        def tracked(p):
+            m = TrackedPersons()
+            t = TrackedPerson()
+            t.track_id = 7
+            t.is_matched = True
+            t.pose.pose = p
+            m.tracks.append(t)
+            return m
+        self.slowed_by_a_person_beside_the_tool(SAFETY + "/tracked_persons", TrackedPersons, tracked, -1.0)
 
     def test_achieved_speeds_stay_under_their_curves(self):
         wait_until_running()
