@@ -24,4 +24,4 @@ bool trajectory_active              # a path is being followed
 uint64 cycles                       # control cycles run
 uint64 missed_cycles                # control periods with no cycle (the node fell behind); cycles + missed_cycles = periods elapsed
 time input_stamp                    # header.stamp of the last joint state the law used
-float64 cycle_time                  # s, wall time of this cycle: its start (timer or joint state) to the commands published
+float64 cycle_time                  # s, wall time of this cycle: its start (timer or joint state) to the commands handed to the publish thread

@@ -6,7 +6,7 @@
 // it to receiving the ~state of the cycle that used it (matched by
 // ControllerState.input_stamp; the state is published right after the commands)
 // and (b) the node's own cycle time (ControllerState.cycle_time: the joint
-// state's callback to the commands published): median, 99th and 99.9th
+// state's callback to the commands handed to the publish thread): median, 99th and 99.9th
 // percentile, maximum, and the cycles missed (no state back, or a round trip
 // longer than one period). Not a test: a benchmark.
 #include <algorithm>
@@ -149,6 +149,6 @@ int main(int argc, char** argv) {
   row("joint state published -> its cycle's ~state received", rt,
       std::to_string(late) + " over " + std::to_string(static_cast<int>(1e3 * p)) + " ms, " + std::to_string(lost) +
           " lost");
-  row("in the node: joint state callback -> commands published", cyc, "");
+  row("in the node: joint state callback -> commands handed to the publish thread", cyc, "");
   return 0;
 }
