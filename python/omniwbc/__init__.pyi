@@ -208,6 +208,19 @@ class BaseCommandLimits:
     v_max: Array
     a_max: Array
 
+class ObserverConfig:
+    def __init__(self) -> None: ...
+    enabled: Optional[bool]
+    gain: float
+    feed_base: bool
+    wrench_damping: float
+    detection: bool
+    thresholds: Array
+    detection_threshold: float
+    detection_hold: int
+    base_threshold: float
+    base_time_constant: float
+
 class ControllerConfig:
     def __init__(self, mode: Bodies = ..., dt: float = ..., K: Optional[ArrayLike] = ...) -> None: ...
     mode: Bodies
@@ -226,6 +239,7 @@ class ControllerConfig:
     arm_interface: ArmInterface
     limit_torque: bool
     limit_torque_rate: bool
+    observer: ObserverConfig
 
 class ControllerOutput:
     tau: Array
@@ -242,6 +256,11 @@ class ControllerOutput:
     limits: int
     condition: float
     safe_output: bool
+    external_wrench: Array
+    external_wrench_valid: bool
+    collision: bool
+    collision_joint: int
+    collision_ratio: float
 
 class Controller:
     def __init__(self, model: Model, config: ControllerConfig) -> None: ...
@@ -254,6 +273,38 @@ class Controller:
     def base_reference_rate(self, desired: DesiredPose) -> Array: ...
     config: ControllerConfig
     damping: Array
+    def set_measured_torque(self, tau: ArrayLike) -> None: ...
+    def set_expected_interaction(self, expected: bool) -> None: ...
+    def clear_collision(self) -> None: ...
+    base_brake: bool
+
+class ReactionKind:
+    None_: ReactionKind
+    Stop: ReactionKind
+    Reflex: ReactionKind
+    Retract: ReactionKind
+
+class CollisionReactionConfig:
+    def __init__(self) -> None: ...
+    kind: ReactionKind
+    stop_rate: float
+    stiffness_floor: float
+    reflex_damping: Array
+    max_speed: float
+    retract_distance: float
+    retract_time: float
+    min_force: float
+
+class CollisionReaction:
+    def __init__(self, config: CollisionReactionConfig) -> None: ...
+    def trigger(self, X: ArrayLike, v_desired: ArrayLike, wrench: ArrayLike) -> None: ...
+    def step(self, dt: float, rate: float, wrench: ArrayLike, valid: bool = ...) -> DesiredPose: ...
+    active: bool
+    desired: DesiredPose
+    nominal: DesiredPose
+    stiffness_scale: float
+    direction: Array
+    def reset(self) -> None: ...
 
 class PathLimits:
     def __init__(self, v_max: float = ..., a_max: float = ..., w_max: float = ..., alpha_max: float = ...) -> None: ...

@@ -1,10 +1,12 @@
-// The whole-body impedance controller, its configuration, set-point
-// trajectories and the time law, and the built-in plant (to close the loop
-// from Python).
+// The whole-body impedance controller, its configuration (with the
+// external-force observer and collision detection), the collision reactions,
+// set-point trajectories and the time law, and the built-in plant (to close
+// the loop from Python).
 #include "common.hpp"
 
 #include <cmath>
 
+#include "omniwbc/control/collision_reaction.hpp"
 #include "omniwbc/control/controller.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/sim/plant.hpp"
@@ -90,6 +92,19 @@ void bindControl(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("v_max", &BaseCommandLimits::v_max)
       .def_readwrite("a_max", &BaseCommandLimits::a_max);
+  py::class_<ObserverConfig>(m, "ObserverConfig",
+                             "The generalized-momentum observer and collision detection (docs/collision.md)")
+      .def(py::init<>())
+      .def_readwrite("enabled", &ObserverConfig::enabled, "None: on in whole mode, off in base and arm mode")
+      .def_readwrite("gain", &ObserverConfig::gain, "K_O, 1/s")
+      .def_readwrite("feed_base", &ObserverConfig::feed_base, "whole mode: the estimated wrench enters the base admittance")
+      .def_readwrite("wrench_damping", &ObserverConfig::wrench_damping)
+      .def_readwrite("detection", &ObserverConfig::detection)
+      .def_readwrite("thresholds", &ObserverConfig::thresholds, "N m per arm joint; empty: detection_threshold")
+      .def_readwrite("detection_threshold", &ObserverConfig::detection_threshold, "N m")
+      .def_readwrite("detection_hold", &ObserverConfig::detection_hold, "cycles")
+      .def_readwrite("base_threshold", &ObserverConfig::base_threshold, "m/s; 0: no base detection")
+      .def_readwrite("base_time_constant", &ObserverConfig::base_time_constant, "s");
   py::class_<ControllerConfig>(m, "ControllerConfig", "docs/control.md; checked against the model by Controller")
       .def(py::init([](Bodies mode, double dt, py::object K) {
              ControllerConfig c;
@@ -116,7 +131,8 @@ void bindControl(py::module_& m) {
       .def_readwrite("base_decimation", &ControllerConfig::base_decimation)
       .def_readwrite("arm_interface", &ControllerConfig::arm_interface)
       .def_readwrite("limit_torque", &ControllerConfig::limit_torque)
-      .def_readwrite("limit_torque_rate", &ControllerConfig::limit_torque_rate);
+      .def_readwrite("limit_torque_rate", &ControllerConfig::limit_torque_rate)
+      .def_readwrite("observer", &ControllerConfig::observer);
 
   py::class_<ControllerOutput>(m, "ControllerOutput", "What one cycle commands (copies on access)")
       .def_property_readonly("tau", [](const ControllerOutput& o) { return Eigen::VectorXd(o.tau); }, "nv: arm rows the torques to send, base rows tau_v")
@@ -133,7 +149,13 @@ void bindControl(py::module_& m) {
       .def_readonly("fault_index", &ControllerOutput::fault_index)
       .def_readonly("limits", &ControllerOutput::limits, "LimitFlag bits that clipped")
       .def_readonly("condition", &ControllerOutput::condition)
-      .def_readonly("safe_output", &ControllerOutput::safe_output);
+      .def_readonly("safe_output", &ControllerOutput::safe_output)
+      .def_property_readonly("external_wrench", [](const ControllerOutput& o) { return Vec6(o.external_wrench); },
+                             "the observer's estimate at the task frame, [force; moment] in S")
+      .def_readonly("external_wrench_valid", &ControllerOutput::external_wrench_valid)
+      .def_readonly("collision", &ControllerOutput::collision, "latched until Controller.clear_collision()")
+      .def_readonly("collision_joint", &ControllerOutput::collision_joint, "the joint whose link is in contact; -1: none")
+      .def_readonly("collision_ratio", &ControllerOutput::collision_ratio, "max |r_i| / threshold_i this cycle");
 
   py::class_<Controller>(m, "Controller", "The whole-body Cartesian impedance controller (section 3.3)")
       .def(py::init([](std::shared_ptr<Model> model, const ControllerConfig& c) {
@@ -164,7 +186,49 @@ void bindControl(py::module_& m) {
       .def("base_reference_rate", &Controller::baseReferenceRate, py::arg("desired"))
       .def_property_readonly("config", &Controller::config, py::return_value_policy::copy,
                              "a copy of the configuration in use (set_stiffness / set_posture change it)")
-      .def_property_readonly("damping", &Controller::damping, "D_d of the last cycle, D axes");
+      .def_property_readonly("damping", &Controller::damping, "D_d of the last cycle, D axes")
+      .def("set_measured_torque", [](Controller& c, const Array& tau) { c.setMeasuredTorque(vector(tau, c.model().nv, "tau")); },
+           py::arg("tau"), "nv: the joint torques measured since the last update, for the observer")
+      .def("set_expected_interaction", &Controller::setExpectedInteraction, py::arg("expected"),
+           "while True no collision is detected (a person guiding the robot, a planned push)")
+      .def("clear_collision", &Controller::clearCollision, "forget a latched collision")
+      .def_property("base_brake", &Controller::baseBrake, &Controller::setBaseBrake,
+                    "the stop reaction's base brake: the base command goes to rest at its acceleration limit");
+
+  py::enum_<CollisionReactionConfig::Kind>(m, "ReactionKind")
+      .value("None_", CollisionReactionConfig::Kind::None)
+      .value("Stop", CollisionReactionConfig::Kind::Stop)
+      .value("Reflex", CollisionReactionConfig::Kind::Reflex)
+      .value("Retract", CollisionReactionConfig::Kind::Retract);
+  py::class_<CollisionReactionConfig>(m, "CollisionReactionConfig", "docs/collision.md, Reactions")
+      .def(py::init<>())
+      .def_readwrite("kind", &CollisionReactionConfig::kind)
+      .def_readwrite("stop_rate", &CollisionReactionConfig::stop_rate)
+      .def_readwrite("stiffness_floor", &CollisionReactionConfig::stiffness_floor)
+      .def_readwrite("reflex_damping", &CollisionReactionConfig::reflex_damping)
+      .def_readwrite("max_speed", &CollisionReactionConfig::max_speed)
+      .def_readwrite("retract_distance", &CollisionReactionConfig::retract_distance)
+      .def_readwrite("retract_time", &CollisionReactionConfig::retract_time)
+      .def_readwrite("min_force", &CollisionReactionConfig::min_force);
+  py::class_<CollisionReaction>(m, "CollisionReaction",
+                                "The set point after a detection: reflex (follow the estimated force) or retract")
+      .def(py::init<const CollisionReactionConfig&>(), py::arg("config"))
+      .def("trigger", [](CollisionReaction& r, const Array& X, const Array& v_desired, const Array& wrench) {
+             const Eigen::Matrix4d T = matrix(X, 4, 4, "X");
+             r.trigger(SE3(T.topLeftCorner<3, 3>(), T.topRightCorner<3, 1>()), fixedVector<3>(v_desired, "v_desired"),
+                       fixedVector<6>(wrench, "wrench"));
+           }, py::arg("X"), py::arg("v_desired"), py::arg("wrench"),
+           "at the detection: the task frame's pose (4 x 4), the set point's velocity, the estimated wrench")
+      .def("step", [](CollisionReaction& r, double dt, double rate, const Array& wrench, bool valid) {
+             return r.step(dt, rate, fixedVector<6>(wrench, "wrench"), valid);
+           }, py::arg("dt"), py::arg("rate"), py::arg("wrench"), py::arg("valid") = true,
+           "one control period: the reaction's set point")
+      .def_property_readonly("active", &CollisionReaction::active)
+      .def_property_readonly("desired", &CollisionReaction::desired)
+      .def_property_readonly("nominal", &CollisionReaction::nominal)
+      .def_property_readonly("stiffness_scale", &CollisionReaction::stiffnessScale)
+      .def_property_readonly("direction", [](const CollisionReaction& r) { return Vec3(r.direction()); })
+      .def("reset", &CollisionReaction::reset);
 
   py::class_<PathLimits>(m, "PathLimits")
       .def(py::init([](double v, double a, double w, double alpha) { return PathLimits{v, a, w, alpha}; }),
