@@ -124,7 +124,7 @@ if(OMNIWBC_BUILD_TESTS)
   target_compile_definitions(test_controller_adapter PRIVATE OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_controller_adapter TEST_PREFIX ros. DISCOVERY_TIMEOUT 60)
 
-  # The catkin way: both packages in a workspace against an installed omniwbc.
+  # The catkin way: the three packages in a workspace against an installed omniwbc.
   add_test(NAME ros.catkin_workspace
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/catkin_build.sh ${PROJECT_BINARY_DIR} ${PROJECT_BINARY_DIR}/ros/catkin_check)
   set_tests_properties(ros.catkin_workspace PROPERTIES TIMEOUT 900)
@@ -134,7 +134,8 @@ if(OMNIWBC_BUILD_TESTS)
   if(TARGET omniwbc_mujoco)
     set(mujoco_tests sim_mujoco_equilibrium sim_mujoco_push sim_mujoco_fault sim_mujoco_ur5e)
   endif()
-  foreach(t sim_equilibrium sim_push sim_push_100n sim_watchdog sim_safety sim_modes sim_robot_description sim_rate sim_tf ${mujoco_tests})
+  foreach(t sim_equilibrium sim_push sim_push_100n sim_watchdog sim_safety sim_modes sim_robot_description sim_rate sim_tf
+            sim_collision ${mujoco_tests})
     set(tries 1)
     if(t STREQUAL "sim_rate")
       set(tries 2)  # wall-clock rate on a shared machine: a second try (docs/ros.md)

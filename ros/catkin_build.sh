@@ -24,4 +24,4 @@ for node in omniwbc_controller omniwbc_sim omniwbc_safety; do
 done
 /usr/bin/python3 -c "from omniwbc_msgs.msg import ControllerState, SafetyState, TrajectoryGoal; from spencer_tracking_msgs.msg import TrackedPersons; from omniwbc_ros.cfg import ImpedanceConfig; print('catkin_build: messages and the reconfigure description import')"
 rm -rf "$work"
-echo "catkin_build: omniwbc_msgs and omniwbc_ros built in a catkin workspace"
+echo "catkin_build: omniwbc_msgs, spencer_tracking_msgs and omniwbc_ros built in a catkin workspace"

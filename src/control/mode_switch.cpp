@@ -146,6 +146,26 @@ Status ModeSwitchingController::setStiffness(const Mat6& K) noexcept {
   return Status::Ok;
 }
 
+void ModeSwitchingController::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept {
+  for (const auto& c : ctl_)
+    if (c) c->setMeasuredTorque(tau);
+}
+
+void ModeSwitchingController::setExpectedInteraction(bool expected) noexcept {
+  for (const auto& c : ctl_)
+    if (c) c->setExpectedInteraction(expected);
+}
+
+void ModeSwitchingController::clearCollision() noexcept {
+  for (const auto& c : ctl_)
+    if (c) c->clearCollision();
+}
+
+void ModeSwitchingController::setBaseBrake(bool on) noexcept {
+  for (const auto& c : ctl_)
+    if (c) c->setBaseBrake(on);
+}
+
 Status ModeSwitchingController::setDampingRatio(const Vec6& xi) noexcept {
   for (const auto& c : ctl_)  // the same checks everywhere: the first refusal changes nothing
     if (c)

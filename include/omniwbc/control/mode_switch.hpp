@@ -46,6 +46,13 @@ class ModeSwitchingController {
   Status setPosture(const Eigen::Ref<const Eigen::VectorXd>& q_desired) noexcept;
   Status setDampingRatio(const Vec6& xi) noexcept;
   Status setPostureGains(const Eigen::Ref<const Eigen::VectorXd>& kp, const Eigen::Ref<const Eigen::VectorXd>& kd) noexcept;
+  /// After the contact (Controller's, to every mode's controller): the measured
+  /// joint torques for the observers, a declared interaction, forgetting a
+  /// latched collision, the stop reaction's base brake.
+  void setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau) noexcept;
+  void setExpectedInteraction(bool expected) noexcept;
+  void clearCollision() noexcept;
+  void setBaseBrake(bool on) noexcept;
 
   const ControllerOutput& output() const noexcept { return out_; }
   Bodies mode() const noexcept { return mode_; }

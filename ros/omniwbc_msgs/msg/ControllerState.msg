@@ -25,3 +25,11 @@ uint64 cycles                       # control cycles run
 uint64 missed_cycles                # control periods with no cycle (the node fell behind); cycles + missed_cycles = periods elapsed
 time input_stamp                    # header.stamp of the last joint state the law used
 float64 cycle_time                  # s, wall time of this cycle: its start (timer or joint state) to the commands handed to the publish thread
+# After the contact (docs/ros.md, "Collision detection"; the scenario's controller.observer):
+float64[6] external_wrench          # the observer's estimate at the task frame, [force; moment] in S (N, N m)
+bool external_wrench_valid          # the observer runs in this mode and the estimate is valid
+bool collision                      # a collision was detected (latched until ~clear_collision)
+string collision_joint              # the joint whose link it was isolated to ("" if none)
+float64 collision_ratio             # max_i |r_i| / threshold_i this cycle (>= 1: out of the band)
+bool expected_interaction           # ~expected_interaction: no detection while true
+string reaction                     # the reaction running since the detection: "", stop, reflex, retract

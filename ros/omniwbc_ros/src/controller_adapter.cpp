@@ -32,7 +32,10 @@ void check(bool ok, const char* what) {
 ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams& params)
     : model_(sc.model), base_cfg_(configOf(sc, params)), params_(params),
       ctl_(sc.model, base_cfg_, params.blend_time > 0 ? params.blend_time : -1.0), robot_(*sc.model, "omniwbc_controller"),
-      fk_(*sc.model), gravity_(*sc.model) {
+      fk_(*sc.model), gravity_(*sc.model),
+      // The stop reaction brings the path clock to rest at its stop_rate (1/s^2), as the Simulator does.
+      clock_(sc.reaction.kind == CollisionReactionConfig::Kind::Stop ? sc.reaction.stop_rate : 2.0),
+      reaction_(sc.reaction), reaction_kind_(sc.reaction.kind) {
   const PathLimits& l = params.limits;
   check(params.state_timeout > 0, "~state_timeout must be positive");
   check(params.scaling_timeout >= 0 && params.wrench_timeout > 0, "~speed_scaling_timeout >= 0, ~wrench_timeout > 0");
@@ -46,6 +49,8 @@ ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams&
   state_.status.reserve(64);  // the cycle then fills them without allocating
   state_.fault.reserve(64);
   state_.mode.reserve(16);
+  state_.collision_joint.reserve(64);
+  state_.reaction.reserve(16);
   state_.header.frame_id = params.world_frame;
 }
 
@@ -69,6 +74,11 @@ std::string badPose(const geometry_msgs::Pose& pose) {
 
 }  // namespace
 
+bool sameFrame(const std::string& pose_frame, const std::string& path_frame, const std::string& world) {
+  auto S = [&world](const std::string& f) { return f.empty() ? world : f; };  // empty: S
+  return pose_frame.empty() || S(pose_frame) == S(path_frame);
+}
+
 std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g) {
   if (std::string why = badPose(g.pose); !why.empty()) return why;
   if (!(std::isfinite(g.duration) && g.duration >= 0)) return cat("duration ", g.duration, " is not >= 0");
@@ -88,14 +98,20 @@ std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g)
 std::string ControllerAdapter::path(const nav_msgs::Path& p) {
   if (p.poses.empty()) return "no poses";
   if (p.poses.size() > kMaxPathPoses) return cat(p.poses.size(), " poses: at most ", kMaxPathPoses);
-  bool timed = false;
-  for (const geometry_msgs::PoseStamped& ps : p.poses) timed = timed || !ps.header.stamp.isZero();
+  // Untimed when every pose has the first one's stamp, and that is zero or the
+  // header's: planners (navfn, global_planner) stamp every pose and the header
+  // with the plan's time, which is a path without timing.
+  const ros::Time& first = p.poses[0].header.stamp;
+  bool timed = !first.isZero() && first != p.header.stamp;
+  for (const geometry_msgs::PoseStamped& ps : p.poses) timed = timed || ps.header.stamp != first;
+  if (timed && p.header.stamp.isZero())
+    return "timed poses need the path's header stamp, the time their stamps count from";
   std::vector<PoseTrajectorySpec> specs(p.poses.size());
   ros::Time previous = p.header.stamp;
   for (std::size_t i = 0; i < p.poses.size(); ++i) {
     const geometry_msgs::PoseStamped& ps = p.poses[i];
     if (std::string why = badPose(ps.pose); !why.empty()) return cat("pose ", i, ": ", why);
-    if (!ps.header.frame_id.empty() && ps.header.frame_id != p.header.frame_id)
+    if (!sameFrame(ps.header.frame_id, p.header.frame_id, params_.world_frame))
       return cat("pose ", i, ": frame '", ps.header.frame_id, "' is not the path's '", p.header.frame_id, "'");
     PoseTrajectorySpec& spec = specs[i];
     spec.p1 = toVec3(ps.pose.position);
@@ -222,13 +238,24 @@ void ControllerAdapter::holdCurrentPose() noexcept {
 
 void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
   nominal_twist_.setZero();
+  if (reaction_.active()) {
+    // A reflex or retract owns the set point; the safety unit's scaling slows
+    // its motion too, through the clock's rate (the smaller speed wins).
+    clock_.step(dt, scaling_);
+    clock_.clampRate(limit_);
+    const ControllerOutput& o = ctl_.output();
+    desired_ = reaction_.step(dt, clock_.rate(), o.external_wrench, o.external_wrench_valid);
+    nominal_twist_ << reaction_.nominal().v, reaction_.nominal().w;
+    nominal_base_rate_ = ctl_.active().baseReferenceRate(reaction_.nominal());
+    return;
+  }
   if (!pathActive()) {
     nominal_base_rate_ = ctl_.active().baseReferenceRate(desired_);  // held: zero, or NaN without base_follows_task
     return;
   }
   // With a scaling timeout the scaling is required: none yet, or none for the
   // timeout (the safety unit went quiet, or never started), stops on the path.
-  double s = scaling_;
+  double s = reaction_stop_ ? 0.0 : scaling_;  // the stop reaction: to rest on the path
   if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
     s = 0.0;
   clock_.step(dt, s);
@@ -244,7 +271,9 @@ void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
     desired_.a.setZero();
     desired_.alpha.setZero();
     ++leg_;
-    if (pathActive()) clock_.reset(0.0, clock_.rate());  // the next leg at the clock rate in force
+    // The next leg at the clock rate in force, with this leg's overshoot, so
+    // that the legs' times add up whatever their lengths against the period.
+    if (pathActive()) clock_.reset(clock_.tau() - leg.duration(), clock_.rate());
   }
 }
 
@@ -261,12 +290,53 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
   else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
     ctl_.holdSafe("stale odometry", robot_.q(), robot_.qd());  // the arm's state is fresh: damped
   else {
+    if (robot_.effortValid()) ctl_.setMeasuredTorque(robot_.effort());  // the observer's torques: measured
     advanceSetPoint(ctl_.active().config().dt, now);
     const bool wrench = have_wrench_ && (now - last_wrench_).toSec() <= params_.wrench_timeout;
     (void)ctl_.update(robot_.q(), robot_.qd(), desired_, wrench ? &wrench_ : nullptr);  // not Ok: the safe output
+    if (ctl_.output().collision && !collision_seen_) react();
   }
   fillCommands();
   return true;
+}
+
+void ControllerAdapter::react() noexcept {
+  using Kind = CollisionReactionConfig::Kind;
+  collision_seen_ = true;
+  if (reaction_kind_ == Kind::None) return;
+  if (reaction_kind_ == Kind::Stop) {
+    reaction_stop_ = true;   // the path clock to rest at stop_rate
+    ctl_.setBaseBrake(true);  // the base to rest at its acceleration limit
+    return;
+  }
+  // Reflex and retract from the measured task pose and the estimate of this cycle.
+  const ControllerOutput& o = ctl_.output();
+  leg_ = legs_.size();  // the path is left
+  reaction_.trigger(ctl_.active().data().oMf[static_cast<std::size_t>(ctl_.frame())], desired_.v,
+                    o.external_wrench_valid ? o.external_wrench : Vec6::Zero());
+  if (reaction_.stiffnessScale() < 1.0) {
+    K_before_reaction_ = ctl_.active().config().impedance.K;
+    (void)ctl_.setStiffness(K_before_reaction_ * reaction_.stiffnessScale());
+  }
+}
+
+void ControllerAdapter::expectedInteraction(bool expected) noexcept {
+  expected_ = expected;
+  ctl_.setExpectedInteraction(expected);
+}
+
+void ControllerAdapter::clearCollision() noexcept {
+  ctl_.clearCollision();
+  if (reaction_.active() && reaction_.stiffnessScale() < 1.0) (void)ctl_.setStiffness(K_before_reaction_);
+  reaction_.reset();
+  reaction_stop_ = false;
+  ctl_.setBaseBrake(false);
+  collision_seen_ = false;
+  leg_ = legs_.size();  // the set point holds where it is
+  desired_.v.setZero();
+  desired_.w.setZero();
+  desired_.a.setZero();
+  desired_.alpha.setZero();
 }
 
 void ControllerAdapter::fillCommands() noexcept {
@@ -317,6 +387,14 @@ void ControllerAdapter::fillState(ros::Time stamp) noexcept {
   state_.missed_cycles = missed_;
   state_.input_stamp = input_stamp_;
   state_.cycle_time = cycle_time_;
+  for (std::size_t i = 0; i < 6; ++i) state_.external_wrench[i] = out.external_wrench[static_cast<Eigen::Index>(i)];
+  state_.external_wrench_valid = out.external_wrench_valid;
+  state_.collision = out.collision;
+  const int j = out.collision_joint;
+  state_.collision_joint = out.collision && j >= 0 && j < m.nv ? m.joint_names[static_cast<std::size_t>(j)].c_str() : "";
+  state_.collision_ratio = out.collision_ratio;
+  state_.expected_interaction = expected_;
+  state_.reaction = collision_seen_ ? toString(reaction_kind_) : "";
 }
 
 }  // namespace omniwbc::ros_adapter

@@ -16,6 +16,7 @@
 #include <ros/time.h>
 #include <std_msgs/Float64MultiArray.h>
 
+#include "omniwbc/control/collision_reaction.hpp"
 #include "omniwbc/control/mode_switch.hpp"
 #include "omniwbc/control/trajectory.hpp"
 #include "ros_conversions.hpp"
@@ -46,6 +47,9 @@ struct LiveGains {
 };
 
 const char* modeName(Bodies b) noexcept;
+/// A pose's frame within a path's: empty (the path's), or the same, an empty
+/// path frame meaning `world` (S).
+bool sameFrame(const std::string& pose_frame, const std::string& path_frame, const std::string& world);
 
 class ControllerAdapter {
  public:
@@ -60,10 +64,11 @@ class ControllerAdapter {
   std::string equilibrium(const geometry_msgs::PoseStamped& p);
   std::string trajectory(const omniwbc_msgs::TrajectoryGoal& g);
   /// ~path: the poses in turn, each leg a PoseTrajectory (trapezoid) from rest
-  /// to rest. Stamps all zero: each leg in the shortest time ~path_*_max allow;
-  /// otherwise pose i is reached at its stamp, counted from the path's header
-  /// stamp (strictly increasing; ~duration_policy applies to each leg). At most
-  /// kMaxPathPoses poses; the whole path is refused if one pose is, naming it.
+  /// to rest. Stamps all equal, zero or the header's (a planner's plan time): each leg in
+  /// the shortest time ~path_*_max allow; otherwise pose i is reached its stamp
+  /// minus the path's header stamp after the path starts, on the controller's
+  /// path clock (strictly increasing; ~duration_policy applies to each leg).
+  /// At most kMaxPathPoses poses; the whole path is refused if one pose is, naming it.
   std::string path(const nav_msgs::Path& p);
   static constexpr std::size_t kMaxPathPoses = 1000;
   void speedScaling(double s, ros::WallTime now) noexcept;
@@ -72,6 +77,12 @@ class ControllerAdapter {
   std::string setStiffness(const Mat6& K);
   std::string setGains(const LiveGains& g);
   std::string setMode(Bodies mode);
+  /// ~expected_interaction: while true no collision is detected (a person
+  /// guiding the robot, a planned push); the estimate still runs.
+  void expectedInteraction(bool expected) noexcept;
+  /// ~clear_collision: forgets the detection and ends its reaction (the
+  /// stiffness and the base brake restored); the set point holds where it is.
+  void clearCollision() noexcept;
 
   /// One control cycle at wall time `now`: the law, or the safe output when an
   /// input is stale. false before the robot's first complete state (no command).
@@ -102,6 +113,9 @@ class ControllerAdapter {
   void holdCurrentPose() noexcept;
   void advanceSetPoint(double dt, ros::WallTime now) noexcept;
   void fillCommands() noexcept;
+  /// The scenario's reaction (controller.observer.detection.reaction) at the
+  /// cycle of the detection, as the library's Simulator runs it.
+  void react() noexcept;
 
   ModelPtr model_;
   ControllerConfig base_cfg_;
@@ -126,6 +140,12 @@ class ControllerAdapter {
   std::vector<PoseTrajectory> legs_;  // the path being run: legs_[leg_] now
   std::size_t leg_ = 0;
   TimeScaling clock_;
+  CollisionReaction reaction_;
+  CollisionReactionConfig::Kind reaction_kind_;
+  bool collision_seen_ = false;  // a detection this node reacted to (until clearCollision)
+  bool reaction_stop_ = false;   // the stop reaction: the path clock goes to rest
+  bool expected_ = false;
+  Mat6 K_before_reaction_ = Mat6::Zero();  // the reflex lowers K; clearCollision restores it
   std_msgs::Float64MultiArray effort_, wheels_;
   geometry_msgs::Twist cmd_vel_;
   omniwbc_msgs::ControllerState state_;

@@ -8,11 +8,13 @@
 //      (nav_msgs/Odometry: x, y, yaw and the base twist in V), ~equilibrium_pose
 //      (geometry_msgs/PoseStamped), ~trajectory (omniwbc_msgs/TrajectoryGoal: a goal
 //      with a duration and a time law), ~path (nav_msgs/Path: the poses in turn), ~speed_scaling and ~speed_limit
-//      (std_msgs/Float64, from the safety node), ~external_wrench (WrenchStamped)
+//      (std_msgs/Float64, from the safety node), ~external_wrench (WrenchStamped),
+//      ~expected_interaction (std_msgs/Bool: no collision detection while true)
 // out: ~arm_effort_command (std_msgs/Float64MultiArray, ros_control's
 //      JointGroupEffortController convention), ~cmd_vel (geometry_msgs/Twist in V),
 //      ~wheel_speeds, ~state (omniwbc_msgs/ControllerState), /diagnostics, TF of D
-// srv: ~set_stiffness (the full 6 x 6 K); dynamic_reconfigure (cfg/Impedance.cfg):
+// srv: ~set_stiffness (the full 6 x 6 K), ~clear_collision (std_srvs/Trigger: end a
+//      detection's reaction); dynamic_reconfigure (cfg/Impedance.cfg):
 //      translational/rotational/nullspace stiffness, damping ratio, mode
 // ~trigger: timer (a steady timer at ~rate) or joint_states (one cycle per
 //      joint state, like a hardware loop).
@@ -32,7 +34,9 @@
 #include <omniwbc_msgs/SetStiffness.h>
 #include <omniwbc_ros/ImpedanceConfig.h>
 #include <ros/ros.h>
+#include <std_msgs/Bool.h>
 #include <std_msgs/Float64.h>
+#include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
@@ -73,19 +77,32 @@ ControllerParams readParams(const ros::NodeHandle& pnh) {
   return p;
 }
 
+/// The latest transform from `frame` to `world` in the TF buffer, without waiting.
+bool lookup(const tf2_ros::Buffer& tf, const std::string& world, const std::string& frame,
+            geometry_msgs::TransformStamped& t, std::string& why) {
+  try {
+    t = tf.lookupTransform(world, frame, ros::Time(0));
+    return true;
+  } catch (const std::exception& e) {
+    why = "no transform from '" + frame + "' to '" + world + "': " + e.what();
+    return false;
+  }
+}
+
+/// p (in the transform's child frame) in its parent frame.
+void applyTransform(const geometry_msgs::TransformStamped& t, geometry_msgs::Pose& p) {
+  const Eigen::Quaterniond qt = toQuaternion(t.transform.rotation);
+  const Vec3 pt(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
+  p = toPose(pt + qt * toVec3(p.position), qt * toQuaternion(p.orientation));
+}
+
 /// The pose p (in frame h.frame_id) in `world` from the TF buffer, without waiting.
 bool toWorld(const tf2_ros::Buffer& tf, const std::string& world, const std_msgs::Header& h, geometry_msgs::Pose& p,
              std::string& why) {
-  try {
-    const geometry_msgs::TransformStamped t = tf.lookupTransform(world, h.frame_id, ros::Time(0));
-    const Eigen::Quaterniond qt = toQuaternion(t.transform.rotation);
-    const Vec3 pt(t.transform.translation.x, t.transform.translation.y, t.transform.translation.z);
-    p = toPose(pt + qt * toVec3(p.position), qt * toQuaternion(p.orientation));
-    return true;
-  } catch (const std::exception& e) {
-    why = "no transform from '" + h.frame_id + "' to '" + world + "': " + e.what();
-    return false;
-  }
+  geometry_msgs::TransformStamped t;
+  if (!lookup(tf, world, h.frame_id, t, why)) return false;
+  applyTransform(t, p);
+  return true;
 }
 
 /// The scenario of ~scenario, its robot replaced by ~robot_description's if set.
@@ -140,6 +157,8 @@ class ControllerNode {
     scale_sub_ = pnh_.subscribe("speed_scaling", 1, &ControllerNode::speedScaling, this);
     limit_sub_ = pnh_.subscribe("speed_limit", 1, &ControllerNode::speedLimit, this);
     wrench_sub_ = pnh_.subscribe("external_wrench", 1, &ControllerNode::externalWrench, this);
+    expected_sub_ = pnh_.subscribe("expected_interaction", 1, &ControllerNode::expectedInteraction, this);
+    clear_srv_ = pnh_.advertiseService("clear_collision", &ControllerNode::clearCollision, this);
     diag_pub_ = nh_.advertise<diagnostic_msgs::DiagnosticArray>("/diagnostics", 1);
     stiffness_srv_ = pnh_.advertiseService("set_stiffness", &ControllerNode::setStiffness, this);
     // The server starts from the parameters (franka's names, as launch files set
@@ -161,7 +180,10 @@ class ControllerNode {
     ROS_INFO("omniwbc_controller: mode %s, %.0f Hz (%s), state timeout %.3f s%s", modeName(adapter_.controller().mode()),
              p.rate, trigger.c_str(), p.state_timeout, scheduling.c_str());
   }
-  ~ControllerNode() { outputs_.stop(); }  // before the publishers go
+  // The thread stops before the publishers go. (At that point roscpp has shut
+  // down: what is left in the buffers is not sent. A robot's own driver holds
+  // the arm when the command stream stops, as franka's does.)
+  ~ControllerNode() { outputs_.stop(); }
 
  private:
   OutputSinks sinks() {
@@ -235,12 +257,23 @@ class ControllerNode {
       if (ok) report(pending_topic_, adapter_.trajectory(w));
     } else {
       nav_msgs::Path w = *pending_path_;
-      for (std::size_t i = 0; ok && i < w.poses.size(); ++i) {
-        ok = toWorld(tf_buffer_, world, w.header, w.poses[i].pose, why);
-        w.poses[i].header.frame_id.clear();  // now in S, as the path
+      for (std::size_t i = 0; i < w.poses.size(); ++i)
+        if (!sameFrame(w.poses[i].header.frame_id, w.header.frame_id, world)) {  // before they become S
+          report(pending_topic_, "pose " + std::to_string(i) + ": frame '" + w.poses[i].header.frame_id +
+                                     "' is not the path's '" + w.header.frame_id + "'");
+          pending_path_.reset();
+          return;
+        }
+      geometry_msgs::TransformStamped t;
+      ok = lookup(tf_buffer_, world, w.header.frame_id, t, why);  // one transform for every pose
+      if (ok) {
+        for (geometry_msgs::PoseStamped& ps : w.poses) {
+          applyTransform(t, ps.pose);
+          ps.header.frame_id.clear();  // now in S, as the path
+        }
+        w.header.frame_id = world;
+        report(pending_topic_, adapter_.path(w));
       }
-      w.header.frame_id = world;
-      if (ok) report(pending_topic_, adapter_.path(w));
     }
     if (ok || (ros::WallTime::now() - pending_since_).toSec() > 1.0) {
       if (!ok) report(pending_topic_, why);
@@ -258,6 +291,16 @@ class ControllerNode {
   void externalWrench(const geometry_msgs::WrenchStamped& w) {
     const std::string why = adapter_.externalWrench(w, ros::WallTime::now());
     if (!why.empty()) ROS_WARN_THROTTLE(1.0, "omniwbc_controller: external_wrench dropped: %s", why.c_str());
+  }
+
+  void expectedInteraction(const std_msgs::Bool& b) { adapter_.expectedInteraction(b.data); }
+  bool clearCollision(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
+    const bool had = adapter_.state().collision;
+    adapter_.clearCollision();
+    res.success = true;
+    res.message = had ? "collision cleared; the set point holds" : "no collision";
+    ROS_INFO("omniwbc_controller: ~clear_collision: %s", res.message.c_str());
+    return true;
   }
 
   bool setStiffness(omniwbc_msgs::SetStiffness::Request& req, omniwbc_msgs::SetStiffness::Response& res) {
@@ -344,6 +387,10 @@ class ControllerNode {
       d.level = s.fault.rfind("stale", 0) == 0 ? diagnostic_msgs::DiagnosticStatus::ERROR
                                                : diagnostic_msgs::DiagnosticStatus::WARN;
       d.message = "safe output: " + s.fault;
+    } else if (s.collision) {
+      d.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      d.message = "collision detected (" + (s.collision_joint.empty() ? std::string("link unknown") : s.collision_joint) +
+                  "), reaction " + (s.reaction.empty() ? std::string("none") : s.reaction) + ": ~clear_collision to go on";
     } else {
       d.level = s.limits ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK;
       d.message = s.limits ? "running, a limit clipped" : "running";
@@ -373,11 +420,11 @@ class ControllerNode {
   bool have_gains_ = false;
   bool on_joint_states_ = false;
   double period_ = 1e-3;
-  ros::Subscriber js_sub_, odom_sub_, goal_sub_, traj_sub_, path_sub_, scale_sub_, limit_sub_, wrench_sub_;
+  ros::Subscriber js_sub_, odom_sub_, goal_sub_, traj_sub_, path_sub_, scale_sub_, limit_sub_, wrench_sub_, expected_sub_;
   ros::Publisher effort_pub_, cmd_vel_pub_, wheel_pub_, state_pub_;
   ControllerOutputs outputs_;
   ros::Publisher diag_pub_;
-  ros::ServiceServer stiffness_srv_;
+  ros::ServiceServer stiffness_srv_, clear_srv_;
   ros::SteadyTimer timer_;
   ros::WallTimer diag_timer_, retry_timer_;
   tf2_ros::TransformBroadcaster tf_;

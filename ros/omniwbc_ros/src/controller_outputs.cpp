@@ -13,6 +13,8 @@ ControllerOutputs::ControllerOutputs(const ControllerAdapter& a, OutputSinks s) 
     m.status.reserve(proto.status.capacity());
     m.fault.reserve(proto.fault.capacity());
     m.mode.reserve(proto.mode.capacity());
+    m.collision_joint.reserve(proto.collision_joint.capacity());
+    m.reaction.reserve(proto.reaction.capacity());
   });
   geometry_msgs::TransformStamped t;
   t.header = a.state().header;
@@ -33,6 +35,8 @@ void ControllerOutputs::commands(const ControllerAdapter& a) noexcept {
 void ControllerOutputs::state(const ControllerAdapter& a) noexcept {
   state_->back() = a.state();
   state_->commit();
+  // A clock that jumped back (a bag looping, a simulator restarted): start again from it.
+  if (a.state().header.stamp < last_tf_stamp_) last_tf_stamp_ = ros::Time();
   if (a.state().header.stamp > last_tf_stamp_) {
     last_tf_stamp_ = a.state().header.stamp;
     geometry_msgs::TransformStamped& t = tf_->back();

@@ -72,7 +72,8 @@ double yawOf(const geometry_msgs::Quaternion& q) {
 RobotStateInput::RobotStateInput(const Model& model, std::string node_name)
     : n_base_(model.n_base), node_(std::move(node_name)),
       arm_names_(model.joint_names.begin() + model.n_base, model.joint_names.end()),
-      slot_(arm_names_.size(), -1), q_(Eigen::VectorXd::Zero(model.nv)), qd_(Eigen::VectorXd::Zero(model.nv)) {}
+      slot_(arm_names_.size(), -1), q_(Eigen::VectorXd::Zero(model.nv)), qd_(Eigen::VectorXd::Zero(model.nv)),
+      effort_(Eigen::VectorXd::Zero(model.nv)) {}
 
 bool RobotStateInput::jointStates(const sensor_msgs::JointState& js) {
   js_ok_ = false;
@@ -88,10 +89,14 @@ bool RobotStateInput::jointStates(const sensor_msgs::JointState& js) {
       return false;
     }
   }
+  effort_ok_ = true;
   for (std::size_t j = 0; j < arm_names_.size(); ++j) {
     const auto k = static_cast<std::size_t>(slot_[j]);
     q_[n_base_ + static_cast<int>(j)] = js.position[k];
     qd_[n_base_ + static_cast<int>(j)] = js.velocity[k];
+    const bool e = k < js.effort.size() && std::isfinite(js.effort[k]);
+    effort_[n_base_ + static_cast<int>(j)] = e ? js.effort[k] : 0.0;
+    effort_ok_ = effort_ok_ && e;
   }
   last_js_ = ros::WallTime::now();
   have_js_ = js_ok_ = true;

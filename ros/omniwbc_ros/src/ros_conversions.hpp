@@ -45,6 +45,11 @@ class RobotStateInput {
   bool odometry(const nav_msgs::Odometry& o);           ///< true when taken
   const Eigen::VectorXd& q() const { return q_; }
   const Eigen::VectorXd& qd() const { return qd_; }
+  /// nv, the arm rows from the last joint state's `effort` (base rows 0): the
+  /// measured joint torques, for the observer. effortValid(): the last joint
+  /// state had a finite effort for every arm joint.
+  const Eigen::VectorXd& effort() const { return effort_; }
+  bool effortValid() const { return effort_ok_; }
   /// Both inputs seen at least once.
   bool complete() const { return have_js_ && have_odom_; }
   /// complete(), and the last message of each was taken.
@@ -57,7 +62,8 @@ class RobotStateInput {
   std::string node_;
   std::vector<std::string> arm_names_;
   std::vector<int> slot_;  // per arm joint: its index in the last message
-  Eigen::VectorXd q_, qd_;
+  Eigen::VectorXd q_, qd_, effort_;
+  bool effort_ok_ = false;
   bool have_js_ = false, have_odom_ = false, js_ok_ = true, odom_ok_ = true;
   ros::WallTime last_js_, last_odom_;
 };

@@ -246,6 +246,11 @@ class SimNode {
     const Eigen::VectorXd& q = engine.sensedQ();
     const Eigen::VectorXd& qd = engine.sensedQd();
     sim_->appliedArmTorques(torques_);
+    // Before the first command the brakes hold the arm: the joint torque
+    // sensors (a Panda's measure the link side) read the gravity load, not the
+    // motors' zero, so an observer fed joint_states' effort sees no contact.
+    if (!commanded_ && gravityTorques(m, *data_, engine.q()) == Status::Ok)
+      for (int j = 0; j < m.armDofs(); ++j) torques_[static_cast<std::size_t>(j)] = data_->gravity[m.n_base + j];
     // Never a NaN on a topic: a non-finite state is an engine fault.
     if (!q.allFinite() || !qd.allFinite() || !engine.q().allFinite() || !allFinite(torques_)) {
       fail(std::string("the ") + engine.name() + " engine gave a non-finite state at t = " + std::to_string(time()) +

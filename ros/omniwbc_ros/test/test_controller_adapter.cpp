@@ -13,17 +13,21 @@
 
 #include "controller_adapter.hpp"
 #include "controller_outputs.hpp"
+#include "omniwbc/dynamics/rigid_body_dynamics.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
+#include "omniwbc/kinematics/forward_kinematics.hpp"
+#include "omniwbc/kinematics/jacobian.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace omniwbc::ros_adapter {
 namespace {
 
 struct Robot {
-  Scenario sc = loadScenarios(OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml").front();
+  Scenario sc;
   sensor_msgs::JointState js;
   nav_msgs::Odometry odom;
-  Robot() {
+  explicit Robot(const char* scenario = OMNIWBC_SOURCE_DIR "/scenarios/thesis/whole_body.yaml")
+      : sc(loadScenarios(scenario).front()) {
     ros::Time::init();  // rosconsole's throttled warnings read the clock
     const Model& m = *sc.model;
     js.name.assign(m.joint_names.begin() + m.n_base, m.joint_names.end());
@@ -251,9 +255,13 @@ TEST(ControllerAdapter, PathRunsThroughEveryPoseInTurnOnTime) {
   bad = path;
   bad.header.stamp = ros::Time(5.0);
   bad.poses.push_back(path.poses[0]);
-  bad.poses[0].header.stamp = ros::Time(6.0);
+  bad.poses[0].header.stamp = ros::Time(7.0);
   bad.poses[1].header.stamp = ros::Time(6.0);
-  EXPECT_NE(a.path(bad).find("pose 1: stamp 6 s is not after the last 6 s"), std::string::npos) << a.path(bad);
+  EXPECT_NE(a.path(bad).find("pose 1: stamp 6 s is not after the last 7 s"), std::string::npos) << a.path(bad);
+  bad.header.stamp = ros::Time(0);  // timed poses without the time they count from
+  bad.poses[1].header.stamp = ros::Time(8.0);
+  EXPECT_NE(a.path(bad).find("need the path's header stamp"), std::string::npos) << a.path(bad);
+  bad.header.stamp = ros::Time(5.0);
   bad.poses[1].header.stamp = ros::Time(7.0);
   bad.poses[1].pose.orientation.w += 0.5;
   EXPECT_NE(a.path(bad).find("pose 1: a non-finite position or an orientation"), std::string::npos) << a.path(bad);
@@ -271,6 +279,154 @@ TEST(ControllerAdapter, PathRunsThroughEveryPoseInTurnOnTime) {
   a.cycle(ros::WallTime::now());
   a.fillState(ros::Time(20.0));
   EXPECT_FALSE(a.state().trajectory_active);
+
+  // A planner's path (navfn, global_planner): every pose stamped with the plan's
+  // time, the header too: untimed, taken.
+  nav_msgs::Path plan = path;
+  plan.header.stamp = ros::Time(100.0);
+  plan.poses.push_back(path.poses[0]);
+  plan.poses[1].pose.position.z += 0.02;
+  for (auto& ps : plan.poses) ps.header.stamp = plan.header.stamp;
+  ASSERT_EQ(a.path(plan), "");
+  // A mode switch leaves the path: the new task frame holds where it is.
+  a.jointStates(r.js);
+  a.odometry(r.odom);
+  a.cycle(ros::WallTime::now());
+  ASSERT_EQ(a.setMode(Bodies::Arm), "");
+  a.cycle(ros::WallTime::now());
+  a.fillState(ros::Time(21.0));
+  EXPECT_FALSE(a.state().trajectory_active);
+}
+
+// Timed legs that are not whole control periods long: each leg's overshoot
+// carries into the next, so the poses arrive on their stamps however many there
+// are (dropping it would lose up to a period per leg: 5 ms over these ten).
+TEST(ControllerAdapter, PathTimesAddUpOverManyLegs) {
+  Robot r;
+  ControllerAdapter a(r.sc, ControllerParams{});
+  a.jointStates(r.js);
+  a.odometry(r.odom);
+  ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+  a.fillState(ros::Time(0.0));
+  nav_msgs::Path path;
+  path.header.stamp = ros::Time(1.0);
+  for (int i = 1; i <= 10; ++i) {
+    geometry_msgs::PoseStamped ps;
+    ps.pose = a.state().desired_pose;
+    ps.pose.position.y += 0.005 * i;
+    ps.header.stamp = ros::Time(1.0 + 0.2505 * i);
+    path.poses.push_back(ps);
+  }
+  ASSERT_EQ(a.path(path), "");
+  int cycles = 0;
+  for (; cycles < 5000; ++cycles) {
+    a.jointStates(r.js);
+    a.odometry(r.odom);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(cycles * 1e-3));
+    if (!a.state().trajectory_active) break;
+  }
+  EXPECT_NEAR((cycles + 1) * 1e-3, 2.505, 1.5e-3);
+  EXPECT_LT((toVec3(a.state().desired_pose.position) - toVec3(path.poses.back().pose.position)).norm(), 1e-9);
+}
+
+// After the contact, through the node's adapter: joint states whose effort
+// (the measured torques) holds gravity, then carries a push J^T F at the tool
+// that the joint states do not show moving (a hit): the observer detects it,
+// ~state names the joint and the scenario's stop reaction brings the path
+// clock to rest at its stop_rate; ~clear_collision ends it and the set point
+// holds. Declared as expected interaction, the same push is estimated and not
+// detected. Allocation-free throughout.
+struct Push {
+  Robot r{OMNIWBC_SOURCE_DIR "/scenarios/safety/collision_stop.yaml"};
+  std::vector<double> hold, pushed;  // effort: g(q), and g(q) - J^T F (a push the arm resists)
+  Push() {
+    const Model& m = *r.sc.model;
+    Data d(m);
+    EXPECT_EQ(gravityTorques(m, d, r.sc.q0), Status::Ok);
+    Eigen::VectorXd g = d.gravity;
+    EXPECT_EQ(forwardKinematics(m, d, r.sc.q0), Status::Ok);
+    Matrix6X J(6, m.nv);
+    EXPECT_EQ(frameJacobian(m, d, m.tool_frame, J, Expressed::InS), Status::Ok);
+    Vec6 F;
+    F << 0, 40, -20, 0, 0, 0;
+    const Eigen::VectorXd push = J.transpose() * F;
+    for (int j = m.n_base; j < m.nv; ++j) {
+      hold.push_back(g[j]);
+      pushed.push_back(g[j] - push[j]);
+    }
+    r.js.effort = hold;
+  }
+};
+
+TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
+  Push p;
+  ControllerAdapter a(p.r.sc, ControllerParams{});
+  a.jointStates(p.r.js);
+  a.odometry(p.r.odom);
+  ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+  a.fillState(ros::Time(0.0));
+  omniwbc_msgs::TrajectoryGoal g;
+  g.pose = a.state().desired_pose;
+  g.pose.position.y += 0.4;
+  g.duration = 2.5;
+  g.law = "quintic";
+  ASSERT_EQ(a.trajectory(g), "");
+  std::size_t allocations = 0;
+  int detected = -1, at_rest = -1;
+  geometry_msgs::Pose stopped_at;
+  for (int k = 0; k < 1500; ++k) {
+    test::AllocationScope scope;
+    p.r.js.effort = k >= 300 && k < 1200 ? p.pushed : p.hold;
+    a.jointStates(p.r.js);
+    a.odometry(p.r.odom);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(k * 1e-3));
+    allocations += scope.count();
+    if (k < 300) ASSERT_FALSE(a.state().collision) << "cycle " << k;
+    if (a.state().collision && detected < 0) detected = k;
+    if (detected >= 0 && at_rest < 0 && a.state().time_rate == 0.0) {
+      at_rest = k;
+      stopped_at = a.state().desired_pose;
+    }
+  }
+  EXPECT_EQ(allocations, 0u);
+  ASSERT_GE(detected, 300);
+  EXPECT_LE(detected, 320);  // K_O = 100/s, hold 2 cycles
+  EXPECT_EQ(a.state().reaction, "stop");
+  EXPECT_EQ(a.state().collision_joint.rfind("panda_joint", 0), 0u) << a.state().collision_joint;
+  EXPECT_TRUE(a.state().external_wrench_valid);
+  // The clock's rate from 1 to 0 at stop_rate 4/s: 0.25 s.
+  ASSERT_GE(at_rest, 0);
+  EXPECT_NEAR((at_rest - detected) * 1e-3, 0.25, 0.01);
+  EXPECT_EQ(a.state().desired_pose.position.y, stopped_at.position.y);  // and it stays there
+  EXPECT_LT(a.state().desired_pose.position.y, g.pose.position.y - 0.1);  // short of the goal
+  a.clearCollision();
+  a.jointStates(p.r.js);
+  a.cycle(ros::WallTime::now());
+  a.fillState(ros::Time(2.0));
+  EXPECT_FALSE(a.state().collision);
+  EXPECT_EQ(a.state().reaction, "");
+  EXPECT_FALSE(a.state().trajectory_active);
+  EXPECT_EQ(a.state().desired_pose.position.y, stopped_at.position.y);
+
+  // Declared interaction: estimated, not detected.
+  ControllerAdapter b(p.r.sc, ControllerParams{});
+  b.expectedInteraction(true);
+  p.r.js.effort = p.hold;
+  b.jointStates(p.r.js);
+  b.odometry(p.r.odom);
+  ASSERT_TRUE(b.cycle(ros::WallTime::now()));
+  for (int k = 0; k < 600; ++k) {
+    p.r.js.effort = k >= 100 ? p.pushed : p.hold;
+    b.jointStates(p.r.js);
+    b.odometry(p.r.odom);
+    b.cycle(ros::WallTime::now());
+  }
+  b.fillState(ros::Time(1.0));
+  EXPECT_FALSE(b.state().collision);
+  EXPECT_TRUE(b.state().expected_interaction);
+  EXPECT_GT(std::hypot(b.state().external_wrench[1], b.state().external_wrench[2]), 30.0);
 }
 
 // ros/spencer_tracking_msgs re-creates SPENCER's two tracker messages: the
@@ -328,8 +484,8 @@ TEST(PublishThread, LatestMessageIsNeverTornAndTheLastOneArrives) {
 }
 
 // The node's 1 kHz path as it runs: cycle, the commands and ~state handed to
-// ControllerOutputs (the node's own class), with a path running and the
-// watchdog's safe output at the end: the control thread allocates nothing,
+// ControllerOutputs (the node's own class), with a path running to the end and
+// the watchdog's safe output on the way: the control thread allocates nothing,
 // and what the sinks (the node's publishers) last received is the last cycle's.
 TEST(ControllerOutputs, TheCycleAndItsHandOffAllocateNothingAndTheLastCommandIsPublished) {
   Robot r;
@@ -374,17 +530,18 @@ TEST(ControllerOutputs, TheCycleAndItsHandOffAllocateNothingAndTheLastCommandIsP
   a.fillState(ros::Time(1.0));
   geometry_msgs::PoseStamped goal;
   goal.pose = a.state().tool_pose;
-  goal.pose.position.y += 0.2;
+  goal.pose.position.y += 1.0;  // 3 s at 0.5 m/s and 0.5 m/s^2: the set point moves until the last cycle
   ASSERT_EQ(a.equilibrium(goal), "");
   std::size_t allocations = 0;
-  const ros::WallTime t0 = ros::WallTime::now();
+  bool saw_safe = false;
   for (int k = 0; k < 3000; ++k) {
     test::AllocationScope scope;
-    if (k < 2900) {
+    if (k < 1000 || k >= 1100) {  // stale in between: the watchdog's safe output
       a.jointStates(r.js);
       a.odometry(r.odom);
     }
-    a.cycle(t0 + ros::WallDuration(k * 1e-3));
+    a.cycle(ros::WallTime::now() + ros::WallDuration(k >= 1000 && k < 1100 ? 1.0 : 0.0));
+    saw_safe = saw_safe || a.controller().output().safe_output;
     out.commands(a);
     if (a.stateDue()) {
       a.fillState(ros::Time(2.0 + k * 1e-3));
@@ -401,11 +558,12 @@ TEST(ControllerOutputs, TheCycleAndItsHandOffAllocateNothingAndTheLastCommandIsP
   EXPECT_GT(states, 10);
   EXPECT_EQ(tf_not_increasing, 0);
   EXPECT_GT(tfs, 10);
-  EXPECT_EQ(last_effort.data, a.effort().data);
+  EXPECT_TRUE(a.state().trajectory_active);  // the commands changed up to the last cycle
+  EXPECT_EQ(last_effort.data, a.effort().data);  // so this is the last cycle's, not an earlier one's
   EXPECT_EQ(last_cmd_vel.linear.y, a.cmdVel().linear.y);
   EXPECT_EQ(last_state.cycles, a.state().cycles);
-  EXPECT_TRUE(last_state.safe_output);  // the inputs went stale at the end
-  EXPECT_EQ(last_state.fault, "stale joint states");
+  EXPECT_TRUE(saw_safe);
+  EXPECT_FALSE(last_state.safe_output);
 }
 
 }  // namespace

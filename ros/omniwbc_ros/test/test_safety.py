@@ -27,6 +27,7 @@ class Safety(unittest.TestCase):
         """A person 0.6 m beside the tool on `topic` while the tool is sent dx along x."""
         tool = Latest(SIM + "/tool_pose", PoseStamped)
         wait_until_running()
+        rospy.sleep(1.2)  # a person of an earlier test is forgotten (~persons_timeout 1 s)
         start = wait_until_still()
         scaling = []
         rospy.Subscriber(SAFETY + "/speed_scaling", Float64, lambda m: scaling.append(m.data), queue_size=100)
