@@ -316,7 +316,7 @@ void ControllerAdapter::react() noexcept {
                     o.external_wrench_valid ? o.external_wrench : Vec6::Zero());
   if (reaction_.stiffnessScale() < 1.0) {
     K_before_reaction_ = ctl_.active().config().impedance.K;
-    (void)ctl_.setStiffness(K_before_reaction_ * reaction_.stiffnessScale());
+    stiffness_lowered_ = ctl_.setStiffness(K_before_reaction_ * reaction_.stiffnessScale()) == Status::Ok;
   }
 }
 
@@ -327,7 +327,8 @@ void ControllerAdapter::expectedInteraction(bool expected) noexcept {
 
 void ControllerAdapter::clearCollision() noexcept {
   ctl_.clearCollision();
-  if (reaction_.active() && reaction_.stiffnessScale() < 1.0) (void)ctl_.setStiffness(K_before_reaction_);
+  if (stiffness_lowered_) (void)ctl_.setStiffness(K_before_reaction_);  // whether the reaction still runs or not
+  stiffness_lowered_ = false;
   reaction_.reset();
   reaction_stop_ = false;
   ctl_.setBaseBrake(false);

@@ -146,6 +146,7 @@ class ControllerAdapter {
   bool reaction_stop_ = false;   // the stop reaction: the path clock goes to rest
   bool expected_ = false;
   Mat6 K_before_reaction_ = Mat6::Zero();  // the reflex lowers K; clearCollision restores it
+  bool stiffness_lowered_ = false;
   std_msgs::Float64MultiArray effort_, wheels_;
   geometry_msgs::Twist cmd_vel_;
   omniwbc_msgs::ControllerState state_;

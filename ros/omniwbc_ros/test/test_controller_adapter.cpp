@@ -429,6 +429,56 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   EXPECT_GT(std::hypot(b.state().external_wrench[1], b.state().external_wrench[2]), 30.0);
 }
 
+// The other two reactions through the adapter: retract moves the set point
+// retract_distance along the estimated force from the pose measured at the
+// detection (the push J^T F with F = (0, 40, -20) N, estimated as F); reflex
+// lowers the stiffness to its floor and follows the force.
+TEST(ControllerAdapter, RetractAndReflexTakeTheSetPointAfterAHit) {
+  for (const auto kind : {CollisionReactionConfig::Kind::Retract, CollisionReactionConfig::Kind::Reflex}) {
+    Push p;
+    p.r.sc.reaction.kind = kind;
+    ControllerAdapter a(p.r.sc, ControllerParams{});
+    a.jointStates(p.r.js);
+    a.odometry(p.r.odom);
+    ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+    a.fillState(ros::Time(0.0));
+    const Vec3 start = toVec3(a.state().tool_pose.position);
+    std::size_t allocations = 0;
+    int detected = -1;
+    for (int k = 0; k < 1200; ++k) {
+      test::AllocationScope scope;
+      p.r.js.effort = k >= 100 ? p.pushed : p.hold;
+      a.jointStates(p.r.js);
+      a.odometry(p.r.odom);
+      a.cycle(ros::WallTime::now());
+      a.fillState(ros::Time(k * 1e-3));
+      allocations += scope.count();
+      if (a.state().collision && detected < 0) detected = k;
+    }
+    EXPECT_EQ(allocations, 0u);
+    ASSERT_GE(detected, 100);
+    EXPECT_LE(detected, 120);
+    EXPECT_EQ(a.state().reaction, toString(kind));
+    const Vec3 F(0, 40, -20);
+    const Vec3 moved = toVec3(a.state().desired_pose.position) - start;  // the robot stands still: X = start
+    if (kind == CollisionReactionConfig::Kind::Retract) {
+      const CollisionReactionConfig& c = p.r.sc.reaction;
+      EXPECT_LT((moved - c.retract_distance * F.normalized()).norm(), 1e-3) << moved.transpose();
+      EXPECT_EQ(a.state().stiffness[0], a.controller().active().config().impedance.K(0, 0));
+    } else {
+      EXPECT_GT(moved.dot(F.normalized()), 0.01) << moved.transpose();  // yields along the force
+      EXPECT_LT(moved.cross(F.normalized()).norm(), 0.2 * moved.norm());
+      EXPECT_NEAR(a.state().stiffness[0], p.r.sc.reaction.stiffness_floor * p.r.sc.controller.impedance.K(0, 0), 1e-9);
+    }
+    a.clearCollision();
+    a.jointStates(p.r.js);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(2.0));
+    EXPECT_EQ(a.state().reaction, "");
+    EXPECT_NEAR(a.state().stiffness[0], p.r.sc.controller.impedance.K(0, 0), 1e-9);  // restored
+  }
+}
+
 // ros/spencer_tracking_msgs re-creates SPENCER's two tracker messages: the
 // MD5 sums (over the field types and names) must be the ones SPENCER's own
 // generated code carries, or the tracker's topic would not connect
