@@ -4,7 +4,8 @@
 # contact spring (60 N/mm). The arm's momentum observer cannot feel a force on
 # the chassis; the base's collision detector compares the measured base
 # velocity with what its velocity loop was commanded. Variants: with the Safe
-# Motion Unit (it knows where the person stands) and without it. Run with
+# Motion Unit (it knows where the person stands), the same with the stop
+# backing the chassis off the leg, and without the unit. Run with
 # --engine mujoco.
 description: "Contact in MuJoCo: a chassis corner clips a person's lower leg"
 robot: default
@@ -46,6 +47,11 @@ variants:
     set: {}
   # At full speed the hit and the base's own push spin the robot off the leg and
   # MuJoCo diverges after about 5 s: the run ends at 3 s, 1.6 s after the hit.
+  # The same, and the stop backs the chassis off the leg: 0.1 m against its
+  # motion at the detection, at 0.1 m/s (docs/collision.md).
+  - name: with the safety unit, backing off
+    set:
+      controller: {observer: {detection: {reaction: {kind: stop, stop_rate: 4, base_back_off: 0.1, base_back_off_speed: 0.1}}}}
   - name: no safety unit
     set:
       duration: 3

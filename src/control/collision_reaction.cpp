@@ -42,6 +42,10 @@ void checkReactionConfig(const CollisionReactionConfig& c) {
           "must be in [0, 1] m");
   require(std::isfinite(c.retract_time) && c.retract_time > 0, "retract_time", "must be positive and finite (s)");
   require(std::isfinite(c.min_force) && c.min_force >= 0, "min_force", "must be finite and >= 0 (N)");
+  require(std::isfinite(c.base_back_off) && c.base_back_off >= 0 && c.base_back_off <= 1, "base_back_off",
+          "must be in [0, 1] m");
+  require(std::isfinite(c.base_back_off_speed) && c.base_back_off_speed > 0, "base_back_off_speed",
+          "must be positive and finite (m/s)");
   // The retract's peak speed (quintic: 15/8 d/T) must respect max_speed.
   require(1.875 * c.retract_distance / c.retract_time <= c.max_speed * (1 + 1e-12), "retract_time",
           "too short: the retract's peak speed 1.875 retract_distance / retract_time exceeds max_speed");

@@ -69,6 +69,14 @@ void Controller::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau)
   if (have_measured_) tau_measured_ = tau;
 }
 
+void Controller::backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept {
+  if (!displacement.allFinite() || !std::isfinite(speed) || !(speed > 0)) return;
+  back_off_displacement_ = displacement;
+  back_off_speed_ = speed;
+  back_off_ = true;
+  back_off_started_ = false;
+}
+
 void Controller::clearCollision() noexcept {
   if (detector_) detector_->clear();
   if (base_detector_) base_detector_->clear();
@@ -458,7 +466,21 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
         s != Status::Ok)
       return s;
     // The brake (a stop reaction): to rest in one base period, clipped to a_max by the step.
-    if (base_brake_) out_.base_acceleration = -base_.velocity() / (cfg_.dt * cfg_.base_decimation);
+    const double Tb = cfg_.dt * cfg_.base_decimation;
+    if (base_brake_) out_.base_acceleration = -base_.velocity() / Tb;
+    if (base_brake_ && back_off_) {
+      // The back-off: towards the target at the speed that can still stop in
+      // the distance left at a_max (v = sqrt(2 a d)), capped at the back-off speed.
+      if (!back_off_started_) {
+        back_off_target_ = q.head<2>() + back_off_displacement_;
+        back_off_started_ = true;
+      }
+      const Eigen::Vector2d left = back_off_target_ - q.head<2>();
+      const double d = left.norm(), a = std::min(cfg_.base_limits.a_max[0], cfg_.base_limits.a_max[1]);
+      const double v = d > 1e-4 ? std::min(back_off_speed_, std::sqrt(2.0 * a * d)) : 0.0;
+      const Eigen::Vector2d v_des = d > 1e-4 ? Eigen::Vector2d(left / d * v) : Eigen::Vector2d::Zero();
+      out_.base_acceleration.head<2>() = (v_des - base_.velocity().head<2>()) / Tb;
+    }
     out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
   }
   out_.base_velocity = base_.velocity();

@@ -107,7 +107,7 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
   bool flag(const YAML::Node& n, const std::string& path) const { return r_.boolean(n, path); }
   /// controller.observer.detection.reaction: a name (none | stop | reflex | retract)
   /// or a map {kind, stop_rate, stiffness_floor, damping: [N s/m, N m s/rad],
-  /// max_speed, distance, time, min_force} (docs/collision.md).
+  /// max_speed, distance, time, min_force, base_back_off, base_back_off_speed} (docs/collision.md).
   void readReaction(const YAML::Node& n, const std::string& path, CollisionReactionConfig& c) const {
     using K = CollisionReactionConfig::Kind;
     const auto kind = [&](const YAML::Node& k, const std::string& p) {
@@ -118,7 +118,8 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
       return;
     }
     r_.requireMap(n, path);
-    r_.allowOnly(n, path, {"kind", "stop_rate", "stiffness_floor", "damping", "max_speed", "distance", "time", "min_force"});
+    r_.allowOnly(n, path, {"kind", "stop_rate", "stiffness_floor", "damping", "max_speed", "distance", "time", "min_force",
+                           "base_back_off", "base_back_off_speed"});
     c.kind = kind(r_.require(n, "kind", path), path + ".kind");
     if (n["stop_rate"]) c.stop_rate = r_.positive(n["stop_rate"], path + ".stop_rate");
     if (n["stiffness_floor"]) c.stiffness_floor = r_.inRange(n["stiffness_floor"], path + ".stiffness_floor", 0, 1, "(]");
@@ -132,6 +133,9 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
     if (n["distance"]) c.retract_distance = r_.inRange(n["distance"], path + ".distance", 0, 1);
     if (n["time"]) c.retract_time = r_.positive(n["time"], path + ".time");
     if (n["min_force"]) c.min_force = r_.nonNegative(n["min_force"], path + ".min_force");
+    if (n["base_back_off"]) c.base_back_off = r_.inRange(n["base_back_off"], path + ".base_back_off", 0, 1);
+    if (n["base_back_off_speed"])
+      c.base_back_off_speed = r_.positive(n["base_back_off_speed"], path + ".base_back_off_speed");
     try {
       checkReactionConfig(c);
     } catch (const Error& e) {

@@ -582,3 +582,54 @@ TEST(Controller, BaseFollowsTaskReferenceIsTheBasePoseThatPutsTheToolOnTheSetPoi
 
 }  // namespace
 }  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+// The stop reaction's back-off on a base contact (Controller::backOffBase, with
+// the brake): the base goes its displacement in S from where it is, rest to
+// rest, never faster than the back-off speed nor accelerating beyond a_max,
+// while the arm holds the tool; then it rests. Allocation-free. A non-finite
+// displacement leaves the brake alone.
+TEST(Controller, BaseBackOffGoesItsDistanceRestToRestWithinItsSpeedAndAcceleration) {
+  const Model m = loadDefaultRobot();
+  const Eigen::VectorXd q0 = start(m);
+  const DesiredPose hold = poseOf(m, q0, m.tool_frame);
+  ControllerConfig c = wholeBody(m);
+  c.base_limits.a_max = Eigen::Vector3d(0.5, 0.5, 1.0);
+  Controller ctl(shareModel(m), c);
+  ctl.reset(q0, Eigen::VectorXd::Zero(m.nv));
+  Plant plant(shareModel(m));
+  ASSERT_EQ(plant.reset(q0, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
+  ctl.setBaseBrake(true);
+  ctl.backOffBase(Eigen::Vector2d(std::nan(""), 0), 0.1);
+  EXPECT_FALSE(ctl.backingOff());
+  const Eigen::Vector2d d(-0.06, 0.08);  // 0.1 m
+  ctl.backOffBase(d, 0.1);
+  EXPECT_TRUE(ctl.backingOff());
+  std::size_t allocations = 0;
+  double v_max = 0, a_max = 0;
+  Eigen::Vector2d v_prev = Eigen::Vector2d::Zero();
+  for (int k = 0; k < 4000; ++k) {
+    test::AllocationScope scope;
+    ASSERT_EQ(ctl.update(plant.q(), plant.qd(), hold), Status::Ok);
+    allocations += scope.count();
+    const Eigen::Vector2d v = ctl.output().base_velocity.head<2>();
+    v_max = std::max(v_max, v.norm());
+    a_max = std::max(a_max, (v - v_prev).norm() / 1e-3);
+    v_prev = v;
+    ASSERT_EQ(plant.step(ctl.output().tau, ctl.output().base_velocity, Eigen::VectorXd::Zero(m.nv)), Status::Ok);
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_LT((plant.q().head<2>() - q0.head<2>() - d).norm(), 5e-3) << plant.q().head<2>().transpose();
+  EXPECT_LE(v_max, 0.1 + 1e-9);
+  EXPECT_GT(v_max, 0.09);  // it did run at its speed (0.1 m at 0.1 m/s, 0.5 m/s^2)
+  EXPECT_LE(a_max, 0.5 * std::sqrt(2.0) + 1e-6);  // each axis within a_max
+  EXPECT_LT(ctl.output().base_velocity.norm(), 1e-6);  // at rest at the end
+  EXPECT_LT(plant.qd().head<3>().norm(), 1e-3);
+  ctl.setBaseBrake(false);
+  EXPECT_FALSE(ctl.backingOff());
+}
+
+}  // namespace
+}  // namespace omniwbc

@@ -111,6 +111,14 @@ TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
     ASSERT_TRUE(r.metrics.collision_time_s.has_value());
     EXPECT_EQ(r.metrics.collision_link, "rbkairos_chassis");
   }
+  // The back-off: the brake alone leaves the corner resting against the leg;
+  // backing off 0.1 m frees it (no contact force at the end), and the peak is
+  // no higher than with the brake alone.
+  const ContactRun& braked = named(runs, "with the safety unit");
+  const ContactRun& backed = named(runs, "with the safety unit, backing off");
+  EXPECT_GT(braked.final_contact_force, 100.0);
+  EXPECT_LT(backed.final_contact_force, 1e-9);
+  EXPECT_LE(backed.result.peak_contact_force, braked.result.peak_contact_force * 1.01);
   // At full speed the hit slows the base at once: detected from its velocity within 50 ms.
   const ContactRun& fast = named(runs, "no safety unit");
   EXPECT_LE(*fast.metrics.detection_delay_ms, 50.0);

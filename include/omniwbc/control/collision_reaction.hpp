@@ -30,6 +30,12 @@ struct CollisionReactionConfig {
   double retract_distance = 0.05;
   double retract_time = 0.5;
   double min_force = 5.0;  ///< N
+  /// Stop on a base contact (the chassis detected, docs/collision.md): after the
+  /// brake, the base backs off base_back_off m against its motion at the
+  /// detection, at most base_back_off_speed m/s, so the chassis leaves the
+  /// person instead of resting against them. 0: no back-off (the brake only).
+  double base_back_off = 0.0;        ///< m, [0, 1]
+  double base_back_off_speed = 0.1;  ///< m/s
 };
 
 const char* toString(CollisionReactionConfig::Kind kind) noexcept;

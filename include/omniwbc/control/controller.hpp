@@ -115,8 +115,18 @@ class Controller {
   /// The base brake (the stop reaction, docs/collision.md): while on, the base
   /// command goes to rest at the base's acceleration limit instead of following
   /// the admittance (eq. 3.13). Kept through reset().
-  void setBaseBrake(bool on) noexcept { base_brake_ = on; }
+  void setBaseBrake(bool on) noexcept {
+    base_brake_ = on;
+    if (!on) back_off_ = false;
+  }
   bool baseBrake() const noexcept { return base_brake_; }
+  /// The stop reaction's back-off on a base contact (docs/collision.md): with
+  /// the brake on, the base command goes `displacement` (m, in S) from the base
+  /// position of the next update, rest to rest, at most `speed` m/s and the
+  /// base's a_max, the yaw rate to rest; then it rests. A non-finite input or a
+  /// speed <= 0 is ignored (the brake alone).
+  void backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept;
+  bool backingOff() const noexcept { return back_off_; }
 
   /// With PostureGains::base_follows_task: the base rates (S) the posture
   /// reference asks for at this set point (the rates of ^S T_V,ref); NaN otherwise.
@@ -170,6 +180,9 @@ class Controller {
   SE3 X_VE_posture_;                 // task frame in V with the arm in its desired posture
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
+  bool back_off_ = false, back_off_started_ = false;
+  Eigen::Vector2d back_off_target_ = Eigen::Vector2d::Zero(), back_off_displacement_ = Eigen::Vector2d::Zero();
+  double back_off_speed_ = 0;
   std::optional<CollisionDetector> detector_;
   std::optional<BaseCollisionDetector> base_detector_;  // with detection on a robot with a base
   Eigen::VectorXd cqd_, bias_;  // the observer's C qd (from the feed-forward's pass) and b = C qd + g
