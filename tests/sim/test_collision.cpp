@@ -245,3 +245,69 @@ TEST(CollisionReaction, NoShippedScenarioWithoutContactDetectsOne) {
 
 }  // namespace
 }  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+/// toolPush in whole-body mode (the base velocity-controlled, a posture that
+/// damps every coordinate), the push horizontal along x so that base and arm
+/// both take part.
+Scenario wholeBodyToolPush(CollisionReactionConfig::Kind kind, double force, double start, double end) {
+  Scenario s = toolPush(kind, force, start, end);
+  const Model& m = *s.model;
+  s.controller.mode = Bodies::Whole;
+  s.plant.base_drive = BaseDrive::Velocity;
+  s.controller.posture.kp = Eigen::VectorXd::Constant(m.nv, 100.0);
+  s.controller.posture.kp.head(3).setZero();
+  s.controller.posture.kd = Eigen::VectorXd::Constant(m.nv, 20.0);
+  s.controller.posture.kd.head(3).setConstant(8.0);
+  s.disturbances.front().wrench.setZero();
+  s.disturbances.front().wrench[0] = force;
+  return s;
+}
+
+TEST(CollisionReaction, RetractAndReflexWorkInWholeBodyModeToo) {
+  // Retract: a 60 N hit along x for 50 ms; the tool goes 5 cm along the estimate and rests.
+  const HitRun r = runOne(wholeBodyToolPush(CollisionReactionConfig::Kind::Retract, 60, 1.2, 1.25));
+  ASSERT_TRUE(r.result.completed()) << r.result.message;
+  ASSERT_GE(r.result.collision_time, 1.2);
+  EXPECT_LT(r.result.collision_time, 1.225);
+  EXPECT_EQ(r.metrics.reaction, "retract");
+  const Vec3 f = r.result.collision_wrench.head<3>();
+  EXPECT_GT(f.normalized().x(), 0.9) << f.transpose();  // the estimate points along the true force
+  const Vec3 moved = toolAt(r, 4.9) - toolAt(r, r.result.collision_time);
+  std::printf("measured: whole-body retract after a 60 N hit along x: the tool moved [%.4f %.4f %.4f] m\n", moved.x(),
+              moved.y(), moved.z());
+  EXPECT_NEAR(moved.dot(f.normalized()), 0.05, 0.01);
+  EXPECT_LT(r.metrics.final_speed, 0.01);
+  // Reflex: 30 N along x for 1 s (20 N stays under the threshold here until
+  // the posture changes), with d = 150 N s/m so that F / d = 0.2 m/s stays under
+  // max_speed: detected at once, it yields far more than the stop's F/K (the
+  // set point follows F-hat / d, the lowered spring F / (0.1 K)); then the tool
+  // settles on the set point where the push left it.
+  const HitRun stop = runOne(wholeBodyToolPush(CollisionReactionConfig::Kind::Stop, 30, 1.0, 2.0));
+  Scenario sr = wholeBodyToolPush(CollisionReactionConfig::Kind::Reflex, 30, 1.0, 2.0);
+  sr.reaction.reflex_damping[0] = 150.0;
+  const HitRun reflex = runOne(sr);
+  for (const HitRun* h : {&stop, &reflex}) {
+    ASSERT_TRUE(h->result.completed()) << h->result.message;
+    ASSERT_GE(h->result.collision_time, 1.0);
+    EXPECT_LT(h->result.collision_time, 1.03);
+  }
+  const double t0 = 0.99;  // before the push
+  const double x_stop = toolAt(stop, 2.0).x() - toolAt(stop, t0).x();
+  const double x_reflex = toolAt(reflex, 2.0).x() - toolAt(reflex, t0).x();
+  const double t = reflex.result.collision_time;
+  const double expected = 30.0 / 150.0 * (2.0 - t) + 30.0 / (0.1 * 1500);  // F/d t + F/(0.1 K), as in arm mode
+  std::printf("measured: whole-body push 30 N along x for 1 s: %.4f m with the stop (F/K %.4f), %.4f m with the reflex "
+              "(F/d t + F/(0.1 K) = %.4f)\n", x_stop, 30.0 / 1500, x_reflex, expected);
+  EXPECT_NEAR(x_stop, 30.0 / 1500, 0.1 * 30.0 / 1500);  // the whole body yields F/K, no more
+  EXPECT_NEAR(x_reflex, expected, 0.15 * expected);
+  EXPECT_EQ(reflex.metrics.reaction, "reflex");
+  const SimLog& log = reflex.sim->log();
+  const int last = log.rows() - 1;
+  EXPECT_LT((log.vec<3>(last, log.pose_p) - log.vec<3>(last, log.desired_p)).norm(), 5e-3);
+}
+
+}  // namespace
+}  // namespace omniwbc
