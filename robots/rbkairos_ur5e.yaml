@@ -77,3 +77,16 @@ arm:
       inertial: {mass: 0.365, com: [0, 0, -0.001159], inertia: [0.0005256, 0, 0, 0.0005256, 0, 0.0005256]}
   flange: {name: ur5e_flange, xyz: [0, 0, 0], rpy: [0, 0, 0]}   # the DH frame 6 is the tool flange [UR]
   tool: {name: ur5e_tool, xyz: [0, 0, 0], rpy: [0, 0, 0]}
+# Points of interest for the Safe Motion Unit (docs/safety.md), as on the
+# Panda robot: the tool, the elbow (the DH frame 2 sits on the elbow axis),
+# the wrist (frame 4, between wrists 2 and 3) and the chassis corners. The
+# sizes and regions are ASSUMPTIONS (the Panda file's choices; the UR5e has
+# no hand: the tool is the flange).
+points_of_interest:
+  - {name: tool, frame: ur5e_tool, along_motion: true, primitive: sphere, size: 0.04, region: chest}
+  - {name: elbow, frame: ur5e_link2, along_motion: true, primitive: sphere, size: 0.06, region: chest}
+  - {name: wrist, frame: ur5e_link4, along_motion: true, primitive: sphere, size: 0.05, region: chest}
+  - {name: base_front_left, frame: rbkairos_chassis, point: [0.34, 0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_front_right, frame: rbkairos_chassis, point: [0.34, -0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_rear_left, frame: rbkairos_chassis, point: [-0.34, 0.31, 0], along_motion: true, primitive: edge, region: lower_leg}
+  - {name: base_rear_right, frame: rbkairos_chassis, point: [-0.34, -0.31, 0], along_motion: true, primitive: edge, region: lower_leg}

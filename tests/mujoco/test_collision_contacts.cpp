@@ -100,6 +100,33 @@ TEST(MujocoContacts, TheToolHitsAPersonDetectedWithin10msUnderTheTransientLimit)
   EXPECT_GT(named(runs, "rigid shelf").result.peak_contact_force, 0);
 }
 
+TEST(MujocoContacts, TheUr5eToolHitsAPersonDetectedWithin10msUnderTheTransientLimit) {
+  // The same hit on the second shipped robot (its robot file's POIs): the UR5e's
+  // wrist touches the lower arm; detected within 10 ms, isolated to an arm
+  // joint up to the touched link, the peak under the transient limit with and
+  // without the unit, lower with it; the retract leaves the person, the stop rests on them.
+  const std::vector<ContactRun> runs = runFile("scenarios/collision/ur5e_tool_hits_person.yaml");
+  ASSERT_EQ(runs.size(), 3u);
+  for (const ContactRun& r : runs) {
+    SCOPED_TRACE(r.name);
+    ASSERT_TRUE(r.result.completed()) << r.result.message;
+    ASSERT_GE(r.result.contact_time, 0) << "no contact";
+    EXPECT_EQ(r.metrics.contact_obstacle, "forearm");
+    ASSERT_TRUE(r.metrics.detection_delay_ms.has_value());
+    EXPECT_FALSE(r.metrics.false_detection);
+    EXPECT_LE(*r.metrics.detection_delay_ms, 10.0);
+    EXPECT_GE(r.result.collision_joint, 3);  // an arm joint
+    ASSERT_TRUE(r.metrics.peak_force_ratio.has_value());
+    EXPECT_LT(*r.metrics.peak_force_ratio, 1.0);
+  }
+  const ContactRun &stop = named(runs, "stop"), &retract = named(runs, "retract"), &fast = named(runs, "no safety unit");
+  EXPECT_LT(stop.metrics.min_safety_scaling, 1.0);
+  EXPECT_GT(fast.result.peak_contact_force, 1.2 * stop.result.peak_contact_force);
+  EXPECT_GT(stop.final_contact_force, 1.0);
+  EXPECT_LT(retract.final_contact_force, 1e-9);
+  EXPECT_LT(retract.result.contact_energy, stop.result.contact_energy);
+}
+
 TEST(MujocoContacts, AChassisCornerClipsALegAndTheBaseDetectorNamesTheChassis) {
   const std::vector<ContactRun> runs = runFile("scenarios/collision/chassis_hits_leg.yaml");
   for (const ContactRun& r : runs) {
