@@ -166,6 +166,11 @@ void ModeSwitchingController::setBaseBrake(bool on) noexcept {
     if (c) c->setBaseBrake(on);
 }
 
+void ModeSwitchingController::backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept {
+  for (const auto& c : ctl_)
+    if (c) c->backOffBase(displacement, speed);
+}
+
 Status ModeSwitchingController::setDampingRatio(const Vec6& xi) noexcept {
   for (const auto& c : ctl_)  // the same checks everywhere: the first refusal changes nothing
     if (c)

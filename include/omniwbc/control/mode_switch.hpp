@@ -53,6 +53,7 @@ class ModeSwitchingController {
   void setExpectedInteraction(bool expected) noexcept;
   void clearCollision() noexcept;
   void setBaseBrake(bool on) noexcept;
+  void backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept;
 
   const ControllerOutput& output() const noexcept { return out_; }
   Bodies mode() const noexcept { return mode_; }

@@ -35,7 +35,8 @@ ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams&
       fk_(*sc.model), gravity_(*sc.model),
       // The stop reaction brings the path clock to rest at its stop_rate (1/s^2), as the Simulator does.
       clock_(sc.reaction.kind == CollisionReactionConfig::Kind::Stop ? sc.reaction.stop_rate : 2.0),
-      reaction_(sc.reaction), reaction_kind_(sc.reaction.kind) {
+      reaction_(sc.reaction), reaction_kind_(sc.reaction.kind), back_off_(sc.reaction.base_back_off),
+      back_off_speed_(sc.reaction.base_back_off_speed) {
   const PathLimits& l = params.limits;
   check(params.state_timeout > 0, "~state_timeout must be positive");
   check(params.scaling_timeout >= 0 && params.wrench_timeout > 0, "~speed_scaling_timeout >= 0, ~wrench_timeout > 0");
@@ -307,6 +308,14 @@ void ControllerAdapter::react() noexcept {
   if (reaction_kind_ == Kind::Stop) {
     reaction_stop_ = true;   // the path clock to rest at stop_rate
     ctl_.setBaseBrake(true);  // the base to rest at its acceleration limit
+    // A contact on the chassis: back off against the base's motion (its
+    // command at the detection; the measured rates if it had none), as the Simulator does.
+    const ControllerOutput& o = ctl_.output();
+    if (back_off_ > 0 && o.collision_joint == Model::kChassisBody && model_->n_base == 3) {
+      Eigen::Vector2d v = o.base_velocity.head<2>();
+      if (v.norm() < 1e-6) v = robot_.qd().head<2>();
+      if (v.norm() >= 1e-6) ctl_.backOffBase(-back_off_ * v.normalized(), back_off_speed_);
+    }
     return;
   }
   // Reflex and retract from the measured task pose and the estimate of this cycle.

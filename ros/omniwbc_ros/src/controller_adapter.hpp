@@ -147,6 +147,7 @@ class ControllerAdapter {
   bool expected_ = false;
   Mat6 K_before_reaction_ = Mat6::Zero();  // the reflex lowers K; clearCollision restores it
   bool stiffness_lowered_ = false;
+  double back_off_ = 0, back_off_speed_ = 0.1;  // the stop's back-off on a chassis contact (m, m/s)
   std_msgs::Float64MultiArray effort_, wheels_;
   geometry_msgs::Twist cmd_vel_;
   omniwbc_msgs::ControllerState state_;

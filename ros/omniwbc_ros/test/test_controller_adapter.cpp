@@ -479,6 +479,59 @@ TEST(ControllerAdapter, RetractAndReflexTakeTheSetPointAfterAHit) {
   }
 }
 
+// A chassis contact through the adapter (scenarios/collision/chassis_hits_leg.yaml,
+// whole-body mode, the base detector on, the stop backing off 0.1 m): the
+// controller drives the base towards a goal 1.5 m along x while the odometry
+// shows it standing (held by something in the way); the base detector names
+// the chassis, the stop brakes and the base command turns back against the
+// motion at the back-off speed. Allocation-free.
+TEST(ControllerAdapter, AChassisContactBrakesAndBacksTheBaseOff) {
+  Push p;
+  p.r = Robot(OMNIWBC_SOURCE_DIR "/scenarios/collision/chassis_hits_leg.yaml");
+  Scenario& sc = p.r.sc;
+  sc.reaction.base_back_off = 0.1;
+  sc.reaction.base_back_off_speed = 0.1;
+  const Model& m = *sc.model;
+  Data d(m);
+  ASSERT_EQ(gravityTorques(m, d, sc.q0), Status::Ok);
+  p.r.js.effort.clear();
+  for (int j = m.n_base; j < m.nv; ++j) p.r.js.effort.push_back(d.gravity[j]);  // the arm holds: no arm residual
+  ControllerAdapter a(sc, ControllerParams{});
+  a.jointStates(p.r.js);
+  a.odometry(p.r.odom);
+  ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+  a.fillState(ros::Time(0.0));
+  geometry_msgs::PoseStamped goal;
+  goal.pose = a.state().desired_pose;
+  goal.pose.position.x += 1.5;
+  ASSERT_EQ(a.equilibrium(goal), "");
+  std::size_t allocations = 0;
+  int detected = -1;
+  double forward = 0, back = 0, fastest_back = 0;
+  for (int k = 0; k < 3000; ++k) {
+    test::AllocationScope scope;
+    a.jointStates(p.r.js);
+    a.odometry(p.r.odom);
+    a.cycle(ros::WallTime::now());
+    a.fillState(ros::Time(k * 1e-3));
+    allocations += scope.count();
+    const double vx = a.cmdVel().linear.x, v = std::hypot(a.cmdVel().linear.x, a.cmdVel().linear.y);
+    if (detected < 0) forward = std::max(forward, vx);
+    if (a.state().collision && detected < 0) detected = k;
+    if (detected >= 0 && k > detected + 500) {
+      back = std::min(back, vx);
+      fastest_back = std::max(fastest_back, v);
+    }
+  }
+  EXPECT_EQ(allocations, 0u);
+  ASSERT_GE(detected, 0) << "the base detector did not fire";
+  EXPECT_EQ(a.state().collision_joint, m.joint_names[Model::kChassisBody]);
+  EXPECT_EQ(a.state().reaction, "stop");
+  EXPECT_GT(forward, 0.01);                // it was driving forward
+  EXPECT_LT(back, -0.05);                  // then backs off
+  EXPECT_LE(fastest_back, 0.1 + 1e-9);     // at the back-off speed at most
+}
+
 // ros/spencer_tracking_msgs re-creates SPENCER's two tracker messages: the
 // MD5 sums (over the field types and names) must be the ones SPENCER's own
 // generated code carries, or the tracker's topic would not connect
