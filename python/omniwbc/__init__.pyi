@@ -277,6 +277,8 @@ class Controller:
     def set_expected_interaction(self, expected: bool) -> None: ...
     def clear_collision(self) -> None: ...
     base_brake: bool
+    def back_off_base(self, displacement: ArrayLike, speed: float) -> None: ...
+    backing_off: bool
 
 class ReactionKind:
     None_: ReactionKind
@@ -294,6 +296,8 @@ class CollisionReactionConfig:
     retract_distance: float
     retract_time: float
     min_force: float
+    base_back_off: float
+    base_back_off_speed: float
 
 class CollisionReaction:
     def __init__(self, config: CollisionReactionConfig) -> None: ...

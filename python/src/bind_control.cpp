@@ -193,7 +193,12 @@ void bindControl(py::module_& m) {
            "while True no collision is detected (a person guiding the robot, a planned push)")
       .def("clear_collision", &Controller::clearCollision, "forget a latched collision")
       .def_property("base_brake", &Controller::baseBrake, &Controller::setBaseBrake,
-                    "the stop reaction's base brake: the base command goes to rest at its acceleration limit");
+                    "the stop reaction's base brake: the base command goes to rest at its acceleration limit")
+      .def("back_off_base", [](Controller& c, const Array& d, double speed) {
+             c.backOffBase(fixedVector<2>(d, "displacement"), speed);
+           }, py::arg("displacement"), py::arg("speed"),
+           "with the brake on: the base goes this displacement (m, in S) rest to rest at most speed m/s, then rests")
+      .def_property_readonly("backing_off", &Controller::backingOff);
 
   py::enum_<CollisionReactionConfig::Kind>(m, "ReactionKind")
       .value("None_", CollisionReactionConfig::Kind::None)
@@ -209,7 +214,9 @@ void bindControl(py::module_& m) {
       .def_readwrite("max_speed", &CollisionReactionConfig::max_speed)
       .def_readwrite("retract_distance", &CollisionReactionConfig::retract_distance)
       .def_readwrite("retract_time", &CollisionReactionConfig::retract_time)
-      .def_readwrite("min_force", &CollisionReactionConfig::min_force);
+      .def_readwrite("min_force", &CollisionReactionConfig::min_force)
+      .def_readwrite("base_back_off", &CollisionReactionConfig::base_back_off, "m; 0: the brake only")
+      .def_readwrite("base_back_off_speed", &CollisionReactionConfig::base_back_off_speed, "m/s");
   py::class_<CollisionReaction>(m, "CollisionReaction",
                                 "The set point after a detection: reflex (follow the estimated force) or retract")
       .def(py::init<const CollisionReactionConfig&>(), py::arg("config"))

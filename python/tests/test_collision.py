@@ -95,3 +95,30 @@ def test_the_retract_reaction_moves_the_set_point_along_the_estimated_force():
         bad = ow.CollisionReactionConfig()
         bad.retract_time = -1.0
         ow.CollisionReaction(bad)
+
+
+def test_the_base_backs_off_its_distance_and_rests():
+    m = ow.default_robot()
+    d = ow.Data(m)
+    q = start_state(m)
+    ow.forward_kinematics(m, d, q)
+    hold = ow.DesiredPose.from_matrix(ow.frame_pose(m, d, m.tool_frame))
+    cfg = ow.ControllerConfig(mode=ow.Bodies.Whole)
+    cfg.posture.kp = np.r_[0, 0, 0, np.full(m.nv - 3, 20.0)]
+    cfg.posture.kd = np.r_[np.full(3, 5.0), np.full(m.nv - 3, 5.0)]
+    cfg.base_limits.a_max = np.array([0.5, 0.5, 1.0])
+    ctl = ow.Controller(m, cfg)
+    plant = ow.Plant(m)
+    plant.reset(q, np.zeros(m.nv))
+    ctl.reset(q, np.zeros(m.nv))
+    ctl.base_brake = True
+    ctl.back_off_base([-0.08, 0.0], 0.1)
+    assert ctl.backing_off
+    top = 0.0
+    for _ in range(3000):
+        assert ctl.update(plant.q, plant.qd, hold) == ow.Status.Ok
+        top = max(top, np.linalg.norm(ctl.output.base_velocity[:2]))
+        assert plant.step(ctl.output.tau, ctl.output.base_velocity) == ow.Status.Ok
+    assert abs(plant.q[0] - q[0] + 0.08) < 5e-3 and abs(plant.q[1] - q[1]) < 5e-3, plant.q[:3]
+    assert top <= 0.1 + 1e-9
+    assert np.linalg.norm(ctl.output.base_velocity) < 1e-6
