@@ -51,6 +51,21 @@ std::uint32_t BaseAdmittance::step(double phi, const Eigen::Vector3d& qdd_cmd, d
   return flags;
 }
 
+std::uint32_t BaseAdmittance::limitLead(const Eigen::Vector3d& qd_v, const Eigen::Vector2d& lead_max) noexcept {
+  if (!qd_v.allFinite()) return 0;
+  std::uint32_t flags = 0;
+  const Eigen::Vector2d lead = qd_cmd_.head<2>() - qd_v.head<2>();
+  if (lead.norm() > lead_max[0]) {
+    qd_cmd_.head<2>() = qd_v.head<2>() + lead * (lead_max[0] / lead.norm());
+    flags |= kBaseCommandLeadClipped;
+  }
+  if (std::abs(qd_cmd_[2] - qd_v[2]) > lead_max[1]) {
+    qd_cmd_[2] = qd_v[2] + std::copysign(lead_max[1], qd_cmd_[2] - qd_v[2]);
+    flags |= kBaseCommandLeadClipped;
+  }
+  return flags;
+}
+
 Eigen::Vector3d BaseAdmittance::bodyTwist(double phi) const noexcept {
   return bodyTwistFromBaseRates(phi, qd_cmd_);
 }

@@ -310,7 +310,7 @@ Status Controller::runLaw(const Eigen::Ref<const Eigen::VectorXd>& q, const Eige
   if (const Status s = secondaryTask(q, qd, desired); s != Status::Ok) return fail(s, "null-space posture task");
   assembleTorques(q, qd);
   if (has_base) {
-    if (const Status s = baseAdmittance(q, admittance_now, have_cv); s != Status::Ok) return fail(s, "base admittance");
+    if (const Status s = baseAdmittance(q, qd, admittance_now, have_cv); s != Status::Ok) return fail(s, "base admittance");
   } else {
     out_.base_acceleration.setZero();
     out_.base_velocity.setZero();
@@ -448,7 +448,8 @@ void Controller::assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q,
     out_.tau[j] = data_.gravity[j] - cfg_.posture.kp[j] * (q[j] - cfg_.posture.q_desired[j]) - cfg_.posture.kd[j] * qd[j];
 }
 
-Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now,
+Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                  const Eigen::Ref<const Eigen::VectorXd>& qd, bool admittance_now,
                                   bool have_cv) noexcept {
   // The admittance interface of the base (eq. 3.13), at its own rate.
   const double phi = q[2];
@@ -482,6 +483,8 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bo
       out_.base_acceleration.head<2>() = (v_des - base_.velocity().head<2>()) / Tb;
     }
     out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
+    // Anti-windup: never further ahead of the measured base than lead_max.
+    out_.limits |= base_.limitLead(qd.head<3>(), cfg_.base_limits.lead_max);
   }
   out_.base_velocity = base_.velocity();
   out_.base_twist = base_.bodyTwist(phi);

@@ -111,6 +111,8 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
   }
   require((c.base_limits.v_max.array() > 0).all() && (c.base_limits.a_max.array() > 0).all(), "base_limits",
           "velocity and acceleration limits must be positive");
+  require(c.base_limits.lead_max.allFinite() && (c.base_limits.lead_max.array() > 0).all(), "base_limits.lead_max",
+          "must be positive and finite (m/s, rad/s)");
   require(c.base_virtual_damping.allFinite() && (c.base_virtual_damping.array() >= 0).all(),
           "base_virtual_damping", "must be finite and >= 0");
   require(c.base_decimation >= 1, "base_decimation", "must be >= 1");

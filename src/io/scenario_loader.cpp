@@ -373,9 +373,15 @@ class ScenarioReader final : public detail::ScenarioTreeReader {
       if (sh["inertia"]) c.shaping.Lambda_d = vector(sh["inertia"], "controller.inertia_shaping.inertia", 6).asDiagonal();
     }
     if (const YAML::Node b = n["base"]) {
-      r_.allowOnly(b, "controller.base", {"v_max", "a_max", "virtual_damping", "rate_hz"});
+      r_.allowOnly(b, "controller.base", {"v_max", "a_max", "lead_max", "virtual_damping", "rate_hz"});
       if (b["v_max"]) c.base_limits.v_max = vector(b["v_max"], "controller.base.v_max", 3);
       if (b["a_max"]) c.base_limits.a_max = vector(b["a_max"], "controller.base.a_max", 3);
+      if (const YAML::Node lm = b["lead_max"]) {
+        const Eigen::VectorXd v = vector(lm, "controller.base.lead_max", 2);
+        for (int i = 0; i < 2; ++i)
+          if (!(v[i] > 0)) r_.fail(lm[static_cast<std::size_t>(i)], fmt::format("controller.base.lead_max[{}]", i), "must be positive");
+        c.base_limits.lead_max = v;
+      }
       if (b["virtual_damping"]) c.base_virtual_damping = vector(b["virtual_damping"], "controller.base.virtual_damping", 3);
       if (b["rate_hz"]) {
         const double rate = r_.positive(b["rate_hz"], "controller.base.rate_hz");

@@ -12,12 +12,23 @@
 
 namespace omniwbc::test {
 
-/// The default robot in whole-body mode, its task frame moving 1 m along x in
-/// 2.5 s (the base follows the task), with the faults appended by the caller.
-inline std::string faultScenario(const std::string& faults, double duration = 3.0, const std::string& extra = "") {
-  return "duration: " + std::to_string(duration) + R"(
-start:
-  q: [0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]
+/// The robot's line and start state for faultScenario: the default robot, or
+/// the UR5e on the same base (robots/rbkairos_ur5e.yaml).
+struct FaultRobot {
+  std::string robot = "default";
+  std::string q0 = "[0, 0, 0,  0, -0.6, 0, -2.2, 0, 1.6, 0.8]";
+  std::string joint = "panda_joint2";  // an arm joint, for spikes
+};
+inline FaultRobot ur5eFaultRobot(const std::string& robot_file) {
+  return {robot_file, "[0, 0, 0,  0, -1.57, 1.57, -1.57, -1.57, 0]", "shoulder_lift_joint"};
+}
+
+/// The robot (the default one unless given) in whole-body mode, its task frame
+/// moving 1 m along x in 2.5 s (the base follows the task), with the faults
+/// appended by the caller.
+inline std::string faultScenario(const std::string& faults, double duration = 3.0, const std::string& extra = "",
+                                 const FaultRobot& robot = {}) {
+  return "robot: " + robot.robot + "\nduration: " + std::to_string(duration) + "\nstart:\n  q: " + robot.q0 + R"(
 controller:
   mode: whole
   stiffness: [1500, 1500, 1500, 100, 100, 100]

@@ -8,6 +8,7 @@
 #include "omniwbc/core/error.hpp"
 #include "omniwbc/sim/sensor.hpp"
 #include "sim/fault_runs.hpp"
+#include "support/test_robots.hpp"
 
 namespace omniwbc {
 namespace {
@@ -315,6 +316,98 @@ TEST(sim_FaultsBuiltin, ABaseCommandLossOnABaseWithoutAVelocityLoopIsRefused) {
   }
   // The same fault on the velocity-driven default base is accepted.
   EXPECT_NO_THROW(Simulator(faultScenarioLoaded(faultScenario("  - {kind: base_command_loss, start: 1.0, duration: 0.5}\n"))));
+}
+
+}  // namespace
+}  // namespace omniwbc
+
+namespace omniwbc {
+namespace {
+
+using test::FaultRun;
+using test::faultScenario;
+using test::faultScenarioLoaded;
+using test::runFaults;
+
+// After a lost base command stream the base takes the commands again: it
+// moves once the stream is back and the task converges to its goal. While the
+// base stood, the controller's integrated base command was held within
+// lead_max of the measured base velocity (anti-windup): the first command the
+// base gets back is at most that, where without it the command had wound up to
+// several m/s.
+TEST(sim_FaultsBuiltin, AfterALostBaseCommandStreamTheBaseFollowsAgainWithoutAWoundUpCommand) {
+  const double t0 = 1.0, lost = 1.0;
+  Scenario s = faultScenarioLoaded(faultScenario("  - {kind: base_command_loss, start: 1.0, duration: 1.0}\n", 6.0));
+  const double lead = s.controller.base_limits.lead_max[0];
+  const FaultRun r = runFaults(s);
+  ASSERT_TRUE(r.result.completed()) << r.result.message;
+  ASSERT_TRUE(r.allFinite());
+  EXPECT_LT(r.baseSpeed(r.row(t0 + lost) - 1), 0.02);  // stopped by the watchdog
+  auto command = [](const FaultRun& f, int k) { return std::hypot(f.log.at(k, f.log.base_cmd, 0), f.log.at(k, f.log.base_cmd, 1)); };
+  double held = 0;  // the controller's command while the base stood (the last 0.3 s of the loss)
+  for (int k = r.row(t0 + lost - 0.3); k < r.row(t0 + lost); ++k) held = std::max(held, command(r, k) - r.baseSpeed(k));
+  double moving = 0;
+  for (int k = r.row(t0 + lost + 0.05); k < r.row(t0 + lost + 1.5); ++k) moving = std::max(moving, r.baseSpeed(k));
+  const int last = r.log.rows() - 1;
+  s.controller.base_limits.lead_max = Eigen::Vector2d(1e3, 1e3);  // no anti-windup
+  const FaultRun wound = runFaults(s);
+  double wound_held = 0;
+  for (int k = wound.row(t0 + lost - 0.3); k < wound.row(t0 + lost); ++k)
+    wound_held = std::max(wound_held, command(wound, k) - wound.baseSpeed(k));
+  std::printf("after base_command_loss (builtin): command ahead of the base by at most %.3f m/s (without the "
+              "anti-windup %.3f m/s); base up to %.3f m/s again, final error %.5f m\n",
+              held, wound_held, moving, r.positionError(last));
+  EXPECT_LE(held, lead + 1e-9);
+  EXPECT_GT(wound_held, 3 * lead);  // the test discriminates
+  EXPECT_GT(moving, 0.05);                 // it follows again
+  EXPECT_LT(r.positionError(last), 5e-3);  // and the task gets there
+  EXPECT_LT(r.baseSpeed(last), 0.01);
+}
+
+// The same fault reactions on the second shipped robot (the UR5e on the same
+// base): the watchdog stops the base, a long dropout gives the counted safe
+// output, a frozen odometry stops the base within its bound; nothing non-finite.
+TEST(sim_FaultsBuiltin, TheUr5eReactsToEachFaultAsTheDefaultRobotDoes) {
+  const test::FaultRobot ur5e = test::ur5eFaultRobot(test::sourcePath("robots/rbkairos_ur5e.yaml"));
+  const double t0 = 1.0;
+  auto scenario = [&](const std::string& fault, double duration = 3.0) {
+    return faultScenarioLoaded(faultScenario(fault, duration, "", ur5e));
+  };
+  const Scenario s = scenario("");
+  ASSERT_EQ(s.model->name, "rbkairos_ur5e");
+  {  // base_command_loss
+    const FaultRun r = runFaults(scenario("  - {kind: base_command_loss, start: 1.0, duration: 1.5}\n"));
+    ASSERT_TRUE(r.allFinite());
+    const double v0 = r.baseSpeed(r.row(t0));
+    ASSERT_GT(v0, 0.2);
+    const PlantConfig& p = s.plant;
+    const double a = std::min(p.base_stop_deceleration[0], p.base_stop_deceleration[1]);
+    const double t_stop = t0 + p.base_command_timeout + 1.1 * v0 / a + 5 * p.base_time_constant + 0.01;
+    double worst = 0;
+    for (int k = r.row(t_stop); k < r.row(t0 + 1.5); ++k) worst = std::max(worst, r.baseSpeed(k));
+    EXPECT_LT(worst, 0.01) << "v0 = " << v0;
+  }
+  {  // a long dropout
+    const FaultRun r = runFaults(scenario("  - {kind: dropout, start: 1.0, duration: 0.1}\n"));
+    ASSERT_TRUE(r.allFinite());
+    ASSERT_TRUE(r.result.completed()) << r.result.message;
+    const long expected = std::lround((0.1 - s.sensors.stale_timeout) / s.plant.dt);
+    EXPECT_NEAR(static_cast<double>(r.result.stale_sensor_cycles), static_cast<double>(expected), 1.0);
+    for (int k = r.row(t0 + s.sensors.stale_timeout + 2e-3); k < r.row(t0 + 0.1 - 1e-3); ++k)
+      EXPECT_EQ(r.log.at(k, r.log.base_cmd, 0), 0.0) << k;
+  }
+  {  // a frozen odometry
+    const FaultRun r = runFaults(scenario("  - {kind: frozen_odometry, start: 1.0, duration: 0.5}\n"));
+    ASSERT_TRUE(r.allFinite());
+    ASSERT_TRUE(r.result.completed()) << r.result.message;
+    const double v0 = r.baseSpeed(r.row(t0));
+    const double travel = std::hypot(r.log.at(r.row(t0 + 0.5), r.log.q, 0) - r.log.at(r.row(t0), r.log.q, 0),
+                                     r.log.at(r.row(t0 + 0.5), r.log.q, 1) - r.log.at(r.row(t0), r.log.q, 1));
+    const double bound = v0 * (s.sensors.stale_timeout + s.plant.dt + s.plant.base_time_constant) * 1.1 + 0.005;
+    std::printf("UR5e faults (builtin): frozen odometry travel %.4f m (bound %.4f)\n", travel, bound);
+    EXPECT_LT(travel, bound);
+    EXPECT_LT(r.baseSpeed(r.row(t0 + 0.5) - 1), 0.01);
+  }
 }
 
 }  // namespace

@@ -30,6 +30,13 @@ Status admittanceAccelerationFrom(const Data& data, const Eigen::Vector3d& corio
 struct BaseCommandLimits {
   Eigen::Vector3d v_max = Eigen::Vector3d::Constant(1e9);  ///< m/s, m/s, rad/s
   Eigen::Vector3d a_max = Eigen::Vector3d::Constant(1e9);  ///< m/s^2, m/s^2, rad/s^2
+  /// Anti-windup: how far the command may lead the measured base velocity
+  /// (planar m/s, yaw rad/s). A base that does not follow (blocked, its command
+  /// stream lost) would otherwise wind the integrated command up and, once free,
+  /// start at that speed. Well above a velocity loop's lag (a T_b: 0.1 m/s at
+  /// 2 m/s^2 and 0.05 s) and the gap a mode switch's outgoing law opens while it
+  /// holds its set point (at 0.4 m/s the blend's torque rate grows: ModeSwitch tests).
+  Eigen::Vector2d lead_max = Eigen::Vector2d(0.5, 1.0);
 };
 
 /// Which limit clipped, as bits of ControllerOutput::limits.
@@ -40,6 +47,7 @@ enum LimitFlag : std::uint32_t {
   kBaseAccelerationClipped = 1u << 3,
   kArmVelocityClipped = 1u << 4,
   kArmPositionClipped = 1u << 5,
+  kBaseCommandLeadClipped = 1u << 6,  ///< the base command held within lead_max of the measured velocity
 };
 
 /// Second stage: integrates the commanded base acceleration into the base
@@ -52,6 +60,10 @@ class BaseAdmittance {
   /// qd_cmd += dt qdd_cmd with the acceleration and velocity limits in V at yaw phi.
   /// Returns the LimitFlag bits that clipped.
   std::uint32_t step(double phi, const Eigen::Vector3d& qdd_cmd, double dt, const BaseCommandLimits& limits) noexcept;
+  /// The anti-windup of BaseCommandLimits::lead_max: the command (rates in S)
+  /// pulled back to within lead_max of the measured rates qd_v (the planar part
+  /// as a vector, the yaw rate on its own). Returns kBaseCommandLeadClipped if it did.
+  std::uint32_t limitLead(const Eigen::Vector3d& qd_v, const Eigen::Vector2d& lead_max) noexcept;
   const Eigen::Vector3d& velocity() const noexcept { return qd_cmd_; }  ///< in S
   Eigen::Vector3d bodyTwist(double phi) const noexcept;                 ///< in V
   /// Virtual damping force in S for damping coefficients in V's axes: R diag(d) R^T qd_cmd.

@@ -153,7 +153,8 @@ class Controller {
   Status secondaryTask(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
                        const DesiredPose& desired) noexcept;
   void assembleTorques(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
-  Status baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, bool admittance_now, bool have_cv) noexcept;
+  Status baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd,
+                        bool admittance_now, bool have_cv) noexcept;
   void armInterface() noexcept;
   void observe(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept;
   Status fail(Status s, const char* stage, int index = -1) noexcept;
