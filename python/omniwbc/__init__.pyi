@@ -207,6 +207,7 @@ class BaseCommandLimits:
     def __init__(self) -> None: ...
     v_max: Array
     a_max: Array
+    lead_max: Array
 
 class ObserverConfig:
     def __init__(self) -> None: ...

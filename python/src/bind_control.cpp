@@ -91,7 +91,8 @@ void bindControl(py::module_& m) {
   py::class_<BaseCommandLimits>(m, "BaseCommandLimits")
       .def(py::init<>())
       .def_readwrite("v_max", &BaseCommandLimits::v_max)
-      .def_readwrite("a_max", &BaseCommandLimits::a_max);
+      .def_readwrite("a_max", &BaseCommandLimits::a_max)
+      .def_readwrite("lead_max", &BaseCommandLimits::lead_max, "anti-windup: m/s planar, rad/s yaw ahead of the measured base");
   py::class_<ObserverConfig>(m, "ObserverConfig",
                              "The generalized-momentum observer and collision detection (docs/collision.md)")
       .def(py::init<>())
