@@ -82,6 +82,7 @@ void Controller::clearCollision() noexcept {
   if (base_detector_) base_detector_->clear();
   out_.collision = false;
   out_.collision_joint = -1;
+  out_.base_contact_away.setZero();
 }
 
 void Controller::reset(const Eigen::Ref<const Eigen::VectorXd>& q,
@@ -472,15 +473,22 @@ Status Controller::baseAdmittance(const Eigen::Ref<const Eigen::VectorXd>& q,
     if (base_brake_ && back_off_) {
       // The back-off: towards the target at the speed that can still stop in
       // the distance left at a_max (v = sqrt(2 a d)), capped at the back-off speed.
+      const double a = std::min(cfg_.base_limits.a_max[0], cfg_.base_limits.a_max[1]);
       if (!back_off_started_) {
         back_off_target_ = q.head<2>() + back_off_displacement_;
         back_off_started_ = true;
+        back_off_cycles_ = 0;
+        const double T = back_off_displacement_.norm() / back_off_speed_ + back_off_speed_ / a + 1.0;
+        back_off_max_cycles_ = static_cast<long>(std::min(T, 1e6) / Tb) + 1;
       }
       const Eigen::Vector2d left = back_off_target_ - q.head<2>();
-      const double d = left.norm(), a = std::min(cfg_.base_limits.a_max[0], cfg_.base_limits.a_max[1]);
-      const double v = d > 1e-4 ? std::min(back_off_speed_, std::sqrt(2.0 * a * d)) : 0.0;
-      const Eigen::Vector2d v_des = d > 1e-4 ? Eigen::Vector2d(left / d * v) : Eigen::Vector2d::Zero();
-      out_.base_acceleration.head<2>() = (v_des - base_.velocity().head<2>()) / Tb;
+      const double d = left.norm();
+      if (d < 5e-3 || ++back_off_cycles_ > back_off_max_cycles_) {
+        back_off_ = false;  // there, or out of time: the brake holds from here
+      } else {
+        const double v = std::min(back_off_speed_, std::sqrt(2.0 * a * d));
+        out_.base_acceleration.head<2>() = (Eigen::Vector2d(left / d * v) - base_.velocity().head<2>()) / Tb;
+      }
     }
     out_.limits |= base_.step(phi, out_.base_acceleration, cfg_.dt * cfg_.base_decimation, cfg_.base_limits);
     // Anti-windup: never further ahead of the measured base than lead_max.
@@ -515,7 +523,11 @@ void Controller::observe(const Eigen::Ref<const Eigen::VectorXd>& qd) noexcept {
   // The chassis: the base command held over the last cycle against the measured base rates.
   if (base_detector_ && base_detector_->update(out_.base_velocity.head<2>(), qd.head<2>(), cfg_.dt,
                                                expected_interaction_) == Status::Ok) {
-    if (!out_.collision && base_detector_->detected()) out_.collision_joint = Model::kChassisBody;
+    if (!out_.collision && base_detector_->detected()) {
+      out_.collision_joint = Model::kChassisBody;
+      const Eigen::Vector2d& r = base_detector_->residual();
+      out_.base_contact_away = r.norm() > 0 ? Eigen::Vector2d(-r / r.norm()) : Eigen::Vector2d::Zero();
+    }
     out_.collision = out_.collision || base_detector_->detected();
     out_.collision_ratio = std::max(out_.collision_ratio, base_detector_->ratio());
   }

@@ -113,6 +113,11 @@ ControllerConfig completeConfig(const Model& model, ControllerConfig c) {
           "velocity and acceleration limits must be positive");
   require(c.base_limits.lead_max.allFinite() && (c.base_limits.lead_max.array() > 0).all(), "base_limits.lead_max",
           "must be positive and finite (m/s, rad/s)");
+  // The anti-windup caps how far a blocked base's command leads its velocity,
+  // and so the base detector's residual: the threshold must stay below it.
+  require(!(c.observer.detection && c.observer.base_threshold > 0) ||
+              c.observer.base_threshold < c.base_limits.lead_max[0],
+          "observer.base_threshold", "must be below base_limits.lead_max[0] (the anti-windup caps the residual)");
   require(c.base_virtual_damping.allFinite() && (c.base_virtual_damping.array() >= 0).all(),
           "base_virtual_damping", "must be finite and >= 0");
   require(c.base_decimation >= 1, "base_decimation", "must be >= 1");

@@ -221,14 +221,11 @@ void Simulator::reactToCollision(double t, SimResult& res, const DesiredPose& de
   if (res.reaction == Kind::Stop) {
     reaction_stop_ = true;          // the clock goes to rest at stop_rate
     controller_.setBaseBrake(true);  // and the base at its acceleration limit
-    // A contact on the chassis: back off against the base's motion (its
-    // command at the detection; the measured rates if it had none).
+    // A contact on the chassis: back off away from it, -r of the base
+    // detector's residual (backwards from a blocked front, forwards from a push behind).
     const CollisionReactionConfig& c = scenario_.reaction;
-    if (c.base_back_off > 0 && o.collision_joint == Model::kChassisBody && model().n_base == 3) {
-      Eigen::Vector2d v = o.base_velocity.head<2>();
-      if (v.norm() < 1e-6) v = sensor_.qd().head<2>();
-      if (v.norm() >= 1e-6) controller_.backOffBase(-c.base_back_off * v.normalized(), c.base_back_off_speed);
-    }
+    if (c.base_back_off > 0 && o.collision_joint == Model::kChassisBody && !o.base_contact_away.isZero(0.0))
+      controller_.backOffBase(c.base_back_off * o.base_contact_away, c.base_back_off_speed);
     return;
   }
   // Reflex and retract start from the measured pose (the controller's kinematics of this cycle).

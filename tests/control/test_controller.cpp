@@ -627,6 +627,8 @@ TEST(Controller, BaseBackOffGoesItsDistanceRestToRestWithinItsSpeedAndAccelerati
   EXPECT_LE(a_max, 0.5 * std::sqrt(2.0) + 1e-6);  // each axis within a_max
   EXPECT_LT(ctl.output().base_velocity.norm(), 1e-6);  // at rest at the end
   EXPECT_LT(plant.qd().head<3>().norm(), 1e-3);
+  EXPECT_FALSE(ctl.backingOff());  // there: done by itself, the brake holds
+  ctl.backOffBase(d, 0.1);
   ctl.setBaseBrake(false);
   EXPECT_FALSE(ctl.backingOff());
 }

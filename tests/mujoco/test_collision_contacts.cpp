@@ -103,8 +103,8 @@ TEST(MujocoContacts, TheToolHitsAPersonDetectedWithin10msUnderTheTransientLimit)
 TEST(MujocoContacts, TheUr5eToolHitsAPersonDetectedWithin10msUnderTheTransientLimit) {
   // The same hit on the second shipped robot (its robot file's POIs): the UR5e's
   // wrist touches the lower arm; detected within 10 ms, isolated to an arm
-  // joint up to the touched link, the peak under the transient limit with and
-  // without the unit, lower with it; the retract leaves the person, the stop rests on them.
+  // joint, the peak under the transient limit with and without the unit,
+  // lower with it; the retract leaves the person, the stop rests on them.
   const std::vector<ContactRun> runs = runFile("scenarios/collision/ur5e_tool_hits_person.yaml");
   ASSERT_EQ(runs.size(), 3u);
   for (const ContactRun& r : runs) {

@@ -50,6 +50,10 @@ struct ControllerOutput {
   bool collision = false;
   int collision_joint = -1;
   double collision_ratio = 0;
+  /// With the base detector: the direction away from the contact on the chassis
+  /// (S, unit; zero: none), -r / |r| of its residual r = v_model - v at the
+  /// detection: backwards for a blocked front, forwards for a push from behind.
+  Eigen::Vector2d base_contact_away = Eigen::Vector2d::Zero();
 };
 
 /// A stiffness the controller takes: finite (else NonFinite), symmetric and
@@ -123,8 +127,10 @@ class Controller {
   /// The stop reaction's back-off on a base contact (docs/collision.md): with
   /// the brake on, the base command goes `displacement` (m, in S) from the base
   /// position of the next update, rest to rest, at most `speed` m/s and the
-  /// base's a_max, the yaw rate to rest; then it rests. A non-finite input or a
-  /// speed <= 0 is ignored (the brake alone).
+  /// base's a_max, the yaw rate to rest; then it rests (the brake): within 5 mm
+  /// of the target, or after |displacement| / speed + speed / a_max + 1 s
+  /// whatever the base did (blocked behind, odometry jumps). A non-finite input
+  /// or a speed <= 0 is ignored (the brake alone).
   void backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept;
   bool backingOff() const noexcept { return back_off_; }
 
@@ -182,6 +188,7 @@ class Controller {
   WarmSymmetricEigen6 lambda_eigen_; // Lambda^1/2 for the factorization design
   std::optional<MomentumObserver> observer_;  // ControllerConfig::observer
   bool back_off_ = false, back_off_started_ = false;
+  long back_off_cycles_ = 0, back_off_max_cycles_ = 0;
   Eigen::Vector2d back_off_target_ = Eigen::Vector2d::Zero(), back_off_displacement_ = Eigen::Vector2d::Zero();
   double back_off_speed_ = 0;
   std::optional<CollisionDetector> detector_;

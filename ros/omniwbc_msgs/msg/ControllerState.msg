@@ -29,7 +29,7 @@ float64 cycle_time                  # s, wall time of this cycle: its start (tim
 float64[6] external_wrench          # the observer's estimate at the task frame, [force; moment] in S (N, N m)
 bool external_wrench_valid          # the observer runs in this mode and the estimate is valid
 bool collision                      # a collision was detected (latched until ~clear_collision)
-string collision_joint              # the joint whose link it was isolated to ("" if none)
+string collision_joint              # the joint whose link it was isolated to ("" if none; the base's yaw coordinate, e.g. base_yaw, for the chassis)
 float64 collision_ratio             # max_i |r_i| / threshold_i this cycle (>= 1: out of the band)
 bool expected_interaction           # ~expected_interaction: no detection while true
-string reaction                     # the reaction running since the detection: "", stop, reflex, retract
+string reaction                     # the reaction since the detection: "" (none detected), none, stop, reflex, retract

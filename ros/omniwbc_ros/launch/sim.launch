@@ -27,6 +27,8 @@
     <param name="rotational_stiffness" value="$(arg rotational_stiffness)"/>
     <param name="trigger" value="joint_states" if="$(arg lockstep)"/>
     <param name="realtime_priority" value="$(arg realtime_priority)"/>
+    <!-- The sim's joint_states effort is the torque its actuators applied: the observer's measured torques. -->
+    <param name="measured_torque" value="true"/>
     <remap from="omniwbc_controller/speed_scaling" to="omniwbc_safety/speed_scaling" if="$(arg safety)"/>
     <remap from="omniwbc_controller/speed_limit" to="omniwbc_safety/speed_limit" if="$(arg safety)"/>
     <param name="speed_scaling_timeout" value="0.5" if="$(arg safety)"/>

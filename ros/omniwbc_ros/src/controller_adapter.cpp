@@ -62,6 +62,9 @@ std::string ControllerAdapter::equilibrium(const geometry_msgs::PoseStamped& p) 
   return trajectory(g);
 }
 
+const char* const ControllerAdapter::kCollisionLatched =
+    "a collision is latched and its reaction runs: call ~clear_collision first";
+
 namespace {
 
 /// Why a pose cannot be a goal; empty if it can.
@@ -86,6 +89,7 @@ std::string ControllerAdapter::trajectory(const omniwbc_msgs::TrajectoryGoal& g)
   if (!g.law.empty() && g.law != "trapezoid" && g.law != "quintic")
     return "law '" + g.law + "' is not one of: trapezoid, quintic";
   if (!started_) return "no robot state yet";
+  if (collision_seen_) return kCollisionLatched;
   PoseTrajectorySpec spec;
   spec.p1 = toVec3(g.pose.position);
   spec.q1 = toQuaternion(g.pose.orientation);
@@ -128,6 +132,7 @@ std::string ControllerAdapter::path(const nav_msgs::Path& p) {
     }
   }
   if (!started_) return "no robot state yet";
+  if (collision_seen_) return kCollisionLatched;
   return startLegs(std::move(specs));
 }
 
@@ -175,11 +180,13 @@ std::string ControllerAdapter::externalWrench(const geometry_msgs::WrenchStamped
 }
 
 std::string ControllerAdapter::setStiffness(const Mat6& K) {
+  if (collision_seen_) return kCollisionLatched;
   const Status s = ctl_.setStiffness(K);
   return s == Status::Ok ? std::string() : cat("refused: ", toString(s), " (K must be finite, symmetric, SPD)");
 }
 
 std::string ControllerAdapter::setGains(const LiveGains& g) {
+  if (collision_seen_) return kCollisionLatched;
   // From the K in force (a ~set_stiffness stays where no value is given), each
   // block isotropic at the value given, or the scenario's block at 0.
   const Model& m = *model_;
@@ -214,6 +221,7 @@ std::string ControllerAdapter::unavailable(Bodies mode) const {
 
 std::string ControllerAdapter::setMode(Bodies mode) {
   if (mode == ctl_.mode()) return {};
+  if (collision_seen_) return kCollisionLatched;  // the reaction's set point is the old task frame's
   if (!started_) {  // the start mode: no law ran yet, nothing to blend
     const Status s = ctl_.requestMode(mode, robot_.q(), robot_.qd());
     return s == Status::Ok ? std::string() : unavailable(mode);
@@ -242,7 +250,10 @@ void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
   if (reaction_.active()) {
     // A reflex or retract owns the set point; the safety unit's scaling slows
     // its motion too, through the clock's rate (the smaller speed wins).
-    clock_.step(dt, scaling_);
+    double s = scaling_;  // a safety node gone quiet stops it, as it stops a path
+    if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
+      s = 0.0;
+    clock_.step(dt, s);
     clock_.clampRate(limit_);
     const ControllerOutput& o = ctl_.output();
     desired_ = reaction_.step(dt, clock_.rate(), o.external_wrench, o.external_wrench_valid);
@@ -291,7 +302,7 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
   else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
     ctl_.holdSafe("stale odometry", robot_.q(), robot_.qd());  // the arm's state is fresh: damped
   else {
-    if (robot_.effortValid()) ctl_.setMeasuredTorque(robot_.effort());  // the observer's torques: measured
+    if (params_.measured_torque && robot_.effortValid()) ctl_.setMeasuredTorque(robot_.effort());  // else the commanded
     advanceSetPoint(ctl_.active().config().dt, now);
     const bool wrench = have_wrench_ && (now - last_wrench_).toSec() <= params_.wrench_timeout;
     (void)ctl_.update(robot_.q(), robot_.qd(), desired_, wrench ? &wrench_ : nullptr);  // not Ok: the safe output
@@ -308,14 +319,11 @@ void ControllerAdapter::react() noexcept {
   if (reaction_kind_ == Kind::Stop) {
     reaction_stop_ = true;   // the path clock to rest at stop_rate
     ctl_.setBaseBrake(true);  // the base to rest at its acceleration limit
-    // A contact on the chassis: back off against the base's motion (its
-    // command at the detection; the measured rates if it had none), as the Simulator does.
+    // A contact on the chassis: back off away from it (the base detector's
+    // -r: backwards from a blocked front, forwards from a push behind), as the Simulator does.
     const ControllerOutput& o = ctl_.output();
-    if (back_off_ > 0 && o.collision_joint == Model::kChassisBody && model_->n_base == 3) {
-      Eigen::Vector2d v = o.base_velocity.head<2>();
-      if (v.norm() < 1e-6) v = robot_.qd().head<2>();
-      if (v.norm() >= 1e-6) ctl_.backOffBase(-back_off_ * v.normalized(), back_off_speed_);
-    }
+    if (back_off_ > 0 && o.collision_joint == Model::kChassisBody && !o.base_contact_away.isZero(0.0))
+      ctl_.backOffBase(back_off_ * o.base_contact_away, back_off_speed_);
     return;
   }
   // Reflex and retract from the measured task pose and the estimate of this cycle.
@@ -342,11 +350,8 @@ void ControllerAdapter::clearCollision() noexcept {
   reaction_stop_ = false;
   ctl_.setBaseBrake(false);
   collision_seen_ = false;
-  leg_ = legs_.size();  // the set point holds where it is
-  desired_.v.setZero();
-  desired_.w.setZero();
-  desired_.a.setZero();
-  desired_.alpha.setZero();
+  leg_ = legs_.size();
+  holdCurrentPose();  // from the measured pose: not back to a set point the back-off or the contact left
 }
 
 void ControllerAdapter::fillCommands() noexcept {
@@ -391,7 +396,7 @@ void ControllerAdapter::fillState(ros::Time stamp) noexcept {
   state_.fault = out.fault;
   state_.speed_scaling = scaling_;
   state_.speed_limit = limit_;
-  state_.time_rate = pathActive() ? clock_.rate() : 0.0;
+  state_.time_rate = pathActive() || reaction_.active() ? clock_.rate() : 0.0;
   state_.trajectory_active = pathActive();
   state_.cycles = cycles_;
   state_.missed_cycles = missed_;

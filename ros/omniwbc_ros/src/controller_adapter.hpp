@@ -36,6 +36,10 @@ struct ControllerParams {
   /// shortest duration that would do (as scenario files), or stretched to it.
   DurationPolicy duration_policy = DurationPolicy::Refuse;
   double translational_stiffness = -1, rotational_stiffness = -1;  ///< < 0: the scenario's
+  /// ~measured_torque: joint_states' effort is the joint torques the robot
+  /// measures (link side, gravity included: franka's tau_J, the sim node's),
+  /// for the observer; false (the default): the observer takes the commanded torques.
+  bool measured_torque = false;
   /// Send tau - g(q) on ~arm_effort_command: for an arm whose own controller
   /// already compensates gravity (franka_hw does), so that it is not counted twice.
   bool subtract_gravity = false;
@@ -71,6 +75,8 @@ class ControllerAdapter {
   /// At most kMaxPathPoses poses; the whole path is refused if one pose is, naming it.
   std::string path(const nav_msgs::Path& p);
   static constexpr std::size_t kMaxPathPoses = 1000;
+  /// Why a goal, a gain or a mode is refused while a collision is latched.
+  static const char* const kCollisionLatched;
   void speedScaling(double s, ros::WallTime now) noexcept;
   void speedLimit(double s) noexcept;
   std::string externalWrench(const geometry_msgs::WrenchStamped& w, ros::WallTime now);

@@ -74,6 +74,7 @@ ControllerParams readParams(const ros::NodeHandle& pnh) {
   pnh.param("translational_stiffness", p.translational_stiffness, -1.0);  // franka_ros' names; < 0: the scenario's
   pnh.param("rotational_stiffness", p.rotational_stiffness, -1.0);
   pnh.param("subtract_gravity", p.subtract_gravity, p.subtract_gravity);
+  pnh.param("measured_torque", p.measured_torque, p.measured_torque);
   return p;
 }
 
@@ -387,6 +388,9 @@ class ControllerNode {
       d.level = s.fault.rfind("stale", 0) == 0 ? diagnostic_msgs::DiagnosticStatus::ERROR
                                                : diagnostic_msgs::DiagnosticStatus::WARN;
       d.message = "safe output: " + s.fault;
+    } else if (s.expected_interaction && !s.collision) {
+      d.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      d.message = "running, collision detection off: ~expected_interaction is true";
     } else if (s.collision) {
       d.level = diagnostic_msgs::DiagnosticStatus::WARN;
       d.message = "collision detected (" + (s.collision_joint.empty() ? std::string("link unknown") : s.collision_joint) +

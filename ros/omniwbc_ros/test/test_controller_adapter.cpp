@@ -337,6 +337,12 @@ TEST(ControllerAdapter, PathTimesAddUpOverManyLegs) {
 // clock to rest at its stop_rate; ~clear_collision ends it and the set point
 // holds. Declared as expected interaction, the same push is estimated and not
 // detected. Allocation-free throughout.
+ControllerParams measuredTorque() {
+  ControllerParams p;
+  p.measured_torque = true;  // joint_states' effort is the measured torque (as sim.launch sets it)
+  return p;
+}
+
 struct Push {
   Robot r{OMNIWBC_SOURCE_DIR "/scenarios/safety/collision_stop.yaml"};
   std::vector<double> hold, pushed;  // effort: g(q), and g(q) - J^T F (a push the arm resists)
@@ -361,7 +367,7 @@ struct Push {
 
 TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   Push p;
-  ControllerAdapter a(p.r.sc, ControllerParams{});
+  ControllerAdapter a(p.r.sc, measuredTorque());
   a.jointStates(p.r.js);
   a.odometry(p.r.odom);
   ASSERT_TRUE(a.cycle(ros::WallTime::now()));
@@ -401,6 +407,10 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   EXPECT_NEAR((at_rest - detected) * 1e-3, 0.25, 0.01);
   EXPECT_EQ(a.state().desired_pose.position.y, stopped_at.position.y);  // and it stays there
   EXPECT_LT(a.state().desired_pose.position.y, g.pose.position.y - 0.1);  // short of the goal
+  // While it is latched: no new goal, no mode switch, no new gains (the reaction owns the robot).
+  EXPECT_EQ(a.trajectory(g), ControllerAdapter::kCollisionLatched);
+  EXPECT_EQ(a.setMode(Bodies::Whole), ControllerAdapter::kCollisionLatched);
+  EXPECT_EQ(a.setStiffness(Mat6::Identity() * 1000), ControllerAdapter::kCollisionLatched);
   a.clearCollision();
   a.jointStates(p.r.js);
   a.cycle(ros::WallTime::now());
@@ -408,10 +418,29 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   EXPECT_FALSE(a.state().collision);
   EXPECT_EQ(a.state().reaction, "");
   EXPECT_FALSE(a.state().trajectory_active);
-  EXPECT_EQ(a.state().desired_pose.position.y, stopped_at.position.y);
+  EXPECT_NEAR(a.state().desired_pose.position.y, a.state().tool_pose.position.y, 1e-9);  // holds the measured pose
+  EXPECT_EQ(a.trajectory(g), "");  // goals are taken again
+
+  // Without ~measured_torque the effort is not read: the observer sees the
+  // commanded torques, which match the still joint states: nothing detected.
+  {
+    ControllerAdapter c(p.r.sc, ControllerParams{});
+    p.r.js.effort = p.hold;
+    c.jointStates(p.r.js);
+    c.odometry(p.r.odom);
+    ASSERT_TRUE(c.cycle(ros::WallTime::now()));
+    for (int k = 0; k < 300; ++k) {
+      p.r.js.effort = k >= 100 ? p.pushed : p.hold;
+      c.jointStates(p.r.js);
+      c.odometry(p.r.odom);
+      c.cycle(ros::WallTime::now());
+    }
+    c.fillState(ros::Time(1.0));
+    EXPECT_FALSE(c.state().collision);
+  }
 
   // Declared interaction: estimated, not detected.
-  ControllerAdapter b(p.r.sc, ControllerParams{});
+  ControllerAdapter b(p.r.sc, measuredTorque());
   b.expectedInteraction(true);
   p.r.js.effort = p.hold;
   b.jointStates(p.r.js);
@@ -437,7 +466,7 @@ TEST(ControllerAdapter, RetractAndReflexTakeTheSetPointAfterAHit) {
   for (const auto kind : {CollisionReactionConfig::Kind::Retract, CollisionReactionConfig::Kind::Reflex}) {
     Push p;
     p.r.sc.reaction.kind = kind;
-    ControllerAdapter a(p.r.sc, ControllerParams{});
+    ControllerAdapter a(p.r.sc, measuredTorque());
     a.jointStates(p.r.js);
     a.odometry(p.r.odom);
     ASSERT_TRUE(a.cycle(ros::WallTime::now()));
@@ -483,8 +512,9 @@ TEST(ControllerAdapter, RetractAndReflexTakeTheSetPointAfterAHit) {
 // whole-body mode, the base detector on, the stop backing off 0.1 m): the
 // controller drives the base towards a goal 1.5 m along x while the odometry
 // shows it standing (held by something in the way); the base detector names
-// the chassis, the stop brakes and the base command turns back against the
-// motion at the back-off speed. Allocation-free.
+// the chassis, the stop brakes and the base command turns back, away from the
+// contact, at the back-off speed, and gives up when the base does not move.
+// Allocation-free.
 TEST(ControllerAdapter, AChassisContactBrakesAndBacksTheBaseOff) {
   Push p;
   p.r = Robot(OMNIWBC_SOURCE_DIR "/scenarios/collision/chassis_hits_leg.yaml");
@@ -496,7 +526,7 @@ TEST(ControllerAdapter, AChassisContactBrakesAndBacksTheBaseOff) {
   ASSERT_EQ(gravityTorques(m, d, sc.q0), Status::Ok);
   p.r.js.effort.clear();
   for (int j = m.n_base; j < m.nv; ++j) p.r.js.effort.push_back(d.gravity[j]);  // the arm holds: no arm residual
-  ControllerAdapter a(sc, ControllerParams{});
+  ControllerAdapter a(sc, measuredTorque());
   a.jointStates(p.r.js);
   a.odometry(p.r.odom);
   ASSERT_TRUE(a.cycle(ros::WallTime::now()));
@@ -508,7 +538,7 @@ TEST(ControllerAdapter, AChassisContactBrakesAndBacksTheBaseOff) {
   std::size_t allocations = 0;
   int detected = -1;
   double forward = 0, back = 0, fastest_back = 0;
-  for (int k = 0; k < 3000; ++k) {
+  for (int k = 0; k < 6000; ++k) {
     test::AllocationScope scope;
     a.jointStates(p.r.js);
     a.odometry(p.r.odom);
@@ -528,8 +558,10 @@ TEST(ControllerAdapter, AChassisContactBrakesAndBacksTheBaseOff) {
   EXPECT_EQ(a.state().collision_joint, m.joint_names[Model::kChassisBody]);
   EXPECT_EQ(a.state().reaction, "stop");
   EXPECT_GT(forward, 0.01);                // it was driving forward
-  EXPECT_LT(back, -0.05);                  // then backs off
+  EXPECT_LT(back, -0.05);                  // then backs off, away from the blocked front
   EXPECT_LE(fastest_back, 0.1 + 1e-9);     // at the back-off speed at most
+  // The base never moves (held): the back-off gives up after d / v + v / a + 1 s and the brake holds.
+  EXPECT_LT(std::hypot(a.cmdVel().linear.x, a.cmdVel().linear.y), 1e-9);
 }
 
 // ros/spencer_tracking_msgs re-creates SPENCER's two tracker messages: the
