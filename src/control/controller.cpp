@@ -69,6 +69,11 @@ void Controller::setMeasuredTorque(const Eigen::Ref<const Eigen::VectorXd>& tau)
   if (have_measured_) tau_measured_ = tau;
 }
 
+Eigen::Vector2d baseBackOffDisplacement(const CollisionReactionConfig& reaction, const ControllerOutput& out) noexcept {
+  if (!(reaction.base_back_off > 0) || out.collision_joint != Model::kChassisBody) return Eigen::Vector2d::Zero();
+  return reaction.base_back_off * out.base_contact_away;  // zero when the detector gave no direction
+}
+
 void Controller::backOffBase(const Eigen::Vector2d& displacement, double speed) noexcept {
   if (!displacement.allFinite() || !std::isfinite(speed) || !(speed > 0)) return;
   back_off_displacement_ = displacement;

@@ -223,9 +223,8 @@ void Simulator::reactToCollision(double t, SimResult& res, const DesiredPose& de
     controller_.setBaseBrake(true);  // and the base at its acceleration limit
     // A contact on the chassis: back off away from it, -r of the base
     // detector's residual (backwards from a blocked front, forwards from a push behind).
-    const CollisionReactionConfig& c = scenario_.reaction;
-    if (c.base_back_off > 0 && o.collision_joint == Model::kChassisBody && !o.base_contact_away.isZero(0.0))
-      controller_.backOffBase(c.base_back_off * o.base_contact_away, c.base_back_off_speed);
+    const Eigen::Vector2d back = baseBackOffDisplacement(scenario_.reaction, o);
+    if (!back.isZero(0.0)) controller_.backOffBase(back, scenario_.reaction.base_back_off_speed);
     return;
   }
   // Reflex and retract start from the measured pose (the controller's kinematics of this cycle).

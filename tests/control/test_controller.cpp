@@ -580,11 +580,6 @@ TEST(Controller, BaseFollowsTaskReferenceIsTheBasePoseThatPutsTheToolOnTheSetPoi
       Error);
 }
 
-}  // namespace
-}  // namespace omniwbc
-
-namespace omniwbc {
-namespace {
 
 // The stop reaction's back-off on a base contact (Controller::backOffBase, with
 // the brake): the base goes its displacement in S from where it is, rest to

@@ -54,6 +54,16 @@ const ContactRun& named(const std::vector<ContactRun>& runs, const std::string& 
   throw std::runtime_error("no variant " + name);
 }
 
+/// What every hit of the tool scenarios shows: a completed run with a contact,
+/// detected within 10 ms of it and never before it.
+void expectAHitDetectedWithin10ms(const ContactRun& r) {
+  ASSERT_TRUE(r.result.completed()) << r.result.message;
+  ASSERT_GE(r.result.contact_time, 0) << "no contact";
+  ASSERT_TRUE(r.metrics.detection_delay_ms.has_value());
+  EXPECT_FALSE(r.metrics.false_detection);
+  EXPECT_LE(*r.metrics.detection_delay_ms, 10.0);
+}
+
 int bodyIndex(const Model& m, const std::string& name) {
   for (std::size_t i = 0; i < m.body_names.size(); ++i)
     if (m.body_names[i] == name) return static_cast<int>(i);
@@ -66,13 +76,8 @@ TEST(MujocoContacts, TheToolHitsAPersonDetectedWithin10msUnderTheTransientLimit)
   ASSERT_EQ(runs.size(), 5u);
   for (const ContactRun& r : runs) {
     SCOPED_TRACE(r.name);
-    ASSERT_TRUE(r.result.completed()) << r.result.message;
-    ASSERT_GE(r.result.contact_time, 0) << "no contact";
-    // The hand touches first; detection within 10 ms of the first contact, never before it.
-    EXPECT_EQ(r.metrics.contact_link, "panda_link7");
-    ASSERT_TRUE(r.metrics.detection_delay_ms.has_value());
-    EXPECT_FALSE(r.metrics.false_detection);
-    EXPECT_LE(*r.metrics.detection_delay_ms, 10.0);
+    ASSERT_NO_FATAL_FAILURE(expectAHitDetectedWithin10ms(r));
+    EXPECT_EQ(r.metrics.contact_link, "panda_link7");  // the hand touches first
     // Isolation names the touched link or one before it (the joints after it may feel nothing).
     EXPECT_GE(r.result.collision_joint, m.n_base);
     EXPECT_LE(r.result.collision_joint, bodyIndex(m, r.metrics.contact_link));
@@ -109,12 +114,8 @@ TEST(MujocoContacts, TheUr5eToolHitsAPersonDetectedWithin10msUnderTheTransientLi
   ASSERT_EQ(runs.size(), 3u);
   for (const ContactRun& r : runs) {
     SCOPED_TRACE(r.name);
-    ASSERT_TRUE(r.result.completed()) << r.result.message;
-    ASSERT_GE(r.result.contact_time, 0) << "no contact";
+    ASSERT_NO_FATAL_FAILURE(expectAHitDetectedWithin10ms(r));
     EXPECT_EQ(r.metrics.contact_obstacle, "forearm");
-    ASSERT_TRUE(r.metrics.detection_delay_ms.has_value());
-    EXPECT_FALSE(r.metrics.false_detection);
-    EXPECT_LE(*r.metrics.detection_delay_ms, 10.0);
     EXPECT_GE(r.result.collision_joint, 3);  // an arm joint
     ASSERT_TRUE(r.metrics.peak_force_ratio.has_value());
     EXPECT_LT(*r.metrics.peak_force_ratio, 1.0);

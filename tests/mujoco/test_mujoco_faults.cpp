@@ -92,24 +92,16 @@ TEST(mujoco_Faults, ATorqueBiasIsRefusedOnAnEngineWithoutTorqueReadings) {
   }
 }
 
-}  // namespace
-}  // namespace omniwbc
-
-namespace omniwbc {
-namespace {
 
 // A frozen odometry on MuJoCo (the wheel odometry holds): after the stale
 // timeout the safe output stops the wheels; the chassis travels at most
 // v0 (timeout + a wheel time constant, with margin) past the freeze and comes to rest.
 TEST(mujoco_Faults, FrozenOdometryStopsTheBaseWithinABoundedDistance) {
   const double t0 = 1.0, d = 0.5;
-  const FaultRun r = test::runFaults(
-      forEngine(test::faultScenarioLoaded(test::faultScenario("  - {kind: frozen_odometry, start: 1.0, duration: 0.5}\n", 2.0)),
-                EngineKind::Mujoco),
-      makeMujocoEngine);
+  const FaultRun r = runMujoco("  - {kind: frozen_odometry, start: 1.0, duration: 0.5}\n", 2.0);
   ASSERT_TRUE(r.allFinite());
   ASSERT_TRUE(r.result.completed()) << r.result.message;
-  const Scenario s = forEngine(test::faultScenarioLoaded(test::faultScenario("")), EngineKind::Mujoco);
+  const Scenario s = forEngine(faultScenarioLoaded(faultScenario("")), EngineKind::Mujoco);
   const double v0 = r.baseSpeed(r.row(t0));
   ASSERT_GT(v0, 0.2);
   EXPECT_NEAR(static_cast<double>(r.result.stale_sensor_cycles), (d - s.sensors.stale_timeout) / s.plant.dt, 1.0);

@@ -243,11 +243,6 @@ TEST(CollisionReaction, NoShippedScenarioWithoutContactDetectsOne) {
   EXPECT_GE(runs, 20);
 }
 
-}  // namespace
-}  // namespace omniwbc
-
-namespace omniwbc {
-namespace {
 
 /// toolPush in whole-body mode (the base velocity-controlled, a posture that
 /// damps every coordinate), the push horizontal along x so that base and arm

@@ -318,16 +318,6 @@ TEST(sim_FaultsBuiltin, ABaseCommandLossOnABaseWithoutAVelocityLoopIsRefused) {
   EXPECT_NO_THROW(Simulator(faultScenarioLoaded(faultScenario("  - {kind: base_command_loss, start: 1.0, duration: 0.5}\n"))));
 }
 
-}  // namespace
-}  // namespace omniwbc
-
-namespace omniwbc {
-namespace {
-
-using test::FaultRun;
-using test::faultScenario;
-using test::faultScenarioLoaded;
-using test::runFaults;
 
 // After a lost base command stream the base takes the commands again: it
 // moves once the stream is back and the task converges to its goal. While the

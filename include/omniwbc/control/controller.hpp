@@ -15,6 +15,7 @@
 
 #include <cstdint>
 
+#include "omniwbc/control/collision_reaction.hpp"
 #include "omniwbc/control/controller_config.hpp"
 #include "omniwbc/estimation/base_collision_detector.hpp"
 #include "omniwbc/estimation/collision_detector.hpp"
@@ -55,6 +56,11 @@ struct ControllerOutput {
   /// detection: backwards for a blocked front, forwards for a push from behind.
   Eigen::Vector2d base_contact_away = Eigen::Vector2d::Zero();
 };
+
+/// The stop reaction's back-off (CollisionReactionConfig::base_back_off) for a
+/// detection: base_back_off along ControllerOutput::base_contact_away on a
+/// contact isolated to the chassis, else zero (none), for Controller::backOffBase.
+Eigen::Vector2d baseBackOffDisplacement(const CollisionReactionConfig& reaction, const ControllerOutput& out) noexcept;
 
 /// A stiffness the controller takes: finite (else NonFinite), symmetric and
 /// positive definite (else Singular).

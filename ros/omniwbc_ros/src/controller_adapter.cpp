@@ -35,8 +35,7 @@ ControllerAdapter::ControllerAdapter(const Scenario& sc, const ControllerParams&
       fk_(*sc.model), gravity_(*sc.model),
       // The stop reaction brings the path clock to rest at its stop_rate (1/s^2), as the Simulator does.
       clock_(sc.reaction.kind == CollisionReactionConfig::Kind::Stop ? sc.reaction.stop_rate : 2.0),
-      reaction_(sc.reaction), reaction_kind_(sc.reaction.kind), back_off_(sc.reaction.base_back_off),
-      back_off_speed_(sc.reaction.base_back_off_speed) {
+      reaction_(sc.reaction) {
   const PathLimits& l = params.limits;
   check(params.state_timeout > 0, "~state_timeout must be positive");
   check(params.scaling_timeout >= 0 && params.wrench_timeout > 0, "~speed_scaling_timeout >= 0, ~wrench_timeout > 0");
@@ -245,15 +244,20 @@ void ControllerAdapter::holdCurrentPose() noexcept {
   nominal_base_rate_.setZero();
 }
 
+double ControllerAdapter::requiredScaling(ros::WallTime now) const noexcept {
+  // With a scaling timeout the scaling is required: none yet, or none for the
+  // timeout (the safety unit went quiet, or never started), stops the set point.
+  if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
+    return 0.0;
+  return scaling_;
+}
+
 void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
   nominal_twist_.setZero();
   if (reaction_.active()) {
     // A reflex or retract owns the set point; the safety unit's scaling slows
     // its motion too, through the clock's rate (the smaller speed wins).
-    double s = scaling_;  // a safety node gone quiet stops it, as it stops a path
-    if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
-      s = 0.0;
-    clock_.step(dt, s);
+    clock_.step(dt, requiredScaling(now));  // a safety node gone quiet stops it, as it stops a path
     clock_.clampRate(limit_);
     const ControllerOutput& o = ctl_.output();
     desired_ = reaction_.step(dt, clock_.rate(), o.external_wrench, o.external_wrench_valid);
@@ -265,12 +269,7 @@ void ControllerAdapter::advanceSetPoint(double dt, ros::WallTime now) noexcept {
     nominal_base_rate_ = ctl_.active().baseReferenceRate(desired_);  // held: zero, or NaN without base_follows_task
     return;
   }
-  // With a scaling timeout the scaling is required: none yet, or none for the
-  // timeout (the safety unit went quiet, or never started), stops on the path.
-  double s = reaction_stop_ ? 0.0 : scaling_;  // the stop reaction: to rest on the path
-  if (params_.scaling_timeout > 0 && (!have_scaling_ || (now - last_scaling_).toSec() > params_.scaling_timeout))
-    s = 0.0;
-  clock_.step(dt, s);
+  clock_.step(dt, reaction_stop_ ? 0.0 : requiredScaling(now));  // the stop reaction: to rest on the path
   clock_.clampRate(limit_);  // within a threshold the limit is hard
   const PoseTrajectory& leg = legs_[leg_];
   desired_ = leg.at(clock_.apply(leg));
@@ -315,15 +314,15 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
 void ControllerAdapter::react() noexcept {
   using Kind = CollisionReactionConfig::Kind;
   collision_seen_ = true;
-  if (reaction_kind_ == Kind::None) return;
-  if (reaction_kind_ == Kind::Stop) {
+  const CollisionReactionConfig& c = reaction_.config();
+  if (c.kind == Kind::None) return;
+  if (c.kind == Kind::Stop) {
     reaction_stop_ = true;   // the path clock to rest at stop_rate
     ctl_.setBaseBrake(true);  // the base to rest at its acceleration limit
     // A contact on the chassis: back off away from it (the base detector's
     // -r: backwards from a blocked front, forwards from a push behind), as the Simulator does.
-    const ControllerOutput& o = ctl_.output();
-    if (back_off_ > 0 && o.collision_joint == Model::kChassisBody && !o.base_contact_away.isZero(0.0))
-      ctl_.backOffBase(back_off_ * o.base_contact_away, back_off_speed_);
+    const Eigen::Vector2d back = baseBackOffDisplacement(c, ctl_.output());
+    if (!back.isZero(0.0)) ctl_.backOffBase(back, c.base_back_off_speed);
     return;
   }
   // Reflex and retract from the measured task pose and the estimate of this cycle.
@@ -409,7 +408,7 @@ void ControllerAdapter::fillState(ros::Time stamp) noexcept {
   state_.collision_joint = out.collision && j >= 0 && j < m.nv ? m.joint_names[static_cast<std::size_t>(j)].c_str() : "";
   state_.collision_ratio = out.collision_ratio;
   state_.expected_interaction = expected_;
-  state_.reaction = collision_seen_ ? toString(reaction_kind_) : "";
+  state_.reaction = collision_seen_ ? toString(reaction_.config().kind) : "";
 }
 
 }  // namespace omniwbc::ros_adapter

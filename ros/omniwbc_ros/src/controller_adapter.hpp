@@ -118,6 +118,8 @@ class ControllerAdapter {
   std::string unavailable(Bodies mode) const;
   void holdCurrentPose() noexcept;
   void advanceSetPoint(double dt, ros::WallTime now) noexcept;
+  /// The safety unit's scaling, or 0 when ~speed_scaling_timeout requires one and none is fresh.
+  double requiredScaling(ros::WallTime now) const noexcept;
   void fillCommands() noexcept;
   /// The scenario's reaction (controller.observer.detection.reaction) at the
   /// cycle of the detection, as the library's Simulator runs it.
@@ -147,13 +149,11 @@ class ControllerAdapter {
   std::size_t leg_ = 0;
   TimeScaling clock_;
   CollisionReaction reaction_;
-  CollisionReactionConfig::Kind reaction_kind_;
   bool collision_seen_ = false;  // a detection this node reacted to (until clearCollision)
   bool reaction_stop_ = false;   // the stop reaction: the path clock goes to rest
   bool expected_ = false;
   Mat6 K_before_reaction_ = Mat6::Zero();  // the reflex lowers K; clearCollision restores it
   bool stiffness_lowered_ = false;
-  double back_off_ = 0, back_off_speed_ = 0.1;  // the stop's back-off on a chassis contact (m, m/s)
   std_msgs::Float64MultiArray effort_, wheels_;
   geometry_msgs::Twist cmd_vel_;
   omniwbc_msgs::ControllerState state_;

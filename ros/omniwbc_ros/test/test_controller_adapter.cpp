@@ -363,6 +363,20 @@ struct Push {
     }
     r.js.effort = hold;
   }
+  /// The adapter's first cycle on the held state, then `cycles` cycles with the
+  /// push in the effort from cycle `from` on.
+  void run(ControllerAdapter& a, int cycles, int from) {
+    r.js.effort = hold;
+    a.jointStates(r.js);
+    a.odometry(r.odom);
+    ASSERT_TRUE(a.cycle(ros::WallTime::now()));
+    for (int k = 0; k < cycles; ++k) {
+      r.js.effort = k >= from ? pushed : hold;
+      a.jointStates(r.js);
+      a.odometry(r.odom);
+      a.cycle(ros::WallTime::now());
+    }
+  }
 };
 
 TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
@@ -425,16 +439,7 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   // commanded torques, which match the still joint states: nothing detected.
   {
     ControllerAdapter c(p.r.sc, ControllerParams{});
-    p.r.js.effort = p.hold;
-    c.jointStates(p.r.js);
-    c.odometry(p.r.odom);
-    ASSERT_TRUE(c.cycle(ros::WallTime::now()));
-    for (int k = 0; k < 300; ++k) {
-      p.r.js.effort = k >= 100 ? p.pushed : p.hold;
-      c.jointStates(p.r.js);
-      c.odometry(p.r.odom);
-      c.cycle(ros::WallTime::now());
-    }
+    ASSERT_NO_FATAL_FAILURE(p.run(c, 300, 100));
     c.fillState(ros::Time(1.0));
     EXPECT_FALSE(c.state().collision);
   }
@@ -442,16 +447,7 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
   // Declared interaction: estimated, not detected.
   ControllerAdapter b(p.r.sc, measuredTorque());
   b.expectedInteraction(true);
-  p.r.js.effort = p.hold;
-  b.jointStates(p.r.js);
-  b.odometry(p.r.odom);
-  ASSERT_TRUE(b.cycle(ros::WallTime::now()));
-  for (int k = 0; k < 600; ++k) {
-    p.r.js.effort = k >= 100 ? p.pushed : p.hold;
-    b.jointStates(p.r.js);
-    b.odometry(p.r.odom);
-    b.cycle(ros::WallTime::now());
-  }
+  ASSERT_NO_FATAL_FAILURE(p.run(b, 600, 100));
   b.fillState(ros::Time(1.0));
   EXPECT_FALSE(b.state().collision);
   EXPECT_TRUE(b.state().expected_interaction);
