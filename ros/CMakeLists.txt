@@ -138,7 +138,7 @@ if(OMNIWBC_BUILD_TESTS)
             sim_collision ${mujoco_tests})
     set(tries 1)
     if(t STREQUAL "sim_rate")
-      set(tries 2)  # wall-clock rate on a shared machine: a second try (docs/ros.md)
+      set(tries 3)  # wall-clock rate on a shared machine: up to three tries (docs/ros.md)
     endif()
     add_test(NAME ros.${t}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_rostest.sh ${PROJECT_BINARY_DIR}/ros/setup.sh ${t}.test ${tries})

@@ -3,9 +3,11 @@
 counters and a subscriber see it over 10 s:
 - every control period is either run or reported missed: cycles + missed_cycles
   equals the periods elapsed between two ~state stamps (within 0.5 %);
-- the cycles run reach at least 95 % of 1 kHz, less the share of CPU time the
-  hypervisor stole from this virtual machine meanwhile (/proc/stat; measured
-  up to 36 % on 2026-12-17, when 78 % of the periods ran; docs/ros.md).
+- the command rate is 1 kHz +- 1 %: the cycles run (one command each) reach at
+  least 99 % of the periods, less the share of CPU time the hypervisor stole
+  from this virtual machine meanwhile (/proc/stat; measured up to 36 % on
+  2026-12-17, when 78 % of the periods ran; docs/ros.md), and never more than
+  101 % (a timer that ran early or twice).
 Only ~state (100 Hz) is subscribed: a Python subscriber of the 1 kHz commands
 takes 70 % of a core here and itself starves the nodes it measures."""
 import unittest
@@ -56,9 +58,10 @@ class Rate(unittest.TestCase):
         self.assertLess(abs(ran + missed - periods), 0.005 * periods + 2,
                         "cycles + missed cycles differ from the periods elapsed")
         # The hypervisor's steal is time no process of this machine ran: the
-        # cycles the node itself misses stay under 5 % of the periods beyond it.
-        self.assertGreaterEqual(ran / periods, 0.95 - steal,
-                                "fewer than 95 % of the control cycles ran (less the CPU steal)")
+        # cycles the node itself misses stay under 1 % of the periods beyond it.
+        self.assertGreaterEqual(ran / periods, 0.99 - steal,
+                                "fewer than 99 % of the control cycles ran (less the CPU steal)")
+        self.assertLessEqual(ran / periods, 1.01, "more than 101 % of the control cycles ran")
 
 
 if __name__ == "__main__":
