@@ -196,7 +196,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS apps/omniwbc/repo
 add_executable(omniwbc_cli apps/omniwbc/main.cpp apps/omniwbc/cli_common.cpp apps/omniwbc/out_folder.cpp
   apps/omniwbc/cmd_kin.cpp
   apps/omniwbc/cmd_info.cpp apps/omniwbc/cmd_dyn.cpp apps/omniwbc/cmd_export.cpp
-  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_sweep.cpp apps/omniwbc/cmd_safety.cpp
+  apps/omniwbc/cmd_identify.cpp apps/omniwbc/cmd_sim.cpp apps/omniwbc/cmd_sweep.cpp apps/omniwbc/interrupt.cpp apps/omniwbc/cmd_safety.cpp
   apps/omniwbc/report/plots.cpp apps/omniwbc/report/report_html.cpp apps/omniwbc/report/sweep_report.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/report_assets.cpp)
 target_compile_definitions(omniwbc_cli PRIVATE

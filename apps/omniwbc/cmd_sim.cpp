@@ -15,6 +15,7 @@
 
 #include "cli_common.hpp"
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "out_folder.hpp"
 #include "omniwbc/io/scenario_loader.hpp"
 #include "omniwbc/io/sweep_study.hpp"
@@ -89,36 +90,6 @@ class Progress {
   int last_ = -1;
 };
 
-/// Ctrl-C and SIGTERM end the run in progress at its next step (its files are
-/// closed and the folder is marked interrupted; exit 128 + the signal: 130 for
-/// SIGINT, 143 for SIGTERM); a second one exits at once.
-std::atomic<bool> g_interrupt{false};
-std::atomic<int> g_signal{0};
-extern "C" void onSimInterrupt(int sig) {
-  if (g_interrupt.exchange(true)) std::_Exit(128 + sig);
-  g_signal = sig;
-}
-/// The exit status of an interrupted run.
-int interruptStatus() { return 128 + (g_signal.load() != 0 ? g_signal.load() : SIGINT); }
-class InterruptGuard {
- public:
-  InterruptGuard() {
-    g_interrupt = false;
-    g_signal = 0;
-    int_ = std::signal(SIGINT, onSimInterrupt);
-    term_ = std::signal(SIGTERM, onSimInterrupt);
-  }
-  ~InterruptGuard() {
-    std::signal(SIGINT, int_);
-    std::signal(SIGTERM, term_);
-  }
-  InterruptGuard(const InterruptGuard&) = delete;
-  InterruptGuard& operator=(const InterruptGuard&) = delete;
-
- private:
-  void (*int_)(int) = SIG_DFL;
-  void (*term_)(int) = SIG_DFL;
-};
 
 /// The in-memory log the report's animation reads (the CSV streams every row at its rate).
 constexpr std::size_t kCliLogBudget = std::size_t{8} << 20;
@@ -199,7 +170,7 @@ report::RunRecord runVariant(const SimOptions& opt, const Scenario& file_scenari
   Progress progress(show_progress, run.label, s.duration);
   Simulator& sim = *sims.back();
   sim.setLogBudget(kCliLogBudget);
-  sim.setStopFlag(&g_interrupt);
+  sim.setStopFlag(interruptFlag());
   // The CSV log, written as the run goes.
   report::CsvLogStream csv((std::filesystem::path(opt.out) / (run.file_stem + ".csv")).string(), sim.log(),
                            s.outputs.log_rate_hz, s.plant.dt);
@@ -236,7 +207,7 @@ void writeReport(const SimOptions& opt, const std::vector<report::RunRecord>& ru
     if (want_plots) plots = report::renderPlots(runs, opt.out);
   } catch (const report::WriteError&) {
     // Ctrl-C reaches gnuplot too (one process group): an interrupted run has no plots.
-    if (!g_interrupt) throw;
+    if (!interrupted()) throw;
     plots.clear();
   }
   report::writeFileAtomically((std::filesystem::path(opt.out) / "metrics.json").string(),
@@ -302,24 +273,24 @@ int runScenarioFile(const SimOptions& user_opt, bool print_summary) {
       for (const EngineKind kind : engines) {
         report::RunRecord run =
             runVariant(opt, file_scenario, kind, static_cast<int>(engines.size()), show_progress, sims);
-        const bool interrupted = run.result.end == SimResult::End::Interrupted;
+        const bool run_interrupted = run.result.end == SimResult::End::Interrupted;
         if (!run.result.completed()) {
           std::cerr << fmt::format("omniwbc sim: variant '{}' {}\n", run.label, run.result.message);
-          status = interrupted ? interruptStatus() : 3;
+          status = run_interrupted ? interruptStatus() : 3;
         }
         runs.push_back(std::move(run));
-        if (interrupted) break;
+        if (run_interrupted) break;
       }
-      if (g_interrupt) break;
+      if (interrupted()) break;
     }
     // An interrupted run: its files as far as it went, no plots, the folder marked "interrupted"
     // (also when the signal came after the last step, while writing or plotting).
-    writeReport(opt, runs, want_plots && !g_interrupt);
-    if (g_interrupt) status = interruptStatus();
+    writeReport(opt, runs, want_plots && !interrupted());
+    if (interrupted()) status = interruptStatus();
   } catch (const report::WriteError& e) {  // named by the file's final path, not the staging folder's
     throw report::WriteError(out.unstaged(e.where()), out.unstaged(e.problem()));
   }
-  if (g_interrupt) {
+  if (interrupted()) {
     out.complete(status, "interrupted");
     std::cerr << fmt::format("omniwbc sim: interrupted: {} holds the runs up to the interruption ({} says \"interrupted\", "
                              "metrics.json \"end\": \"interrupted\")\n", user_opt.out, kRunMarker);

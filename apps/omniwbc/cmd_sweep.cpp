@@ -29,6 +29,7 @@
 #ifdef OMNIWBC_HAS_MUJOCO
 #include "omniwbc/mujoco/mujoco_engine.hpp"
 #endif
+#include "interrupt.hpp"
 #include "report/plots.hpp"
 #include "report/sweep_report.hpp"
 
@@ -37,11 +38,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using json = nlohmann::json;
-
-std::atomic<bool> g_stop{false};
-extern "C" void onInterrupt(int) {
-  if (g_stop.exchange(true)) std::_Exit(130);  // a second Ctrl-C does not wait for the runs in flight
-}
 
 struct SweepOptions {
   std::string scenario;
@@ -273,22 +269,15 @@ int runSweepCommand(const SweepOptions& opt) {
   SweepRunnerOptions ro;
   ro.jobs = jobs;
   ro.engine = factory;
-  ro.stop = &g_stop;
-  g_stop = false;
-  // Ctrl-C, and SIGTERM (what a batch system sends at its time limit or on scancel):
-  // the runs in flight finish, every finished row is kept.
-  auto old_int = std::signal(SIGINT, onInterrupt);
-  auto old_term = std::signal(SIGTERM, onInterrupt);
+  ro.stop = interruptFlag();
+  // Ctrl-C, and SIGTERM: the runs in flight finish, every finished row is kept.
   const auto t0 = std::chrono::steady_clock::now();
-  try {
+  int interrupt_status = 0;
+  {
+    InterruptGuard interrupt_guard;
     runSweep(spec, todo, cb, ro);
-  } catch (...) {
-    std::signal(SIGINT, old_int);
-    std::signal(SIGTERM, old_term);
-    throw;
+    if (interrupted()) interrupt_status = interruptStatus();
   }
-  std::signal(SIGINT, old_int);
-  std::signal(SIGTERM, old_term);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rows.close();
   progress.finish();
@@ -301,15 +290,16 @@ int runSweepCommand(const SweepOptions& opt) {
     throw UsageError(e.what());
   }
   report::writeFileAtomically(csv.string(), sweepTableText(table));
-  const bool interrupted = static_cast<long>(table.rows.size()) < share;
+  const bool incomplete = static_cast<long>(table.rows.size()) < share;
   if (!opt.quiet)
     std::cerr << fmt::format("omniwbc sweep: {} runs in {:.1f} s ({:.2f} s a run on {} thread{}), {} failed\n", finished, wall,
                              finished ? wall / static_cast<double>(finished) : 0.0, jobs, jobs == 1 ? "" : "s", failed);
-  if (interrupted) {
-    folder.complete(130, "interrupted");
+  if (incomplete) {
+    const int status = interrupt_status != 0 ? interrupt_status : interruptStatus();
+    folder.complete(status, "interrupted");
     std::cerr << fmt::format("omniwbc sweep: interrupted: {} of {} runs are in {}; --resume continues\n",
                              table.rows.size(), share, csv.string());
-    return 130;
+    return status;
   }
   if (opt.report && n == 1) {
     const report::SweepSummary summary = sweepReport(opt.out, opt.plots, opt.quiet);

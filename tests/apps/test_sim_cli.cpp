@@ -206,6 +206,11 @@ outputs: {log_rate_hz: 100}
   EXPECT_NEAR(static_cast<double>(rows), std::floor(t_end * 100.0 + 1e-6) + 1.0, 1.5);
   const CliResult again = run("sim " + file + " --out " + out + " --no-plots");
   EXPECT_EQ(again.status, 2) << again.err;
+  // SIGTERM (a batch system's time limit) ends it the same way, with 128 + 15 as the sweep does.
+  const CliResult term = run("--help >/dev/null 2>&1; timeout --foreground --preserve-status -s TERM 2 " +
+                             std::string(OMNIWBC_CLI) + " sim " + file + " --out " + dir + "/term --no-plots");
+  EXPECT_EQ(term.status, 143) << term.err;
+  EXPECT_NE(test::readFile(dir + "/term/.omniwbc-run").find("interrupted"), std::string::npos);
 }
 
 }  // namespace

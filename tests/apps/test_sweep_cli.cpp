@@ -99,6 +99,11 @@ TEST(SweepCli, InterruptKeepsFinishedRowsAndResumeCompletesThem) {
                             " --out " + dir + "/cut --jobs 1 --no-report");
   EXPECT_EQ(cut.status, 130) << cut.err;
   EXPECT_NE(cut.err.find("--resume continues"), std::string::npos) << cut.err;
+  // SIGTERM (a batch system's time limit, scancel): 128 + 15, as `omniwbc sim` exits.
+  const CliResult term = run("--help >/dev/null 2>&1; timeout --foreground --preserve-status -s TERM 1.5 " + std::string(OMNIWBC_CLI) +
+                             " sweep " + file + " --out " + dir + "/term --jobs 1 --no-report");
+  EXPECT_EQ(term.status, 143) << term.err;
+  EXPECT_NE(term.err.find("--resume continues"), std::string::npos) << term.err;
   const long kept = lines(fs::path(dir) / "cut/runs.csv") - 1;
   EXPECT_GT(kept, 0);
   EXPECT_LT(kept, 600);
