@@ -9,7 +9,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <thread>
 
@@ -22,6 +24,7 @@
 #include "commands.hpp"
 #include "out_folder.hpp"
 #include "omniwbc/core/error.hpp"
+#include "omniwbc/io/csv_log.hpp"
 #include "omniwbc/io/run_files.hpp"
 #include "omniwbc/io/sweep_study.hpp"
 #include "omniwbc/io/sweep_table.hpp"
@@ -253,11 +256,33 @@ int runSweepCommand(const SweepOptions& opt) {
   SweepCallbacks cb;
   long refused = 0;
   cb.scenario = scenarioOf;
-  cb.after_run = [&](const SweepOutcome& o, const Simulator& sim) {  // in the run's thread, unlocked
-    if (keep_all || (keep_failed && !o.success))
-      report::writeFileAtomically((dir / "logs" / fmt::format("run_{:06}.csv", o.run.index)).string(),
-                                  report::csvLog(sim, sim.scenario().outputs.log_rate_hz));
-  };
+  // With --keep-logs each run streams its CSV log as it goes (as `omniwbc sim` does: whole, whatever
+  // the duration, in bounded memory) to logs/run_NNNNNN.csv.tmp, renamed when the run is kept and
+  // removed when not (a failed-only keep learns at the end whether it failed).
+  std::mutex streams_lock;
+  std::map<long, std::unique_ptr<report::CsvLogStream>> streams;  // the runs in flight
+  if (keep_all || keep_failed) {
+    cb.before_run = [&](const SweepRun& r, Simulator& sim) {  // in the run's thread, unlocked
+      auto stream = std::make_unique<report::CsvLogStream>((dir / "logs" / fmt::format("run_{:06}.csv", r.index)).string(),
+                                                           sim.log(), sim.scenario().outputs.log_rate_hz,
+                                                           sim.scenario().plant.dt);
+      report::CsvLogStream* raw = stream.get();
+      sim.on_record = [raw](const double* row) { raw->add(row); };
+      std::lock_guard<std::mutex> g(streams_lock);
+      streams[r.index] = std::move(stream);
+    };
+    cb.after_run = [&](const SweepOutcome& o, const Simulator&) {
+      std::unique_ptr<report::CsvLogStream> stream;
+      {
+        std::lock_guard<std::mutex> g(streams_lock);
+        auto it = streams.find(o.run.index);
+        if (it == streams.end()) return;
+        stream = std::move(it->second);
+        streams.erase(it);
+      }
+      if (keep_all || !o.success) stream->close();  // else its destructor removes the .tmp
+    };
+  }
   cb.finished = [&](const SweepOutcome& o, const Simulator*) {
     ++finished;
     if (!o.success) ++failed;

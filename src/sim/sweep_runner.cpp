@@ -91,8 +91,9 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
         try {
           scenario = cb.scenario(run);
           sim = std::make_unique<Simulator>(scenario, opt.engine);
-          // The metrics see every step; the in-memory log (kept CSVs) is thinned past 64 MiB
-          // (about 110 s at 1 kHz): a sweep's memory is jobs x 64 MiB at most.
+          // The metrics see every step; the in-memory log is thinned past 64 MiB
+          // (about 110 s at 1 kHz): a sweep's memory is jobs x 64 MiB at most (kept
+          // logs are streamed through on_record, whole).
           sim->setLogBudget(std::size_t{64} << 20);
         } catch (const Error& e) {
           const SweepOutcome o = refusedOutcome(run, e.what());
@@ -101,6 +102,7 @@ long runSweep(const SweepSpec& spec, const std::vector<long>& indices, const Swe
           ++done;
           continue;
         }
+        if (cb.before_run) cb.before_run(run, *sim);
         const SimResult result = sim->run();
         const SimMetrics metrics = computeMetrics(*sim, result);
         const SweepOutcome o = sweepOutcome(run, result, metrics, spec.tolerance, scenario.safety.enabled);

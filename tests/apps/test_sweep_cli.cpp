@@ -219,5 +219,35 @@ TEST(SweepCli, ReportHasItsPlotsAndRefusesBadOptions) {
   EXPECT_TRUE(fs::exists(fs::path(dir) / "k/logs/run_000011.csv"));
 }
 
+// A kept log is the run's whole log, streamed as the run goes: a 130 s run logged at 1 kHz outgrows
+// the 64 MiB in-memory log of a sweep's run (about 110 s), and its CSV still has every row and equals,
+// byte for byte, what `omniwbc sim --run` writes for it. Runs not kept leave no file, not even a .tmp.
+TEST(SweepCli, AKeptLogOfALongRunIsWholeAndEqualsTheSimLog) {
+  const std::string dir = freshDir("sweep_long_log");
+  fs::create_directories(dir);
+  std::string study = text(kStudy);
+  study.replace(study.find("duration: 1.5"), 13, "duration: 130");
+  study.replace(study.find("samples: 6"), 10, "samples: 1");
+  study.replace(study.find("  animation: false"), 18, "  animation: false\n  log_rate_hz: 1000");
+  const std::string file = dir + "/study.yaml";
+  { std::ofstream(file) << study; }
+  const CliResult keep = run("sweep " + file + " --out " + dir + "/k --quiet --no-report --keep-logs all --jobs 2");
+  ASSERT_EQ(keep.status, 0) << keep.err;
+  EXPECT_EQ(lines(fs::path(dir) / "k/logs/run_000001.csv"), 1 + 130001);  // the header, t = 0 to 130 s
+  const CliResult sim = run("sim " + file + " --run 1 --out " + dir + "/s --no-plots --quiet");
+  ASSERT_EQ(sim.status, 0) << sim.err;
+  EXPECT_EQ(text(fs::path(dir) / "k/logs/run_000001.csv"), text(fs::path(dir) / "s/run_1.csv"));
+  // --keep-logs failed: run 0 (K = 500 sags by m g / K, beyond the tolerance) is kept, run 1 leaves nothing.
+  const CliResult failed = run("sweep " + file + " --out " + dir + "/f --quiet --no-report --keep-logs failed --jobs 2");
+  ASSERT_EQ(failed.status, 0) << failed.err;
+  const std::vector<double> ok = sweepColumn(readSweepTable(dir + "/f/runs.csv"), "success");
+  ASSERT_EQ(ok, (std::vector<double>{0.0, 1.0}));
+  std::vector<std::string> kept;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "f/logs")) kept.push_back(e.path().filename().string());
+  EXPECT_EQ(kept, std::vector<std::string>{"run_000000.csv"});
+  EXPECT_EQ(text(fs::path(dir) / "f/logs/run_000000.csv"), text(fs::path(dir) / "k/logs/run_000000.csv"));
+  fs::remove_all(dir);  // 370 MB of logs
+}
+
 }  // namespace
 }  // namespace omniwbc

@@ -33,6 +33,10 @@ struct SweepCallbacks {
   /// Optional: called in the run's thread without the lock, before `finished`
   /// (e.g. to write the run's log); may throw omniwbc::Error (the sweep stops).
   std::function<void(const SweepOutcome&, const Simulator& sim)> after_run;
+  /// Optional: called in the run's thread without the lock once its
+  /// simulator is made, before it runs (e.g. to stream its log through
+  /// Simulator::on_record); may throw omniwbc::Error (the sweep stops).
+  std::function<void(const SweepRun&, Simulator& sim)> before_run;
 };
 
 /// Runs `indices` of the spec on opt.jobs threads; returns how many finished.
