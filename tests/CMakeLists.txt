@@ -45,7 +45,7 @@ if(OMNIWBC_WITH_MUJOCO)
   target_link_libraries(test_safety_scenarios PRIVATE omniwbc_mujoco)
   target_compile_definitions(test_safety_scenarios PRIVATE OMNIWBC_TEST_MUJOCO=1)
 endif()
-# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller.
+# Faults in the loop (docs/reliability.md) and the 10^6-cycle soak of the controller and the safety unit.
 omniwbc_test(test_sim_faults sim/test_faults.cpp)
 omniwbc_test(test_control_soak control/test_controller_soak.cpp)
 if(OMNIWBC_WITH_MUJOCO)

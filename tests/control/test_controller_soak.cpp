@@ -1,8 +1,11 @@
 // The soak test of issue 17 (docs/reliability.md, "Faults in the loop"): 10^6
-// Controller::update cycles on the default robot with randomised states, set
-// points and faults (NaN, inf, 1e308, out-of-range values, stale and frozen
-// measurements, spikes, torque readings, watchdog holds and resets): every
-// output finite, a non-Ok status always with the safe output, no allocation.
+// cycles of the 1 kHz path on the default robot - Controller::update, the Safe
+// Motion Unit's evaluate and the time law it scales - with randomised states,
+// set points, people and faults (NaN, inf, 1e308, out-of-range values, stale
+// and frozen measurements, spikes, torque readings, watchdog holds and
+// resets): every output finite, a non-Ok status always with the safe output
+// (the controller's hold, the unit's scaling 0), the clock's rate in [0, 1],
+// no allocation.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -11,7 +14,9 @@
 #include <random>
 
 #include "omniwbc/control/controller.hpp"
+#include "omniwbc/control/trajectory.hpp"
 #include "omniwbc/io/robot_loader.hpp"
+#include "omniwbc/safety/safe_motion_unit.hpp"
 #include "support/alloc_counter.hpp"
 
 namespace omniwbc {
@@ -22,6 +27,20 @@ bool finiteOutput(const ControllerOutput& o) {
          o.base_twist.allFinite() && o.wheel_speeds.allFinite() && o.arm_velocity.allFinite() &&
          o.arm_position.allFinite() && o.external_wrench.allFinite() && std::isfinite(o.collision_ratio) &&
          std::isfinite(o.condition) && o.error.x.allFinite() && o.error.xd.allFinite();
+}
+
+/// The unit's answer is finite and in range: s in [0, 1], the safe twist s times a finite request or
+/// zero, every POI's figures finite, and an active POI within the threshold has a reflected mass.
+bool saneResponse(const SafetyResponse& r) {
+  if (!(r.scaling >= 0.0 && r.scaling <= 1.0) || !r.safe_twist.allFinite()) return false;
+  for (const PoiReport& p : r.pois) {
+    if (!std::isfinite(p.reflected_mass) || !std::isfinite(p.v_safe) || !std::isfinite(p.v_u) ||
+        !(p.scaling >= 0.0 && p.scaling <= 1.0) || std::isnan(p.distance) || !p.velocity.allFinite())
+      return false;
+    if (r.status == Status::Ok && p.active && p.within_threshold && p.row != SmuRow::VehiclePoiArmMoves && !(p.reflected_mass > 0.0))
+      return false;
+  }
+  return true;
 }
 
 TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
@@ -49,8 +68,18 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
   const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
   const double absurd[] = {nan, inf, -inf, 1e308, -1e308, 1e7, -2e6, 1e-310};
   std::uniform_int_distribution<int> which_absurd(0, 7);
+  // The safety unit on the robot file's POIs, two people, and the clock it scales.
+  SafeMotionUnit smu(model, m.points_of_interest, isoTs15066Curves());
+  SafetyResponse answer = smu.makeResponse();
+  SafetyRequest request;
+  request.q = q0;
+  request.measured_rates = qd;
+  request.humans.resize(3, 2);
+  TimeScaling clock(smu.config().max_rate_change);
+  ASSERT_FALSE(m.points_of_interest.empty());
 
   long not_finite = 0, unsafe_fault = 0, faults = 0, holds = 0;
+  long insane_answer = 0, unsafe_refusal = 0, refusals = 0, limited = 0, bad_clock = 0, bad_hold = 0;
   std::size_t allocations = 0;
   const auto wall0 = std::chrono::steady_clock::now();
   {
@@ -104,6 +133,7 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
         ctl.reset(q, qd);
         ctl.clearCollision();
       }
+      if (rw < 0.004 && (!finiteOutput(ctl.output()) || !ctl.output().safe_output)) ++bad_hold;  // the hold itself
       const Status s = ctl.update(q, qd, d);
       const ControllerOutput& o = ctl.output();
       if (!finiteOutput(o)) ++not_finite;
@@ -111,6 +141,26 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
         ++faults;
         if (!o.safe_output || o.base_velocity != Eigen::Vector3d::Zero()) ++unsafe_fault;
       }
+      // The safety unit on the same state: the desired twist (sometimes absurd), people near or far
+      // (sometimes at a broken position), the measured rates and the clock's rate.
+      request.q = q;
+      request.measured_rates = qd;
+      request.moving = Bodies::Whole;
+      request.twist << d.v, d.w;
+      if (rs >= 0.02 && rs < 0.025) request.twist[entry(rng) % 6] = absurd[which_absurd(rng)];
+      for (int h = 0; h < 2; ++h) request.humans.col(h) = p0 + Vec3(3.0 * u(rng), 3.0 * u(rng), 0.0);
+      if (pick(rng) < 0.01) request.humans(entry(rng) % 3, entry(rng) % 2) = absurd[which_absurd(rng)];
+      request.time_rate = clock.rate();
+      const Status ss = smu.evaluate(request, answer);
+      if (!saneResponse(answer)) ++insane_answer;
+      if (ss != Status::Ok) {
+        ++refusals;
+        if (answer.scaling != 0.0) ++unsafe_refusal;
+      } else if (answer.scaling < 1.0) {
+        ++limited;
+      }
+      clock.step(1e-3, answer.scaling);
+      if (!(clock.rate() >= 0.0 && clock.rate() <= 1.0) || !std::isfinite(clock.tau())) ++bad_clock;
       q_prev = q;
       qd_prev = qd;
     }
@@ -120,12 +170,19 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
   RecordProperty("cycles", std::to_string(kCycles));
   RecordProperty("faulted_cycles", std::to_string(faults));
   RecordProperty("wall_seconds", std::to_string(wall));
-  std::printf("soak: %ld cycles in %.1f s, %ld with a non-Ok status, %ld watchdog holds\n", kCycles, wall, faults, holds);
+  std::printf("soak: %ld cycles in %.1f s, %ld with a non-Ok status, %ld watchdog holds; safety unit: %ld refused, "
+              "%ld limited\n", kCycles, wall, faults, holds, refusals, limited);
   EXPECT_EQ(not_finite, 0);
   EXPECT_EQ(unsafe_fault, 0);
+  EXPECT_EQ(insane_answer, 0);
+  EXPECT_EQ(unsafe_refusal, 0);
+  EXPECT_EQ(bad_clock, 0);
+  EXPECT_EQ(bad_hold, 0);
   EXPECT_EQ(allocations, 0u);
   EXPECT_GT(faults, kCycles / 50);  // the faults did reach the controller
   EXPECT_LT(faults, kCycles / 2);   // and most cycles ran the law
+  EXPECT_GT(refusals, kCycles / 50);  // the broken requests did reach the unit
+  EXPECT_GT(limited, kCycles / 10);   // and people near enough made it limit the speed
 }
 
 }  // namespace
