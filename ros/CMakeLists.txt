@@ -88,6 +88,7 @@ if(TARGET omniwbc_mujoco)  # ~engine mujoco (OMNIWBC_HAS_MUJOCO comes with the t
   target_link_libraries(omniwbc_sim PRIVATE omniwbc_mujoco)
 endif()
 omniwbc_ros_node(omniwbc_ros_latency omniwbc_ros/bench/latency_client.cpp omniwbc_ros/src/ros_conversions.cpp)
+omniwbc_ros_node(omniwbc_rate_probe omniwbc_ros/test/rate_probe.cpp)  # ros.sim_rate's hztest in C++
 omniwbc_ros_node(omniwbc_safety omniwbc_ros/src/safety_node.cpp omniwbc_ros/src/safety_markers.cpp
                  omniwbc_ros/src/ros_conversions.cpp)
 # The CLI next to the nodes: sim.launch's robot_description is

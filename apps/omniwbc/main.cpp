@@ -1,4 +1,5 @@
 // omniwbc: command-line tool of the omniwbc library (docs/cli.md).
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -9,6 +10,10 @@
 #include "omniwbc/io/run_files.hpp"
 
 int main(int argc, char** argv) {
+  // A write past a file-size limit (ulimit -f, a batch system's quota) then fails
+  // with EFBIG and is reported as the write error it is (exit 3, nothing left
+  // that looks complete) instead of SIGXFSZ killing the tool mid-file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"omniwbc: whole-body modelling, control and safety of omnidirectional mobile manipulators"};
   app.require_subcommand(1);
   omniwbc::cli::addKinCommand(app);

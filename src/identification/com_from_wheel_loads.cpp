@@ -192,6 +192,23 @@ void checkExperiment(const WheelLoadExperiment& e) {
   }
   if (level == 0) throw Error(e.source + ": phases", "a level phase is needed (x, y and the mass come from it)");
   if (tilted == 0) throw Error(e.source + ": phases", "a tilted phase is needed (z comes from it)");
+  // The fixtures are part of what the scales weigh: together they must weigh less than it.
+  double fixtures = 0;
+  for (const Fixture& f : e.subtract) {
+    if (!std::isfinite(f.mass) || f.mass < 0)
+      throw Error(e.source + ": fixture '" + f.name + "' mass", "must be finite and >= 0 (kg)");
+    fixtures += f.mass;
+  }
+  if (!e.subtract.empty()) {
+    const Inputs mean = meanInputs(e);
+    double weighed = 0;
+    for (std::size_t k = 0; k < e.phases.size(); ++k)
+      if (e.phases[k].raised.empty()) weighed += mean.loads[k].sum() / level;
+    if (!(fixtures < weighed))
+      throw Error(e.source + ": subtract",
+                  cat("the fixtures weigh ", fixtures, " kg, the robot with them on the scales ", weighed,
+                      " kg: the chassis would weigh ", weighed - fixtures, " kg (a fixture's mass or a reading is wrong)"));
+  }
 }
 
 }  // namespace

@@ -3,13 +3,14 @@
 #include <fmt/format.h>
 
 #include "mjcf_writer.hpp"
+#include "xml_text.hpp"
 #include "omniwbc/io/robot_export.hpp"
 
 namespace omniwbc {
 
 std::string exportMjcf(const Model& m, const MjcfOptions& opt) {
   std::ostringstream out;
-  out << fmt::format("<mujoco model=\"{}\">\n", m.name);
+  out << fmt::format("<mujoco model=\"{}\">\n", detail::xmlEscape(m.name));
   out << "  <compiler angle=\"radian\" inertiafromgeom=\"false\"/>\n";
   out << fmt::format("  <option timestep=\"{}\" gravity=\"{}\" integrator=\"implicit\"/>\n", opt.timestep,
                      mjcf::v3(m.gravity));

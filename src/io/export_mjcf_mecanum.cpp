@@ -118,9 +118,9 @@ void checkOptions(const Model& m, const MecanumMjcfOptions& o) {
 /// One roller body k of a wheel: its hinge along the roller axis, inertia and capsule.
 void writeRoller(std::ostream& out, const MecanumWheel& w, const RollerSet& rs, int k) {
   const Vec3& a = rs.axis[k];
-  out << fmt::format("        <body name=\"{}\" pos=\"{}\">\n", MecanumMjcfNames::roller(w.name, k), v3(rs.centre[k]));
+  out << fmt::format("        <body name=\"{}\" pos=\"{}\">\n", detail::xmlEscape(MecanumMjcfNames::roller(w.name, k)), v3(rs.centre[k]));
   out << fmt::format("          <joint class=\"roller\" name=\"{}\" axis=\"{}\"/>\n",
-                     MecanumMjcfNames::roller(w.name, k), v3(a));
+                     detail::xmlEscape(MecanumMjcfNames::roller(w.name, k)), v3(a));
   out << fmt::format("          <inertial pos=\"0 0 0\" mass=\"{:.17g}\" fullinertia=\"{}\"/>\n", rs.mass,
                      full(rollerInertia(rs, a)));
   out << fmt::format("          <geom class=\"roller\" size=\"{:.17g}\" fromto=\"{} {}\"/>\n", rs.r_r,
@@ -173,7 +173,7 @@ bool servoAsDamping(const MecanumMjcfOptions& o) { return o.wheel_torque_max == 
 
 /// <mujoco>, compiler, options, visual, assets and the default classes.
 void writeHeaderAndAssets(std::ostream& out, const Model& m, const MecanumMjcfOptions& o) {
-  out << fmt::format("<mujoco model=\"{}_mecanum\">\n", m.name);
+  out << fmt::format("<mujoco model=\"{}_mecanum\">\n", detail::xmlEscape(m.name));
   out << "  <compiler angle=\"radian\" inertiafromgeom=\"false\" autolimits=\"true\"/>\n";
   out << fmt::format("  <option timestep=\"{}\" gravity=\"{}\" integrator=\"{}\" cone=\"elliptic\" impratio=\"10\"/>\n",
                      o.timestep, v3(m.gravity), o.integrator == MecanumMjcfOptions::Integrator::Euler ? "Euler" : "implicit");
@@ -210,7 +210,7 @@ void writeFloor(std::ostream& out) {
 /// Opens the chassis body on its free joint, with its inertia and frames as sites.
 void writeChassis(std::ostream& out, const Model& m, const Inertia& chassis) {
   const int C = Model::kChassisBody;
-  out << fmt::format("    <body name=\"{}\" pos=\"0 0 {:.17g}\">\n", m.body_names[C], m.base_height);
+  out << fmt::format("    <body name=\"{}\" pos=\"0 0 {:.17g}\">\n", detail::xmlEscape(m.body_names[C]), m.base_height);
   out << fmt::format("      <freejoint name=\"{}\"/>\n", MecanumMjcfNames::kFreeJoint);
   mjcf::inertial(out, "      ", chassis);
   mjcf::sites(out, "      ", m, C);
@@ -263,8 +263,8 @@ void writeWheel(std::ostream& out, const Model& m, const MecanumWheel& w, const 
     all_rollers = all_rollers + Inertia{rs.mass, rs.centre[k], rollerInertia(rs, rs.axis[k])};
   Inertia hub = minus(wheel, all_rollers, m.source + ": wheel '" + w.name + "'", "wheel", "rollers");
   hub.com.setZero();  // the rollers sit symmetrically: only rounding is removed
-  out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", w.name, v3(w.position));
-  out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", w.name,
+  out << fmt::format("      <body name=\"{}\" pos=\"{}\">\n", detail::xmlEscape(w.name), v3(w.position));
+  out << fmt::format("        <joint name=\"{}\" type=\"hinge\" axis=\"0 1 0\" damping=\"{:.17g}\"/>\n", detail::xmlEscape(w.name),
                      hinge_damping);
   mjcf::inertial(out, "        ", hub);
   out << fmt::format("        <geom type=\"cylinder\" size=\"{:.4f} {:.4f}\" quat=\"0.70710678 0.70710678 0 0\" "
@@ -319,14 +319,14 @@ void writeActuators(std::ostream& out, const Model& m, const MecanumMjcfOptions&
   for (std::size_t wi = 0; wi < m.wheels.size(); ++wi) {
     const MecanumWheel& w = m.wheels[wi];
     if (servoAsDamping(o))
-      out << fmt::format("    <motor name=\"{}\" joint=\"{}\"/>\n", w.name, w.name);
+      out << fmt::format("    <motor name=\"{0}\" joint=\"{0}\"/>\n", detail::xmlEscape(w.name));
     else
-      out << fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{:.17g}\" forcerange=\"{} {}\"/>\n", w.name,
-                         w.name, kv[wi], -o.wheel_torque_max, o.wheel_torque_max);
+      out << fmt::format("    <velocity name=\"{}\" joint=\"{}\" kv=\"{:.17g}\" forcerange=\"{} {}\"/>\n", detail::xmlEscape(w.name),
+                         detail::xmlEscape(w.name), kv[wi], -o.wheel_torque_max, o.wheel_torque_max);
   }
   for (int i = m.n_base; i < m.nv; ++i) {
     const double t = m.limits[i].tau_max;
-    out << fmt::format("    <motor name=\"{}\" joint=\"{}\"{}/>\n", m.joint_names[i], m.joint_names[i],
+    out << fmt::format("    <motor name=\"{0}\" joint=\"{0}\"{1}/>\n", detail::xmlEscape(m.joint_names[i]),
                        std::isfinite(t) ? fmt::format(" ctrlrange=\"{0} {1}\"", -t, t) : std::string());
   }
   out << "  </actuator>\n</mujoco>\n";

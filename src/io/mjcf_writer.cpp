@@ -1,4 +1,5 @@
 #include "mjcf_writer.hpp"
+#include "xml_text.hpp"
 
 #include <cmath>
 
@@ -27,7 +28,7 @@ void inertial(std::ostream& out, const std::string& pad, const Inertia& in) {
 void joint(std::ostream& out, const std::string& pad, const Model& m, int i, bool limits) {
   const auto& L = m.limits[i];
   const bool limited = limits && std::isfinite(L.q_min) && std::isfinite(L.q_max);
-  out << fmt::format("{}<joint name=\"{}\" type=\"{}\" axis=\"{}\"{}/>\n", pad, m.joint_names[i],
+  out << fmt::format("{}<joint name=\"{}\" type=\"{}\" axis=\"{}\"{}/>\n", pad, detail::xmlEscape(m.joint_names[i]),
                      m.joint_type[i] == JointType::Revolute ? "hinge" : "slide", v3(m.joint_axis[i]),
                      limited ? fmt::format(" limited=\"true\" range=\"{:.17g} {:.17g}\"", L.q_min, L.q_max)
                              : std::string(" limited=\"false\""));
@@ -36,7 +37,7 @@ void joint(std::ostream& out, const std::string& pad, const Model& m, int i, boo
 void sites(std::ostream& out, const std::string& pad, const Model& m, int i) {
   for (const auto& f : m.frames)
     if (f.body == i)
-      out << fmt::format("{}<site name=\"{}\" pos=\"{}\" quat=\"{}\" size=\"0.01\"/>\n", pad, f.name,
+      out << fmt::format("{}<site name=\"{}\" pos=\"{}\" quat=\"{}\" size=\"0.01\"/>\n", pad, detail::xmlEscape(f.name),
                          v3(f.placement.p), quat(f.placement.R));
 }
 
@@ -60,7 +61,7 @@ void linkShapes(std::ostream& out, const std::string& pad, const Model& m, int i
 void bodyTree(std::ostream& out, const Model& m, int i, int depth, bool limits, double shapes) {
   const std::string pad(2 * depth + 4, ' ');
   const SE3& X = m.joint_placement[i];
-  out << fmt::format("{}<body name=\"{}\" pos=\"{}\" quat=\"{}\">\n", pad, m.body_names[i], v3(X.p), quat(X.R));
+  out << fmt::format("{}<body name=\"{}\" pos=\"{}\" quat=\"{}\">\n", pad, detail::xmlEscape(m.body_names[i]), v3(X.p), quat(X.R));
   joint(out, pad + "  ", m, i, limits);
   inertial(out, pad + "  ", m.body_inertia[i]);
   sites(out, pad + "  ", m, i);

@@ -57,10 +57,10 @@ void expectNothingLooksComplete(const std::string& dir) {
   for (const std::string& n : entries(dir)) EXPECT_EQ(n, ".omniwbc-lock") << dir << " holds " << n;
 }
 
-/// The tool run with a file size limit of `blocks` (sh's ulimit -f) and SIGXFSZ
-/// ignored: a write past it fails with EFBIG, as a full disk fails with ENOSPC.
+/// The tool run with a file size limit of `blocks` (sh's ulimit -f), SIGXFSZ at its default (the tool
+/// ignores it itself): a write past it fails with EFBIG, as a full disk fails with ENOSPC.
 CliResult runWithFileSizeLimit(int blocks, const std::string& args) {
-  return run("--help >/dev/null 2>&1; ulimit -f " + std::to_string(blocks) + "; trap '' XFSZ; exec " +
+  return run("--help >/dev/null 2>&1; ulimit -f " + std::to_string(blocks) + "; trap - XFSZ; exec " +
              std::string(OMNIWBC_CLI) + " " + args);
 }
 

@@ -452,6 +452,15 @@ TEST(ComIdentificationErrors, FewerThanThreeWheelsWithLoad) {
 TEST(ComIdentificationErrors, UnknownFixture) {
   expectError("subtract: [bar_1, bar_2]", "subtract: [bar_1, bar_3]", {"subtract[1]", "unknown fixture 'bar_3'"});
 }
+// Fixtures heavier than what the scales weighed gave a chassis of -2795 kg with exit 0 (issue 17).
+TEST(ComIdentificationErrors, FixturesHeavierThanTheRobotAreRefused) {
+  expectError("{name: bar_1, mass: 3.2}", "{name: bar_1, mass: 3000}",
+              {"bad.yaml: subtract", "the fixtures weigh 3001.4 kg", "the chassis would weigh -"});
+  // The shipped experiment, with its 4.6 kg of bars, is still identified.
+  std::string t = thesisText();
+  const WheelLoadExperiment e = parseWheelLoadExperiment(t, "ok.yaml");
+  EXPECT_GT(estimateCom(e).mass, 0.0);
+}
 TEST(ComIdentificationErrors, UnknownRaisedWheel) {
   expectError("raised: [wheel_1, wheel_4]", "raised: [wheel_1, wheel_9]", {"phases[1].tilt.raised[1]", "unknown wheel"});
 }

@@ -87,6 +87,33 @@ TEST(MujocoModel, EveryRobotWithWheelsBuildsALoadableRollerModel) {
   EXPECT_GE(checked, 2);
 }
 
+// Names with the characters XML reserves (the robot's, the chassis', a wheel's, an arm joint's) are
+// escaped in the roller model: MuJoCo loads it, its names are the robot's own, and the engine steps it.
+TEST(MujocoModel, NamesWithXmlSpecialCharactersLoadUnchanged) {
+  Model m = loadDefaultRobot();
+  m.name = "R&D \"kairos\" <1>";
+  m.body_names[Model::kChassisBody] = "chassis<&>";
+  m.wheels[0].name = "wheel 'fl' & co";
+  m.joint_names[m.n_base] = "joint\"1\"<";
+  const std::string xml = exportMjcfMecanum(m);
+  EXPECT_NE(xml.find("R&amp;D &quot;kairos&quot; &lt;1&gt;"), std::string::npos);
+  MjModelHandle mj;
+  ASSERT_NO_THROW(mj = loadMjcfText(xml, m.name));
+  EXPECT_GE(mj_name2id(mj.get(), mjOBJ_BODY, "chassis<&>"), 0);
+  EXPECT_GE(mj_name2id(mj.get(), mjOBJ_JOINT, "wheel 'fl' & co"), 0);
+  EXPECT_GE(mj_name2id(mj.get(), mjOBJ_JOINT, "joint\"1\"<"), 0);
+  EXPECT_GE(mj_name2id(mj.get(), mjOBJ_ACTUATOR, "joint\"1\"<"), 0);
+  // The plain MJCF export too.
+  ASSERT_NO_THROW(mj = loadMjcfText(exportMjcf(m), m.name));
+  EXPECT_GE(mj_name2id(mj.get(), mjOBJ_JOINT, "joint\"1\"<"), 0);
+  Scenario s = wholeBody();
+  MujocoEngine engine(shareModel(m), s);
+  ASSERT_EQ(engine.reset(s.q0, s.qd0), Status::Ok);
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(m.nv);
+  const Eigen::VectorXd w = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(m.wheels.size()));
+  for (int k = 0; k < 20; ++k) ASSERT_EQ(engine.step(EngineInput{zero, Eigen::Vector3d::Zero(), w, zero, nullptr, 0}), Status::Ok);
+}
+
 TEST(MujocoModel, RollersRealiseTheMecanumKinematics) {
   const Model model = loadDefaultRobot();
   const Scenario s = wholeBody();
