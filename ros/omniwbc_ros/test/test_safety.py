@@ -4,9 +4,13 @@ safety node's scaling drops below 1 and the tool moves slower than the path's
 nominal speed. A person 1 m from the tool while the robot moves towards them:
 every POI's achieved speed (from the measured state) stays under its curve, and
 the reported POI velocities match the finite differences of their positions.
-The same person given as SPENCER's TrackedPersons slows it as well. The
+The same person given as SPENCER's TrackedPersons slows it as well. What rviz
+draws (~markers) while the person is there: the person where they stand, the
+threshold circle at its radius around them, and one sphere per POI where the
+unit's state puts it, grey when inactive and coloured when active. The
 ~check service answers per POI."""
 import copy
+import math
 import unittest
 
 import rospy
@@ -16,6 +20,7 @@ from omniwbc_msgs.msg import PointOfInterest, SafetyState
 from omniwbc_msgs.srv import CheckSafety, CheckSafetyRequest
 from spencer_tracking_msgs.msg import TrackedPerson, TrackedPersons
 from std_msgs.msg import Float64
+from visualization_msgs.msg import Marker, MarkerArray
 
 from omniwbc_ros_testing import CTL, SIM, Latest, distance, wait_until_running, wait_until_still
 
@@ -45,10 +50,19 @@ class Safety(unittest.TestCase):
         rospy.sleep(0.3)
         t0 = rospy.Time.now()
         pub.publish(goal)
+        states, marker_arrays = {}, {}  # by stamp, from 1 s after the person came to the end
+        t_draw = t0 + rospy.Duration(1.0)
+        rospy.Subscriber(SAFETY + "/state", SafetyState,
+                         lambda m: states.__setitem__(m.header.stamp, m) if m.header.stamp > t_draw else None,
+                         queue_size=100)
+        rospy.Subscriber(SAFETY + "/markers", MarkerArray,
+                         lambda m: marker_arrays.__setitem__(m.markers[-1].header.stamp, m)
+                         if len(m.markers) > 1 and m.markers[-1].header.stamp > t_draw else None, queue_size=100)
         while (rospy.Time.now() - t0).to_sec() < 3.0:
             person.header.stamp = rospy.Time.now()
             people.publish(person)
             rospy.sleep(0.02)
+        self.check_markers({t: (marker_arrays[t], states[t]) for t in marker_arrays if t in states}, p.position)
         travelled = abs(tool.msg.pose.position.x - start.pose.position.x)
         low = min(scaling) if scaling else 1.0
         rospy.loginfo("%s: min scaling %.3f, tool travelled %.3f m in 3 s", topic, low, travelled)
@@ -62,6 +76,45 @@ class Safety(unittest.TestCase):
         # The person leaves (nothing published for ~persons_timeout): the path runs on to the goal.
         wait_until_still()
         self.assertLess(distance(tool.msg.pose.position, goal.pose.position), 0.01)
+
+    def check_markers(self, drawn, person):
+        """The markers of a moment with `person` near the tool against the unit's state of the same
+        evaluation (the same stamp): drawn[stamp] = (MarkerArray, SafetyState)."""
+        self.assertTrue(drawn, "no ~markers with the ~state of the same evaluation while the person was there")
+        active = within = 0
+        for markers, state in drawn.values():
+            by_ns = {}
+            for m in markers.markers:
+                if m.action == Marker.ADD:
+                    by_ns.setdefault(m.ns, []).append(m)
+            self.assertEqual(len(by_ns.get("person", [])), 1, sorted(by_ns))
+            at = by_ns["person"][0].pose.position
+            self.assertLess(math.hypot(at.x - person.x, at.y - person.y), 1e-6)
+            rings = {}
+            for ns in ("threshold", "lookahead"):
+                self.assertEqual(len(by_ns.get(ns, [])), 1, ns)
+                radii = [math.hypot(q.x - person.x, q.y - person.y) for q in by_ns[ns][0].points]
+                self.assertGreater(len(radii), 8)
+                self.assertLess(max(radii) - min(radii), 1e-6, ns + ": not a circle around the person")
+                rings[ns] = min(radii)
+            self.assertGreater(rings["lookahead"], rings["threshold"])
+            pois = {m.text: m for m in by_ns.get("poi", [])}
+            self.assertEqual(sorted(pois), sorted(state.poi_names))
+            for i, name in enumerate(state.poi_names):
+                m = pois[name]
+                self.assertLess(distance(m.pose.position, state.position[i]), 1e-9, name)
+                grey = all(abs(c - 0.6) < 1e-3 for c in (m.color.r, m.color.g, m.color.b))
+                self.assertEqual(grey, not state.active[i], name + ": grey is for an inactive POI")
+                # The ring drawn is the unit's threshold: within it exactly the POIs it says are.
+                if abs(state.distance[i] - rings["threshold"]) > 1e-6:
+                    self.assertEqual(state.within_threshold[i], state.distance[i] < rings["threshold"], name)
+                active += state.active[i]
+                within += state.within_threshold[i]
+        self.assertGreater(active, 0, "no POI active with a person 0.6 m from the tool")
+        self.assertGreater(within, 0, "no POI within the threshold with a person 0.6 m from the tool")
+        rospy.loginfo("markers: %d evaluations checked: the person, rings of %.2f and %.2f m, every POI where the "
+                      "state puts it, grey exactly when inactive (%d active, %d within)", len(drawn),
+                      rings["threshold"], rings["lookahead"], active, within)
 
     def test_a_person_near_the_tool_slows_the_motion(self):
         def pose_array(p):
