@@ -304,5 +304,60 @@ TEST(CollisionReaction, RetractAndReflexWorkInWholeBodyModeToo) {
   EXPECT_LT((log.vec<3>(last, log.pose_p) - log.vec<3>(last, log.desired_p)).norm(), 5e-3);
 }
 
+// Base mode (the arm held by its joint PD, the task frame V): a contact on the chassis is the base
+// detector's. An unexpected 300 N against the base's motion for 0.3 s (the contact ends as the base
+// backs away) is detected from the base velocity, isolated to the chassis, the brake takes the base
+// to rest and the back-off takes it 0.1 m back, against the push, at most at its speed; before the
+// push nothing is detected. The built-in base loop is first order, as the detector's model: its
+// floor here is 0.0003 m/s, so this tests the reaction's path in base mode, not the detector's
+// floor (MuJoCo's rollers: chassis_hits_leg.yaml, docs/collision.md).
+TEST(CollisionReaction, InBaseModeAChassisContactIsDetectedBrakedAndBackedOff) {
+  Scenario s = loadScenarios(test::sourcePath("scenarios/thesis/base_only.yaml")).front();
+  s.duration = 5.0;
+  s.controller.observer.enabled = true;  // off by default in base mode
+  s.controller.observer.detection = true;
+  s.controller.observer.base_threshold = 0.03;  // m/s; 300 N gives F T_b / M = 0.073
+  s.reaction.kind = CollisionReactionConfig::Kind::Stop;
+  s.reaction.base_back_off = 0.1;
+  s.reaction.base_back_off_speed = 0.1;
+  WrenchProfile push;
+  push.link = s.model->body_names[Model::kChassisBody];
+  push.body = Model::kChassisBody;
+  push.point = Vec3(0.3, 0.0, 0.2);  // the chassis' front
+  push.wrench << -300, 0, 0, 0, 0, 0;  // against the motion along x
+  push.start = 2.0;
+  push.end = 2.3;
+  push.expected = false;
+  s.disturbances = {push};
+  const HitRun r = runOne(s);
+  ASSERT_TRUE(r.result.completed()) << r.result.message;
+  std::printf("measured: base mode, 300 N on the chassis at 2.0 s: detected at %.3f s, joint %d, the run's "
+              "largest residual %.2f of the threshold\n", r.result.collision_time, r.result.collision_joint,
+              r.result.max_residual_ratio);
+  ASSERT_GE(r.result.collision_time, push.start);  // nothing before the push
+  EXPECT_LT(r.result.collision_time, push.start + 0.05);  // 0.073 (1 - exp(-t / T_b)) > 0.03: 26 ms, + 2 cycles
+  EXPECT_EQ(r.result.collision_joint, Model::kChassisBody);
+  EXPECT_EQ(r.metrics.reaction, "stop");
+  // The base: 0.1 m back along -x from where it was at the detection (the push came from +x), within
+  // 1 cm (the brake's motion along y is not undone); once the push has ended and the base loop has
+  // settled (3 T_b), never faster than the back-off speed; at rest at the end.
+  const SimLog& log = r.sim->log();
+  auto rowAt = [&](double t) {
+    int row = 0;
+    while (row + 1 < log.rows() && log.at(row, log.t) < t) ++row;
+    return row;
+  };
+  const int hit = rowAt(r.result.collision_time), last = log.rows() - 1;
+  const Eigen::Vector2d target = log.vec<2>(hit, log.q) + Eigen::Vector2d(-0.1, 0.0);
+  const Eigen::Vector2d end = log.vec<2>(last, log.q);
+  double v_back = 0;
+  for (int row = rowAt(push.end + 0.15); row <= last; ++row) v_back = std::max(v_back, log.vec<2>(row, log.qd).norm());
+  std::printf("measured: base mode back-off: ends %.4f m from its target, at most %.3f m/s after the push\n",
+              (end - target).norm(), v_back);
+  EXPECT_LT((end - target).norm(), 0.01);
+  EXPECT_LT(v_back, 0.1 * 1.05);
+  EXPECT_LT(log.vec<2>(last, log.qd).norm(), 1e-3);
+}
+
 }  // namespace
 }  // namespace omniwbc
