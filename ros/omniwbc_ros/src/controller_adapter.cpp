@@ -296,6 +296,12 @@ bool ControllerAdapter::cycle(ros::WallTime now) noexcept {
     started_ = true;
   }
   ++cycles_;
+  if (expected_ && params_.expected_interaction_timeout > 0 &&
+      (now - expected_stamp_).toSec() > params_.expected_interaction_timeout) {
+    expected_ = false;  // a stale declaration: detection resumes
+    expected_timed_out_ = true;
+    ctl_.setExpectedInteraction(false);
+  }
   if ((now - robot_.lastJointStates()).toSec() > params_.state_timeout)
     ctl_.holdSafe("stale joint states");
   else if ((now - robot_.lastOdometry()).toSec() > params_.state_timeout)
@@ -336,8 +342,10 @@ void ControllerAdapter::react() noexcept {
   }
 }
 
-void ControllerAdapter::expectedInteraction(bool expected) noexcept {
+void ControllerAdapter::expectedInteraction(bool expected, ros::WallTime now) noexcept {
   expected_ = expected;
+  expected_stamp_ = now;
+  expected_timed_out_ = false;
   ctl_.setExpectedInteraction(expected);
 }
 

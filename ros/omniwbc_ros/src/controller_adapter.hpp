@@ -28,6 +28,10 @@ struct ControllerParams {
   double state_timeout = 0.05;       ///< s: older joint states or odometry -> safe output
   double scaling_timeout = 0.0;      ///< s: an older speed scaling stops the path (0: no check)
   double wrench_timeout = 0.1;       ///< s: an older external wrench is not used
+  /// s: a ~expected_interaction true not repeated for this long is dropped and
+  /// detection resumes (a guiding node that died must not leave it off); 0: it
+  /// holds until a false.
+  double expected_interaction_timeout = 1.0;
   double blend_time = 0.5;           ///< s of a mode switch
   int state_every = 10;              ///< ~state every this many cycles
   std::string world_frame = "odom";
@@ -85,7 +89,10 @@ class ControllerAdapter {
   std::string setMode(Bodies mode);
   /// ~expected_interaction: while true no collision is detected (a person
   /// guiding the robot, a planned push); the estimate still runs.
-  void expectedInteraction(bool expected) noexcept;
+  /// A true holds for params().expected_interaction_timeout after `now`.
+  void expectedInteraction(bool expected, ros::WallTime now) noexcept;
+  /// The last true timed out (no message since): until the next message.
+  bool expectedInteractionTimedOut() const noexcept { return expected_timed_out_; }
   /// ~clear_collision: forgets the detection and ends its reaction (the
   /// stiffness and the base brake restored); the set point holds where it is.
   void clearCollision() noexcept;
@@ -152,6 +159,8 @@ class ControllerAdapter {
   bool collision_seen_ = false;  // a detection this node reacted to (until clearCollision)
   bool reaction_stop_ = false;   // the stop reaction: the path clock goes to rest
   bool expected_ = false;
+  bool expected_timed_out_ = false;
+  ros::WallTime expected_stamp_;
   Mat6 K_before_reaction_ = Mat6::Zero();  // the reflex lowers K; clearCollision restores it
   bool stiffness_lowered_ = false;
   std_msgs::Float64MultiArray effort_, wheels_;

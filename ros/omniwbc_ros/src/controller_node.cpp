@@ -9,7 +9,8 @@
 //      (geometry_msgs/PoseStamped), ~trajectory (omniwbc_msgs/TrajectoryGoal: a goal
 //      with a duration and a time law), ~path (nav_msgs/Path: the poses in turn), ~speed_scaling and ~speed_limit
 //      (std_msgs/Float64, from the safety node), ~external_wrench (WrenchStamped),
-//      ~expected_interaction (std_msgs/Bool: no collision detection while true)
+//      ~expected_interaction (std_msgs/Bool: no collision detection while true and
+//      repeated within ~expected_interaction_timeout)
 // out: ~arm_effort_command (std_msgs/Float64MultiArray, ros_control's
 //      JointGroupEffortController convention), ~cmd_vel (geometry_msgs/Twist in V),
 //      ~wheel_speeds, ~state (omniwbc_msgs/ControllerState), /diagnostics, TF of D
@@ -52,6 +53,7 @@ ControllerParams readParams(const ros::NodeHandle& pnh) {
   ControllerParams p;
   pnh.param("rate", p.rate, p.rate);
   pnh.param("state_timeout", p.state_timeout, p.state_timeout);
+  pnh.param("expected_interaction_timeout", p.expected_interaction_timeout, p.expected_interaction_timeout);
   pnh.param("speed_scaling_timeout", p.scaling_timeout, p.scaling_timeout);
   pnh.param("wrench_timeout", p.wrench_timeout, p.wrench_timeout);
   pnh.param("mode_blend_time", p.blend_time, p.blend_time);
@@ -294,7 +296,7 @@ class ControllerNode {
     if (!why.empty()) ROS_WARN_THROTTLE(1.0, "omniwbc_controller: external_wrench dropped: %s", why.c_str());
   }
 
-  void expectedInteraction(const std_msgs::Bool& b) { adapter_.expectedInteraction(b.data); }
+  void expectedInteraction(const std_msgs::Bool& b) { adapter_.expectedInteraction(b.data, ros::WallTime::now()); }
   bool clearCollision(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& res) {
     const bool had = adapter_.state().collision;
     adapter_.clearCollision();
@@ -391,6 +393,10 @@ class ControllerNode {
     } else if (s.expected_interaction && !s.collision) {
       d.level = diagnostic_msgs::DiagnosticStatus::WARN;
       d.message = "running, collision detection off: ~expected_interaction is true";
+    } else if (adapter_.expectedInteractionTimedOut() && !s.collision) {
+      d.level = diagnostic_msgs::DiagnosticStatus::WARN;
+      d.message = "~expected_interaction timed out (not repeated within ~expected_interaction_timeout): "
+                  "collision detection on again";
     } else if (s.collision) {
       d.level = diagnostic_msgs::DiagnosticStatus::WARN;
       d.message = "collision detected (" + (s.collision_joint.empty() ? std::string("link unknown") : s.collision_joint) +

@@ -6,8 +6,9 @@ joint torques of joint_states, detects it within 30 ms of simulated time and
 names an arm joint on ~state; the stop reaction brings the path clock to rest
 (0.25 s at stop_rate 4/s) short of the goal, where the tool stays;
 ~clear_collision ends it and a new goal is reached. Declared as expected
-interaction (~expected_interaction), a 30 N push at the tool is estimated
-(~state.external_wrench) and not detected."""
+interaction (~expected_interaction, repeated), a 30 N push at the tool is
+estimated (~state.external_wrench) and not detected; not repeated, the
+declaration is dropped after ~expected_interaction_timeout."""
 import copy
 import unittest
 
@@ -88,21 +89,36 @@ class Collision(unittest.TestCase):
         reached = wait_until_still()
         self.assertLess(distance(reached.pose.position, g.pose.position), 5e-3)
 
-        # A person guiding the tool: declared, estimated, not detected.
-        expected.publish(Bool(data=True))
-        rospy.sleep(0.2)
+        # A person guiding the tool: declared (repeated at 10 Hz, as a guiding node does), estimated,
+        # not detected.
+        def declare(seconds):
+            t_end = rospy.Time.now() + rospy.Duration(seconds)
+            while rospy.Time.now() < t_end:
+                expected.publish(Bool(data=True))
+                rospy.sleep(0.1)
+
+        declare(0.2)
         n = len(states)
         req = ApplyWrenchRequest()
         req.wrench.force.y = 30.0
         req.duration = 1.0
         self.assertTrue(push(req).success)
-        rospy.sleep(0.8)
+        declare(0.8)
         during = states[n:]
         self.assertTrue(during and all(s.expected_interaction for s in during))
         self.assertFalse(any(s.collision for s in during), "a declared interaction was detected")
         fy = states[-1].external_wrench[1]
         rospy.loginfo("declared push of 30 N estimated as %.1f N", fy)
         self.assertAlmostEqual(fy, 30.0, delta=6.0)
+        # The declaration no longer repeated: dropped after ~expected_interaction_timeout (1 s).
+        t_last = rospy.Time.now()
+        timeout = rospy.get_param(CTL + "/expected_interaction_timeout", 1.0)
+        while states[-1].expected_interaction and (rospy.Time.now() - t_last).to_sec() < timeout + 1.0:
+            rospy.sleep(0.01)
+        dropped = (rospy.Time.now() - t_last).to_sec()
+        rospy.loginfo("the declaration dropped %.2f s after its last message (timeout %.2f s)", dropped, timeout)
+        self.assertFalse(states[-1].expected_interaction, "a declaration not repeated still holds")
+        self.assertGreater(dropped, timeout - 0.1)
 
 
 if __name__ == "__main__":

@@ -446,12 +446,27 @@ TEST(ControllerAdapter, AHitIsDetectedNamedAndStoppedThenCleared) {
 
   // Declared interaction: estimated, not detected.
   ControllerAdapter b(p.r.sc, measuredTorque());
-  b.expectedInteraction(true);
+  b.expectedInteraction(true, ros::WallTime::now());
   ASSERT_NO_FATAL_FAILURE(p.run(b, 600, 100));
   b.fillState(ros::Time(1.0));
   EXPECT_FALSE(b.state().collision);
   EXPECT_TRUE(b.state().expected_interaction);
+  EXPECT_FALSE(b.expectedInteractionTimedOut());
   EXPECT_GT(std::hypot(b.state().external_wrench[1], b.state().external_wrench[2]), 30.0);
+
+  // A declaration not repeated within ~expected_interaction_timeout (its node died) is dropped: the
+  // same push is detected again.
+  ControllerParams short_timeout = measuredTorque();
+  short_timeout.expected_interaction_timeout = 1.0;
+  ControllerAdapter e(p.r.sc, short_timeout);
+  e.expectedInteraction(true, ros::WallTime::now() - ros::WallDuration(1.5));
+  ASSERT_NO_FATAL_FAILURE(p.run(e, 600, 100));
+  e.fillState(ros::Time(1.0));
+  EXPECT_FALSE(e.state().expected_interaction);
+  EXPECT_TRUE(e.expectedInteractionTimedOut());
+  EXPECT_TRUE(e.state().collision);
+  e.expectedInteraction(true, ros::WallTime::now());  // a fresh one holds again
+  EXPECT_FALSE(e.expectedInteractionTimedOut());
 }
 
 // The other two reactions through the adapter: retract moves the set point
