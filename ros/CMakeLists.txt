@@ -125,6 +125,15 @@ if(OMNIWBC_BUILD_TESTS)
   target_link_libraries(test_controller_adapter PRIVATE omniwbc_core omniwbc_io PkgConfig::ROSCPP GTest::gtest_main)
   target_compile_definitions(test_controller_adapter PRIVATE OMNIWBC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(test_controller_adapter TEST_PREFIX ros. DISCOVERY_TIMEOUT 60)
+  # The publish thread's triple buffer under ThreadSanitizer (a header without ROS: built alone).
+  add_executable(test_publish_thread_tsan omniwbc_ros/test/test_publish_thread_tsan.cpp)
+  set_target_properties(test_publish_thread_tsan PROPERTIES CXX_STANDARD 17 CXX_STANDARD_REQUIRED ON)
+  target_include_directories(test_publish_thread_tsan PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/omniwbc_ros/src)
+  target_compile_options(test_publish_thread_tsan PRIVATE -fsanitize=thread -g -O1 -Wall -Wextra)
+  target_link_options(test_publish_thread_tsan PRIVATE -fsanitize=thread)
+  target_link_libraries(test_publish_thread_tsan PRIVATE -pthread)
+  add_test(NAME ros.PublishThreadTsan COMMAND test_publish_thread_tsan)
+  set_tests_properties(ros.PublishThreadTsan PROPERTIES ENVIRONMENT "TSAN_OPTIONS=halt_on_error=1:exitcode=66")
 
   # The catkin way: the three packages in a workspace against an installed omniwbc.
   add_test(NAME ros.catkin_workspace

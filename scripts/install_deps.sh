@@ -7,6 +7,7 @@ if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
 export DEBIAN_FRONTEND=noninteractive
 PKGS=(
   build-essential cmake pkg-config git
+  libtsan2               # ThreadSanitizer runtime (ros.PublishThreadTsan; g++ pulls it in too)
   libeigen3-dev          # linear algebra (Eigen 3.4)
   libyaml-cpp-dev        # robot and scenario files
   nlohmann-json3-dev     # JSON output
