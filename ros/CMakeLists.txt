@@ -143,7 +143,7 @@ if(OMNIWBC_BUILD_TESTS)
   # End-to-end tests on loopback (rostest starts its own master on a free port).
   set(mujoco_tests "")
   if(TARGET omniwbc_mujoco)
-    set(mujoco_tests sim_mujoco_equilibrium sim_mujoco_push sim_mujoco_fault sim_mujoco_ur5e)
+    set(mujoco_tests sim_mujoco_equilibrium sim_mujoco_push sim_mujoco_fault sim_mujoco_ur5e sim_mujoco_ur5e_collision)
   endif()
   foreach(t sim_equilibrium sim_push sim_push_100n sim_watchdog sim_safety sim_modes sim_robot_description sim_rate sim_tf
             sim_collision ${mujoco_tests})

@@ -242,7 +242,12 @@ int runSweepCommand(const SweepOptions& opt) {
   std::ofstream rows(csv, std::ios::app);
   if (!rows) throw report::WriteError(csv.string(), std::string("cannot append to it: ") + std::strerror(errno));
   const bool keep_all = opt.keep_logs == "all", keep_failed = opt.keep_logs == "failed";
-  if (keep_all || keep_failed) fs::create_directories(dir / "logs");
+  if (keep_all || keep_failed) {
+    fs::create_directories(dir / "logs");
+    // A log of a run cut short by a kill (a second Ctrl-C exits at once): --resume runs it again.
+    for (const auto& e : fs::directory_iterator(dir / "logs"))
+      if (e.path().extension() == ".tmp") fs::remove(e.path());
+  }
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(cores);
   if (!opt.quiet)

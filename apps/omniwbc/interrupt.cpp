@@ -10,8 +10,9 @@ std::atomic<bool> g_interrupt{false};
 std::atomic<int> g_signal{0};
 
 extern "C" void onInterrupt(int sig) {
-  if (g_interrupt.exchange(true)) std::_Exit(128 + sig);  // a second signal does not wait
-  g_signal = sig;
+  if (g_interrupt.load()) std::_Exit(128 + sig);  // a second signal does not wait
+  g_signal = sig;  // before the flag: whoever sees the flag sees the signal
+  g_interrupt = true;
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 
 namespace omniwbc::detail {
 
-/// & < > " ' as entities, so any robot, link or joint name gives well-formed XML.
+/// & < > " ' as entities and tab, line feed, carriage return as character
+/// references, so any robot, link or joint name (ModelBuilder refuses other
+/// control characters) gives well-formed XML that reads back as the name.
 inline std::string xmlEscape(std::string_view s) {
   std::string out;
   out.reserve(s.size());
@@ -16,6 +18,9 @@ inline std::string xmlEscape(std::string_view s) {
       case '>': out += "&gt;"; break;
       case '"': out += "&quot;"; break;
       case '\'': out += "&apos;"; break;
+      case '\t': out += "&#9;"; break;  // kept as themselves, not folded into spaces by a parser
+      case '\n': out += "&#10;"; break;
+      case '\r': out += "&#13;"; break;
       default: out += c;
     }
   }

@@ -85,11 +85,26 @@ void checkPlanarBase(Model& m) {
                   "every joint after the base must be mounted on the chassis or above it");
   m.base_height = X.p.z();
 }
+/// A name is text: no control characters (they cannot be written into URDF or
+/// MJCF, whose XML 1.0 forbids most of them and folds the rest into spaces).
+void checkName(const std::string& src, const char* what, const std::string& name) {
+  for (const char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f)
+      throw Error(src + ": " + what + " name", "contains a control character (code " + std::to_string(u) + ")");
+  }
+}
+
 }  // namespace
 
 Model ModelBuilder::build() {
   Model m = model_;
   const std::string& src = m.source;
+  checkName(src, "robot", m.name);
+  for (const auto& n : m.body_names) checkName(src, "body", n);
+  for (const auto& n : m.joint_names) checkName(src, "joint", n);
+  for (const auto& f : m.frames) checkName(src, "frame", f.name);
+  for (const auto& w : m.wheels) checkName(src, "wheel", w.name);
   std::set<std::string> names;
   for (const auto& n : m.joint_names)
     if (!names.insert("joint:" + n).second) throw Error(src + ": joint '" + n + "'", "duplicate joint name");

@@ -6,6 +6,8 @@
 // the file and the system's reason (docs/cli.md "Output folders").
 #include <gtest/gtest.h>
 
+#include <csignal>
+
 #include <filesystem>
 #include <fstream>
 
@@ -60,6 +62,7 @@ void expectNothingLooksComplete(const std::string& dir) {
 /// The tool run with a file size limit of `blocks` (sh's ulimit -f), SIGXFSZ at its default (the tool
 /// ignores it itself): a write past it fails with EFBIG, as a full disk fails with ENOSPC.
 CliResult runWithFileSizeLimit(int blocks, const std::string& args) {
+  std::signal(SIGXFSZ, SIG_DFL);  // an ignored signal stays ignored through sh (its trap cannot reset it)
   return run("--help >/dev/null 2>&1; ulimit -f " + std::to_string(blocks) + "; trap - XFSZ; exec " +
              std::string(OMNIWBC_CLI) + " " + args);
 }

@@ -29,10 +29,13 @@ bool finiteOutput(const ControllerOutput& o) {
          std::isfinite(o.condition) && o.error.x.allFinite() && o.error.xd.allFinite();
 }
 
-/// The unit's answer is finite and in range: s in [0, 1], the safe twist s times a finite request or
-/// zero, every POI's figures finite, and an active POI within the threshold has a reflected mass.
-bool saneResponse(const SafetyResponse& r) {
+/// The unit's answer is finite and in range: s in [0, 1], the safe twist s times the request (zero when
+/// refused), every POI's figures finite, and an active POI within the threshold has a reflected mass.
+bool saneResponse(const SafetyResponse& r, const Vec6& twist) {
   if (!(r.scaling >= 0.0 && r.scaling <= 1.0) || !r.safe_twist.allFinite()) return false;
+  if (r.status == Status::Ok ? (r.safe_twist - r.scaling * twist).norm() > 1e-12 * (1.0 + twist.norm())
+                             : !r.safe_twist.isZero(0.0))
+    return false;
   for (const PoiReport& p : r.pois) {
     if (!std::isfinite(p.reflected_mass) || !std::isfinite(p.v_safe) || !std::isfinite(p.v_u) ||
         !(p.scaling >= 0.0 && p.scaling <= 1.0) || std::isnan(p.distance) || !p.velocity.allFinite())
@@ -133,7 +136,9 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
         ctl.reset(q, qd);
         ctl.clearCollision();
       }
-      if (rw < 0.004 && (!finiteOutput(ctl.output()) || !ctl.output().safe_output)) ++bad_hold;  // the hold itself
+      if (rw < 0.004 && (!finiteOutput(ctl.output()) || !ctl.output().safe_output ||
+                         !ctl.output().base_velocity.isZero(0.0)))
+        ++bad_hold;  // the hold itself: finite, flagged, the base command zero
       const Status s = ctl.update(q, qd, d);
       const ControllerOutput& o = ctl.output();
       if (!finiteOutput(o)) ++not_finite;
@@ -152,7 +157,7 @@ TEST(control_Soak, MillionCyclesWithRandomFaultsGiveNoNaNAndNoAllocation) {
       if (pick(rng) < 0.01) request.humans(entry(rng) % 3, entry(rng) % 2) = absurd[which_absurd(rng)];
       request.time_rate = clock.rate();
       const Status ss = smu.evaluate(request, answer);
-      if (!saneResponse(answer)) ++insane_answer;
+      if (!saneResponse(answer, request.twist)) ++insane_answer;
       if (ss != Status::Ok) {
         ++refusals;
         if (answer.scaling != 0.0) ++unsafe_refusal;

@@ -584,6 +584,34 @@ TEST(ExportUrdf, NamesWithXmlSpecialCharactersSurvive) {
   expectSameRobot(m, r, "special names");
 }
 
+// Control characters cannot be written into XML 1.0 (most are forbidden, the rest fold into spaces): a
+// robot whose link, joint or robot name has one is refused when it is built, naming the code; in YAML.
+TEST(ExportUrdf, NamesWithControlCharactersAreRefusedWhenTheRobotIsBuilt) {
+  for (const char* bad : {"tab\there", "line\nfeed", "bell\x07"}) {
+    int a = -1;
+    EXPECT_THROW(specialNamesRobot(bad, a).build(), Error) << bad;
+    ModelBuilder b("robot\x01", "built in code");
+    b.addPlanarBase(0.3, "chassis");
+    try {
+      b.build();
+      ADD_FAILURE() << "a robot name with a control character was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("robot name: contains a control character (code 1)"), std::string::npos)
+          << e.what();
+    }
+  }
+  std::string yaml = test::readFile(test::sourcePath("robots/rbkairos_panda.yaml"));
+  const std::string name = "name: rbkairos_panda";
+  ASSERT_NE(yaml.find(name), std::string::npos);
+  yaml.replace(yaml.find(name), name.size(), "name: \"rbkairos\\tpanda\"");
+  try {
+    loadRobotYaml(yaml, "bad.yaml");
+    ADD_FAILURE() << "a YAML robot name with a tab was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("control character (code 9)"), std::string::npos) << e.what();
+  }
+}
+
 // ---------------------------------------------------------------------------
 // The URDF as ROS reads it (urdfdom).
 

@@ -307,7 +307,7 @@ TEST(CollisionReaction, RetractAndReflexWorkInWholeBodyModeToo) {
 // Base mode (the arm held by its joint PD, the task frame V): a contact on the chassis is the base
 // detector's. An unexpected 300 N against the base's motion for 0.3 s (the contact ends as the base
 // backs away) is detected from the base velocity, isolated to the chassis, the brake takes the base
-// to rest and the back-off takes it 0.1 m back, against the push, at most at its speed; before the
+// to rest and the back-off takes it 0.1 m back, against the push, commanded at most at its speed; before the
 // push nothing is detected. The built-in base loop is first order, as the detector's model: its
 // floor here is 0.0003 m/s, so this tests the reaction's path in base mode, not the detector's
 // floor (MuJoCo's rollers: chassis_hits_leg.yaml, docs/collision.md).
@@ -350,12 +350,16 @@ TEST(CollisionReaction, InBaseModeAChassisContactIsDetectedBrakedAndBackedOff) {
   const int hit = rowAt(r.result.collision_time), last = log.rows() - 1;
   const Eigen::Vector2d target = log.vec<2>(hit, log.q) + Eigen::Vector2d(-0.1, 0.0);
   const Eigen::Vector2d end = log.vec<2>(last, log.q);
-  double v_back = 0;
-  for (int row = rowAt(push.end + 0.15); row <= last; ++row) v_back = std::max(v_back, log.vec<2>(row, log.qd).norm());
-  std::printf("measured: base mode back-off: ends %.4f m from its target, at most %.3f m/s after the push\n",
-              (end - target).norm(), v_back);
+  double v_back = 0, cmd_back = 0;
+  for (int row = rowAt(push.end + 0.15); row <= last; ++row) {
+    v_back = std::max(v_back, log.vec<2>(row, log.qd).norm());
+    cmd_back = std::max(cmd_back, log.vec<2>(row, log.base_cmd).norm());
+  }
+  std::printf("measured: base mode back-off: ends %.4f m from its target, commanded at most %.4f m/s, measured at "
+              "most %.4f m/s after the push\n", (end - target).norm(), cmd_back, v_back);
   EXPECT_LT((end - target).norm(), 0.01);
-  EXPECT_LT(v_back, 0.1 * 1.05);
+  EXPECT_LE(cmd_back, 0.1 + 1e-9);  // the back-off's cap, on the command
+  EXPECT_LT(v_back, 0.1 * 1.05);    // the base follows it through its loop (T_b) and the arm's reaction
   EXPECT_LT(log.vec<2>(last, log.qd).norm(), 1e-3);
 }
 

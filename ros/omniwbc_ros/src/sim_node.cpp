@@ -134,13 +134,20 @@ class SimNode {
     int body = m.frames[static_cast<std::size_t>(m.tool_frame)].body;
     Vec3 point = m.frames[static_cast<std::size_t>(m.tool_frame)].placement.p;
     if (!req.link.empty()) {
+      // A link (body) of the robot, or a frame on one (the point in the frame's axes).
       body = m.bodyId(req.link);
-      if (body < 0) {
-        res.success = false;
-        res.message = "unknown link '" + req.link + "'";
-        return true;
-      }
       point = toVec3(req.point);
+      if (body < 0) {
+        const int f = m.frameId(req.link);
+        if (f < 0) {
+          res.success = false;
+          res.message = "unknown link or frame '" + req.link + "' (its frames: " + m.frameNames() + ")";
+          return true;
+        }
+        const Frame& frame = m.frames[static_cast<std::size_t>(f)];
+        body = frame.body;
+        point = frame.placement.act(point);
+      }
     }
     Vec6 w;
     w << req.wrench.force.x, req.wrench.force.y, req.wrench.force.z, req.wrench.torque.x, req.wrench.torque.y,

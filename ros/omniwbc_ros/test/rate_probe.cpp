@@ -4,7 +4,8 @@
 // to ~topic (std_msgs/Float64MultiArray, the controller's arm effort command),
 // counts the messages as they arrive (steady clock) and publishes, every
 // ~report_period, ~count (std_msgs/Float64MultiArray): [seconds since the
-// first message, messages received since, the largest gap between two, s].
+// first message, messages received since, the largest gap between two since
+// the previous report, s].
 #include <algorithm>
 #include <chrono>
 #include <mutex>
@@ -55,6 +56,7 @@ int main(int argc, char** argv) {
       std::lock_guard<std::mutex> lock(count.mutex);
       if (!count.started) return;
       msg.data = {std::chrono::duration<double>(count.last - count.first).count(), count.messages, count.max_gap};
+      count.max_gap = 0;  // the next report's gaps only
     }
     pub.publish(msg);
   });

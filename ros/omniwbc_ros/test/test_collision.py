@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""After the contact, end to end (scenarios/safety/collision_stop.yaml): while
+"""After the contact, end to end (scenarios/safety/collision_stop.yaml; the UR5e
+on MuJoCo with ~hit_link, ~hit_point and ~joint_prefix: sim_mujoco_ur5e_collision): while
 the tool moves 0.4 m sideways, the simulated robot's elbow link is hit with
 60 N for 50 ms (~apply_wrench). The controller's observer, fed the measured
 joint torques of joint_states, detects it within 30 ms of simulated time and
@@ -46,12 +47,13 @@ class Collision(unittest.TestCase):
         goals.publish(g)
         rospy.sleep(0.6)
         req = ApplyWrenchRequest()
-        req.link = "panda_link4"
-        req.point.x = 0.08
+        req.link = rospy.get_param("~hit_link", "panda_link4")
+        req.point.x, req.point.y, req.point.z = rospy.get_param("~hit_point", [0.08, 0.0, 0.0])
         req.wrench.force.y = -60.0
         req.duration = 0.05
         t_push = rospy.Time.now()
-        self.assertTrue(push(req).success)
+        res = push(req)
+        self.assertTrue(res.success, res.message)
         t0 = rospy.Time.now()
         while not any(s.collision for s in states) and (rospy.Time.now() - t0).to_sec() < 2.0:
             rospy.sleep(0.01)
@@ -63,7 +65,8 @@ class Collision(unittest.TestCase):
         rospy.loginfo("hit detected at most %.1f ms after the push, at %s (ratio %.2f), reaction %s",
                       1e3 * delay, first.collision_joint, first.collision_ratio, first.reaction)
         self.assertLess(delay, 0.03)
-        self.assertTrue(first.collision_joint.startswith("panda_joint"), first.collision_joint)
+        prefixes = tuple(rospy.get_param("~joint_prefix", "panda_joint").split(","))  # an arm joint of the robot
+        self.assertTrue(first.collision_joint.startswith(prefixes), first.collision_joint)
         self.assertEqual(first.reaction, "stop")
         rospy.sleep(0.5)  # 0.25 s to rest at 4/s
         s = states[-1]

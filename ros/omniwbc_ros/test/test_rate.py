@@ -76,7 +76,7 @@ class Rate(unittest.TestCase):
         self.assertGreater(len(counts), 10, "too few reports of omniwbc_rate_probe")
         (e0, n0, _), (e1, n1, _) = counts[0], counts[-1]
         received = (n1 - n0) / (e1 - e0)
-        gap = max(c[2] for c in counts)
+        gap = max(c[2] for c in counts[1:])  # the gaps within the window (each report's since the one before)
         rospy.loginfo("rate: %.0f arm effort commands received in %.3f s (%.1f Hz), largest gap %.1f ms",
                       n1 - n0, e1 - e0, received, 1e3 * gap)
         self.assertGreater(e1 - e0, 0.8 * WINDOW, "the probe's reports do not span the window")

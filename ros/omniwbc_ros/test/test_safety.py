@@ -52,16 +52,20 @@ class Safety(unittest.TestCase):
         pub.publish(goal)
         states, marker_arrays = {}, {}  # by stamp, from 1 s after the person came to the end
         t_draw = t0 + rospy.Duration(1.0)
-        rospy.Subscriber(SAFETY + "/state", SafetyState,
-                         lambda m: states.__setitem__(m.header.stamp, m) if m.header.stamp > t_draw else None,
-                         queue_size=100)
-        rospy.Subscriber(SAFETY + "/markers", MarkerArray,
-                         lambda m: marker_arrays.__setitem__(m.markers[-1].header.stamp, m)
-                         if len(m.markers) > 1 and m.markers[-1].header.stamp > t_draw else None, queue_size=100)
+        subs = [rospy.Subscriber(SAFETY + "/state", SafetyState,
+                                 lambda m: states.__setitem__(m.header.stamp, m) if m.header.stamp > t_draw else None,
+                                 queue_size=100),
+                rospy.Subscriber(SAFETY + "/markers", MarkerArray,
+                                 lambda m: marker_arrays.__setitem__(m.markers[-1].header.stamp, m)
+                                 if len(m.markers) > 1 and m.markers[-1].header.stamp > t_draw else None,
+                                 queue_size=100)]
         while (rospy.Time.now() - t0).to_sec() < 3.0:
             person.header.stamp = rospy.Time.now()
             people.publish(person)
             rospy.sleep(0.02)
+        for sub in subs:
+            sub.unregister()
+        states, marker_arrays = dict(states), dict(marker_arrays)  # a callback in flight cannot change them now
         self.check_markers({t: (marker_arrays[t], states[t]) for t in marker_arrays if t in states}, p.position)
         travelled = abs(tool.msg.pose.position.x - start.pose.position.x)
         low = min(scaling) if scaling else 1.0
