@@ -11,6 +11,10 @@
 
 namespace omniwbc {
 
+namespace {
+constexpr double kMaxWheelLoad = 1e5;  // kg per reading (docs/identification.md)
+}  // namespace
+
 WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std::string& source) {
   detail::YamlReader rd(source);
   const YAML::Node root = rd.parse(text);
@@ -105,7 +109,9 @@ WheelLoadExperiment parseWheelLoadExperiment(const std::string& text, const std:
       rd.requireSequence(kv.second, lp);
       if (kv.second.size() == 0) rd.fail(kv.second, lp, "needs at least one reading");
       for (std::size_t r = 0; r < kv.second.size(); ++r) {
-        const double v = rd.nonNegative(kv.second[r], fmt::format("{}[{}]", lp, r), "negative load");
+        const std::string rp = fmt::format("{}[{}]", lp, r);
+        const double v = rd.nonNegative(kv.second[r], rp, "negative load");
+        if (v > kMaxWheelLoad) rd.fail(kv.second[r], rp, "over 100,000 kg on one wheel: beyond any wheel scale (kg)");
         ph.readings[static_cast<std::size_t>(it->second)].push_back(v);
       }
     }

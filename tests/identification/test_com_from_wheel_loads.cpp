@@ -442,6 +442,9 @@ TEST(ComIdentificationErrors, MissingWheel) {
 TEST(ComIdentificationErrors, NegativeLoad) {
   expectError("wheel_2: [51.4, 51.8]", "wheel_2: [51.4, -51.8]", {"phases[0].loads.wheel_2[1]", "negative load"});
 }
+TEST(ComIdentificationErrors, AbsurdLoad) {  // 1e8 kg gave a chassis of 1e8 kg with exit 0
+  expectError("wheel_2: [51.4, 51.8]", "wheel_2: [51.4, 1e8]", {"phases[0].loads.wheel_2[1]", "over 100,000 kg"});
+}
 TEST(ComIdentificationErrors, TiltedPhaseWithZeroTilt) {
   expectError("elevation: 0.0908", "elevation: 0", {"phases[1].tilt", "zero tilt"});
 }
