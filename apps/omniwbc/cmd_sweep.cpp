@@ -302,12 +302,10 @@ int runSweepCommand(const SweepOptions& opt) {
   ro.stop = interruptFlag();
   // Ctrl-C, and SIGTERM: the runs in flight finish, every finished row is kept.
   const auto t0 = std::chrono::steady_clock::now();
-  int interrupt_status = 0;
   {
     InterruptGuard interrupt_guard;
     runSweep(spec, todo, cb, ro);
-    if (interrupted()) interrupt_status = interruptStatus();
-  }
+  }  // the handlers restored; interruptStatus() still names the signal that came
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   rows.close();
   progress.finish();
@@ -325,7 +323,7 @@ int runSweepCommand(const SweepOptions& opt) {
     std::cerr << fmt::format("omniwbc sweep: {} runs in {:.1f} s ({:.2f} s a run on {} thread{}), {} failed\n", finished, wall,
                              finished ? wall / static_cast<double>(finished) : 0.0, jobs, jobs == 1 ? "" : "s", failed);
   if (incomplete) {
-    const int status = interrupt_status != 0 ? interrupt_status : interruptStatus();
+    const int status = interruptStatus();
     folder.complete(status, "interrupted");
     std::cerr << fmt::format("omniwbc sweep: interrupted: {} of {} runs are in {}; --resume continues\n",
                              table.rows.size(), share, csv.string());

@@ -168,6 +168,7 @@ void checkExperiment(const WheelLoadExperiment& e) {
     }
   }
   int level = 0, tilted = 0;
+  double weighed = 0;  // kg, the sum over the level phases of their mean totals
   for (const auto& ph : e.phases) {
     const std::string where = e.source + ": phase '" + ph.name + "'";
     if (ph.readings.size() != nw) throw Error(where, cat("loads for ", ph.readings.size(), " wheels, expected ", nw));
@@ -180,6 +181,7 @@ void checkExperiment(const WheelLoadExperiment& e) {
         s += r;
       }
       loaded += s > 0;
+      if (ph.raised.empty()) weighed += s / static_cast<double>(ph.readings[w].size());
     }
     if (loaded < 3) throw Error(where, "fewer than three wheels carry load");
     if (ph.raised.empty()) ++level;
@@ -199,11 +201,8 @@ void checkExperiment(const WheelLoadExperiment& e) {
       throw Error(e.source + ": fixture '" + f.name + "' mass", "must be finite and >= 0 (kg)");
     fixtures += f.mass;
   }
+  weighed /= level;  // the robot with its fixtures, as the estimate's raw mass
   if (!e.subtract.empty()) {
-    const Inputs mean = meanInputs(e);
-    double weighed = 0;
-    for (std::size_t k = 0; k < e.phases.size(); ++k)
-      if (e.phases[k].raised.empty()) weighed += mean.loads[k].sum() / level;
     if (!(fixtures < weighed))
       throw Error(e.source + ": subtract",
                   cat("the fixtures weigh ", fixtures, " kg, the robot with them on the scales ", weighed,

@@ -14,7 +14,6 @@
 #include <fmt/format.h>
 
 #include "omniwbc/core/error.hpp"
-#include "omniwbc/io/csv_log.hpp"
 
 namespace omniwbc::report {
 
@@ -65,10 +64,6 @@ std::string fileStem(const std::string& label) {
   for (char c : label) s += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.') ? c : '_';
   while (!s.empty() && s.back() == '_') s.pop_back();
   return s.empty() ? "run" : s;
-}
-
-std::string csvLog(const Simulator& sim, double log_rate_hz) {
-  return csvText(sim.log(), log_rate_hz, sim.scenario().plant.dt);
 }
 
 nlohmann::json metricsJson(const RunRecord& run) {

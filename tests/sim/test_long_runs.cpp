@@ -166,7 +166,7 @@ TEST(LongRuns, TheInMemoryLogStaysWithinItsBoundWhateverTheLength) {
 }
 
 // The CSV written as the run goes is byte for byte the CSV of the full log at
-// the same rate (the CLI writes the first; csvLog and sweeps the second).
+// the same rate (the CLI and the sweep's kept logs write the first, csvText the second).
 TEST(LongRuns, TheStreamedCsvIsTheFullLogsCsv) {
   Scenario sc = scenarioOf("scenarios/thesis/whole_body_push.yaml", 0);
   sc.duration = 2.0;

@@ -38,9 +38,6 @@ class WriteError : public Error {
 void writeFileAtomically(const std::string& path, const std::string& text);
 /// "K=50 N/m" -> "K_50_N_m".
 std::string fileStem(const std::string& label);
-/// The CSV log of the rows the simulator holds in memory, decimated to
-/// log_rate_hz (every row held when it is higher); CsvLogStream writes it as the run goes.
-std::string csvLog(const Simulator& sim, double log_rate_hz);
 nlohmann::json metricsJson(const RunRecord& run);
 /// {scenario, description, engine, variants: {label: metrics}}; each variant names its engine.
 nlohmann::json scenarioJson(const std::vector<RunRecord>& runs);
