@@ -31,13 +31,19 @@ HitRun runOne(const Scenario& s) {
   return r;
 }
 
+/// The first logged row at or after time t (the last row if none).
+int rowAt(const SimLog& log, double t) {
+  int row = 0;
+  while (row + 1 < log.rows() && log.at(row, log.t) < t) ++row;
+  return row;
+}
+
 /// The last arm joint the scenario's hit loads by more than 20 % of the threshold
 /// (J_c^T F at the state when it starts): what isolation must name.
 int lastLoadedJoint(const HitRun& r, const WrenchProfile& w, double threshold) {
   const Model& m = r.sim->model();
   const SimLog& log = r.sim->log();
-  int row = 0;
-  while (row + 1 < log.rows() && log.at(row, log.t) < w.start) ++row;
+  const int row = rowAt(log, w.start);
   Data d(m);
   EXPECT_EQ(forwardKinematics(m, d, log.block(row, log.q)), Status::Ok);
   Matrix6X J(6, m.nv);
@@ -109,9 +115,7 @@ Scenario toolPush(CollisionReactionConfig::Kind kind, double force, double start
 
 Vec3 toolAt(const HitRun& r, double t) {
   const SimLog& log = r.sim->log();
-  int row = 0;
-  while (row + 1 < log.rows() && log.at(row, log.t) < t) ++row;
-  return log.vec<3>(row, log.pose_p);
+  return log.vec<3>(rowAt(log, t), log.pose_p);
 }
 
 TEST(CollisionReaction, TheReflexYieldsToASustainedPushWhereTheStopHoldsAgainstIt) {
@@ -342,16 +346,11 @@ TEST(CollisionReaction, InBaseModeAChassisContactIsDetectedBrakedAndBackedOff) {
   // 1 cm (the brake's motion along y is not undone); once the push has ended and the base loop has
   // settled (3 T_b), never faster than the back-off speed; at rest at the end.
   const SimLog& log = r.sim->log();
-  auto rowAt = [&](double t) {
-    int row = 0;
-    while (row + 1 < log.rows() && log.at(row, log.t) < t) ++row;
-    return row;
-  };
-  const int hit = rowAt(r.result.collision_time), last = log.rows() - 1;
+  const int hit = rowAt(log, r.result.collision_time), last = log.rows() - 1;
   const Eigen::Vector2d target = log.vec<2>(hit, log.q) + Eigen::Vector2d(-0.1, 0.0);
   const Eigen::Vector2d end = log.vec<2>(last, log.q);
   double v_back = 0, cmd_back = 0;
-  for (int row = rowAt(push.end + 0.15); row <= last; ++row) {
+  for (int row = rowAt(log, push.end + 0.15); row <= last; ++row) {
     v_back = std::max(v_back, log.vec<2>(row, log.qd).norm());
     cmd_back = std::max(cmd_back, log.vec<2>(row, log.base_cmd).norm());
   }
