@@ -11,6 +11,7 @@ interaction (~expected_interaction, repeated), a 30 N push at the tool is
 estimated (~state.external_wrench) and not detected; not repeated, the
 declaration is dropped after ~expected_interaction_timeout."""
 import copy
+import time
 import unittest
 
 import rospy
@@ -94,11 +95,16 @@ class Collision(unittest.TestCase):
 
         # A person guiding the tool: declared (repeated at 10 Hz, as a guiding node does), estimated,
         # not detected.
+        # The node times the declaration in wall time (as its other input timeouts), whatever the sim's
+        # clock: so does this test. Returns the wall time of the last message.
         def declare(seconds):
-            t_end = rospy.Time.now() + rospy.Duration(seconds)
-            while rospy.Time.now() < t_end:
+            t_end = time.time() + seconds
+            while True:
                 expected.publish(Bool(data=True))
-                rospy.sleep(0.1)
+                sent = time.time()
+                if sent >= t_end:
+                    return sent
+                time.sleep(0.1)
 
         declare(0.2)
         n = len(states)
@@ -106,7 +112,7 @@ class Collision(unittest.TestCase):
         req.wrench.force.y = 30.0
         req.duration = 1.0
         self.assertTrue(push(req).success)
-        declare(0.8)
+        t_last = declare(0.8)
         during = states[n:]
         self.assertTrue(during and all(s.expected_interaction for s in during))
         self.assertFalse(any(s.collision for s in during), "a declared interaction was detected")
@@ -114,11 +120,10 @@ class Collision(unittest.TestCase):
         rospy.loginfo("declared push of 30 N estimated as %.1f N", fy)
         self.assertAlmostEqual(fy, 30.0, delta=6.0)
         # The declaration no longer repeated: dropped after ~expected_interaction_timeout (1 s).
-        t_last = rospy.Time.now()
         timeout = rospy.get_param(CTL + "/expected_interaction_timeout", 1.0)
-        while states[-1].expected_interaction and (rospy.Time.now() - t_last).to_sec() < timeout + 1.0:
-            rospy.sleep(0.01)
-        dropped = (rospy.Time.now() - t_last).to_sec()
+        while states[-1].expected_interaction and time.time() - t_last < timeout + 1.0:
+            time.sleep(0.01)
+        dropped = time.time() - t_last  # wall time since the last message
         rospy.loginfo("the declaration dropped %.2f s after its last message (timeout %.2f s)", dropped, timeout)
         self.assertFalse(states[-1].expected_interaction, "a declaration not repeated still holds")
         self.assertGreater(dropped, timeout - 0.1)
